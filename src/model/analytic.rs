@@ -1,0 +1,250 @@
+//! Linear Gaussian random-vibration response of one oscillator (MODEL.md §5, §10).
+//!
+//! The modal equation M̃ η̈ + C̃ η̇ + K̃ η = φ_top F(t) with output u = φ_top η covers both the SDOF
+//! (φ_top = 1) and the tower top in mode j. Variances are spectral integrals
+//! σ² = φ_top⁴ ∫ ωⁿ |H|² S_F⁺ dω, evaluated by adaptive Gauss–Kronrod with breakpoints at the
+//! resonance ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and at the corner of the force spectrum.
+
+use nalgebra::{DMatrix, Matrix2};
+use serde::Serialize;
+
+use super::ar1::Ar1;
+use super::drag::normal_pdf;
+use super::lyapunov::solve_discrete_lyapunov;
+use super::oscillator::Oscillator;
+use super::quadrature::{integrate, QuadratureConfig, Upper};
+use super::spectra::{nyquist_rad_per_s, white_noise_psd, Kaimal};
+use super::ModelError;
+
+/// One-sided spectrum of the fluctuating force (N²·s/rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForceSpectrum {
+    /// A new N(μ, σ²) force every Δt: flat to Nyquist.
+    DiscreteWhite { std_n: f64, time_step_s: f64 },
+    /// gain·X with X an AR(1) process (for a given AR(1) force, gain = 1).
+    Ar1 { process: Ar1, gain: f64 },
+    /// gain·v with v Kaimal turbulence (the thrust model: gain = c_fluct V^β).
+    Kaimal { spectrum: Kaimal, gain: f64 },
+}
+
+impl ForceSpectrum {
+    /// S_F⁺(ω).
+    pub fn psd(&self, omega_rad_per_s: f64) -> f64 {
+        match self {
+            Self::DiscreteWhite { std_n, time_step_s } => white_noise_psd(*std_n, *time_step_s),
+            Self::Ar1 { process, gain } => gain * gain * process.psd_per_rad_per_s(omega_rad_per_s),
+            Self::Kaimal { spectrum, gain } => {
+                gain * gain * spectrum.psd_per_rad_per_s(omega_rad_per_s)
+            }
+        }
+    }
+
+    /// The upper end of the spectrum: Nyquist for sampled forces, none for Kaimal.
+    pub fn cutoff_rad_per_s(&self) -> Option<f64> {
+        match self {
+            Self::DiscreteWhite { time_step_s, .. } => Some(nyquist_rad_per_s(*time_step_s)),
+            Self::Ar1 { process, .. } => Some(nyquist_rad_per_s(process.time_step_s)),
+            Self::Kaimal { .. } => None,
+        }
+    }
+
+    /// Variance of the force fluctuation.
+    pub fn variance(&self) -> f64 {
+        match self {
+            Self::DiscreteWhite { std_n, .. } => std_n * std_n,
+            Self::Ar1 { process, gain } => gain * gain * process.variance(),
+            Self::Kaimal { spectrum, gain } => (gain * spectrum.sigma_v_m_per_s).powi(2),
+        }
+    }
+
+    /// Where the spectrum bends: the corner of Kaimal or of a strongly correlated AR(1).
+    fn corner_rad_per_s(&self) -> Option<f64> {
+        match self {
+            Self::DiscreteWhite { .. } => None,
+            Self::Ar1 { process, .. } => {
+                Some((1.0 - process.phi).abs().max(1e-9) / process.time_step_s)
+            }
+            Self::Kaimal { spectrum, .. } => Some(
+                2.0 * std::f64::consts::PI * spectrum.mean_speed_m_per_s
+                    / (6.0 * spectrum.length_scale_m),
+            ),
+        }
+    }
+}
+
+/// A linear Gaussian load case on one oscillator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModalLoad {
+    pub oscillator: Oscillator,
+    /// φ_top: the modal force is φ_top·F and the output u = φ_top·η (1 for an SDOF).
+    pub participation: f64,
+    pub mean_force_n: f64,
+    pub spectrum: ForceSpectrum,
+}
+
+/// Mean and standard deviations of the stationary response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResponseMoments {
+    pub mean_m: f64,
+    pub std_m: f64,
+    pub std_m_per_s: f64,
+    pub std_m_per_s2: f64,
+    /// Largest relative error estimate of the three spectral integrals.
+    pub relative_error_estimate: f64,
+    /// Integrand evaluations of the three integrals together.
+    pub evaluations: usize,
+}
+
+impl ResponseMoments {
+    /// Mean rate of up-crossings of the mean level, ν₀⁺ = σ_u̇/(2πσ_u).
+    pub fn mean_upcrossing_rate_hz(&self) -> f64 {
+        self.std_m_per_s / (2.0 * std::f64::consts::PI * self.std_m)
+    }
+
+    /// Rice's formula for a Gaussian process: ν⁺(a) = ν₀⁺ exp(−(a − μ)²/(2σ²)) (MODEL.md §10).
+    pub fn upcrossing_rate_per_s(&self, level_m: f64) -> f64 {
+        let z = (level_m - self.mean_m) / self.std_m;
+        self.mean_upcrossing_rate_hz() * (-0.5 * z * z).exp()
+    }
+
+    /// Vanmarcke's irregularity factor α₂ = λ₂/√(λ₀λ₄) (1 for a narrow-band process).
+    pub fn irregularity_factor(&self) -> f64 {
+        self.std_m_per_s.powi(2) / (self.std_m * self.std_m_per_s2)
+    }
+
+    /// Displacement density on `x_m`.
+    pub fn displacement_pdf(&self, x_m: &[f64]) -> Vec<f64> {
+        x_m.iter()
+            .map(|x| normal_pdf(*x, self.mean_m, self.std_m))
+            .collect()
+    }
+
+    /// Velocity density (mean zero) on `v_m_per_s`.
+    pub fn velocity_pdf(&self, v_m_per_s: &[f64]) -> Vec<f64> {
+        v_m_per_s
+            .iter()
+            .map(|v| normal_pdf(*v, 0.0, self.std_m_per_s))
+            .collect()
+    }
+}
+
+/// Breakpoints for the spectral integrals, ascending, from 0 to the cutoff (if any).
+fn breakpoints(load: &ModalLoad) -> Vec<f64> {
+    let w0 = load.oscillator.natural_frequency_rad_per_s();
+    let zeta = load.oscillator.damping_ratio();
+    let mut points = vec![0.0];
+    for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
+        points.push(w0 * (1.0 + k * zeta));
+    }
+    if let Some(corner) = load.spectrum.corner_rad_per_s() {
+        points.extend([corner, 10.0 * corner]);
+    }
+    let cutoff = load.spectrum.cutoff_rad_per_s();
+    if let Some(c) = cutoff {
+        points.retain(|p| *p < c);
+        points.push(c);
+    }
+    points.retain(|p| *p >= 0.0 && p.is_finite());
+    points.sort_by(f64::total_cmp);
+    points.dedup();
+    points
+}
+
+/// Stationary response moments by spectral integration.
+pub fn response_moments(
+    load: &ModalLoad,
+    config: QuadratureConfig,
+) -> Result<ResponseMoments, ModelError> {
+    let points = breakpoints(load);
+    let upper = if load.spectrum.cutoff_rad_per_s().is_some() {
+        Upper::AtLastBreakpoint
+    } else {
+        Upper::Infinity
+    };
+    let osc = load.oscillator;
+    let spectrum = load.spectrum;
+    let moment = |power: i32| {
+        integrate(
+            |w| w.powi(power) * osc.transfer_squared(w) * spectrum.psd(w),
+            &points,
+            upper,
+            config,
+        )
+    };
+    let i0 = moment(0)?;
+    let i2 = moment(2)?;
+    let i4 = moment(4)?;
+    let gain = load.participation * load.participation;
+    let rel = |i: &super::quadrature::Integral| i.error_estimate / i.value.abs().max(f64::MIN_POSITIVE);
+    Ok(ResponseMoments {
+        mean_m: gain * load.mean_force_n / osc.stiffness_n_per_m,
+        std_m: gain * i0.value.sqrt(),
+        std_m_per_s: gain * i2.value.sqrt(),
+        std_m_per_s2: gain * i4.value.sqrt(),
+        relative_error_estimate: rel(&i0).max(rel(&i2)).max(rel(&i4)),
+        evaluations: i0.evaluations + i2.evaluations + i4.evaluations,
+    })
+}
+
+/// Exact stationary moments of the ZOH-sampled response to a sampled force (white or AR(1)):
+/// the discrete Lyapunov equation on (η, η̇) or (η, η̇, F) (MODEL.md §5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DiscreteMoments {
+    pub mean_m: f64,
+    pub std_m: f64,
+    pub std_m_per_s: f64,
+    /// Correlation of u and u̇ at the sampling instants (zero in continuous time).
+    pub correlation: f64,
+}
+
+/// The discrete-time truth for sampled forces; `None` for a continuous (Kaimal) spectrum.
+///
+/// AR(1) convention (MODEL.md §8): F' = φF + Z, and the step to the next sample uses F'.
+pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>, ModelError> {
+    let osc = load.oscillator;
+    let (a2, b2, q, a) = match load.spectrum {
+        ForceSpectrum::DiscreteWhite { std_n, time_step_s } => {
+            let (a, b) = osc.zoh_map(time_step_s);
+            let bq = b * b.transpose() * (std_n * std_n);
+            let a_dyn = DMatrix::from_fn(2, 2, |i, j| a[(i, j)]);
+            let q = DMatrix::from_fn(2, 2, |i, j| bq[(i, j)]);
+            (a, b, q, a_dyn)
+        }
+        ForceSpectrum::Ar1 { process, gain } => {
+            let (a, b) = osc.zoh_map(process.time_step_s);
+            let phi = process.phi;
+            // x = (η, η̇, F): x' = [[A, φB], [0, φ]] x + [B; 1] Z.
+            let mut big = DMatrix::<f64>::zeros(3, 3);
+            for i in 0..2 {
+                for j in 0..2 {
+                    big[(i, j)] = a[(i, j)];
+                }
+                big[(i, 2)] = phi * b[i];
+            }
+            big[(2, 2)] = phi;
+            let g = [b[0], b[1], 1.0];
+            let var_z = (gain * process.noise_std).powi(2);
+            let q = DMatrix::from_fn(3, 3, |i, j| g[i] * g[j] * var_z);
+            (a, b, q, big)
+        }
+        ForceSpectrum::Kaimal { .. } => return Ok(None),
+    };
+    let p = solve_discrete_lyapunov(&a, &q)?;
+    // Mean: (I − A) s̄ = B μ, which gives η̄ = μ/k and zero velocity.
+    let mean_state = (Matrix2::identity() - a2)
+        .try_inverse()
+        .ok_or(ModelError::Singular {
+            what: "I − A of the ZOH map",
+        })?
+        * b2
+        * load.mean_force_n;
+    let gain = load.participation * load.participation;
+    let var_u = p[(0, 0)];
+    let var_v = p[(1, 1)];
+    Ok(Some(DiscreteMoments {
+        mean_m: gain * mean_state[0],
+        std_m: gain * var_u.sqrt(),
+        std_m_per_s: gain * var_v.sqrt(),
+        correlation: p[(0, 1)] / (var_u * var_v).sqrt(),
+    }))
+}

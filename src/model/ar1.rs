@@ -1,0 +1,154 @@
+//! First-order autoregression X_t = φ X_{t−1} + Z_t, Z_t ~ N(0, σ²) (MODEL.md §6).
+
+use std::f64::consts::PI;
+
+use serde::Serialize;
+
+use super::optimize::minimise_bounded;
+use super::ModelError;
+
+/// An AR(1) process sampled every `time_step_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ar1 {
+    pub phi: f64,
+    /// σ, the standard deviation of the innovations Z.
+    pub noise_std: f64,
+    pub time_step_s: f64,
+}
+
+impl Ar1 {
+    /// Stationary variance σ²/(1 − φ²).
+    pub fn variance(&self) -> f64 {
+        self.noise_std.powi(2) / (1.0 - self.phi * self.phi)
+    }
+
+    /// Autocovariance φ^|τ|·var at lag τ steps.
+    pub fn autocovariance(&self, lag_steps: i32) -> f64 {
+        self.phi.powi(lag_steps.abs()) * self.variance()
+    }
+
+    /// One-sided spectrum per rad/s, σ²Δt / (π (1 − 2φ cos ωΔt + φ²)), for 0 ≤ ω ≤ π/Δt.
+    pub fn psd_per_rad_per_s(&self, omega_rad_per_s: f64) -> f64 {
+        let c = (omega_rad_per_s * self.time_step_s).cos();
+        self.noise_std.powi(2) * self.time_step_s
+            / (PI * (1.0 - 2.0 * self.phi * c + self.phi * self.phi))
+    }
+}
+
+/// Settings of the least-squares spectral fit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SpectralFitConfig {
+    /// Points of the uniform grid on [0, band_fraction·π/Δt], both ends included.
+    pub grid_points: usize,
+    /// Upper end of the band as a fraction of the Nyquist frequency (thesis: 1/5).
+    pub band_fraction: f64,
+}
+
+impl Default for SpectralFitConfig {
+    fn default() -> Self {
+        // 100 001 points: the fitted φ then moves less than 1e-6 when the grid is refined.
+        Self {
+            grid_points: 100_001,
+            band_fraction: 0.2,
+        }
+    }
+}
+
+/// Outcome of a spectral fit: the process and the residual sum of squares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralFit {
+    pub process: Ar1,
+    pub residual_sum_of_squares: f64,
+    pub evaluations: usize,
+}
+
+/// Least-squares fit of an AR(1) spectrum to `target_psd` (per rad/s) with the AR variance held
+/// at `target_variance`, σ² = var·(1 − φ²) (thesis attachment 5, MODEL.md §6).
+///
+/// The objective in φ is scanned on a logarithmic grid in 1 − φ to bracket the minimum, then
+/// Brent's method refines it to 1e-12.
+pub fn fit_to_spectrum(
+    target_psd: impl Fn(f64) -> f64,
+    target_variance: f64,
+    time_step_s: f64,
+    config: SpectralFitConfig,
+) -> Result<SpectralFit, ModelError> {
+    if config.grid_points < 3 || !(config.band_fraction > 0.0 && config.band_fraction <= 1.0) {
+        return Err(ModelError::InvalidParameter("spectral fit grid".into()));
+    }
+    let omega_max = config.band_fraction * PI / time_step_s;
+    let n = config.grid_points;
+    let mut target = Vec::with_capacity(n);
+    let mut cosines = Vec::with_capacity(n);
+    for i in 0..n {
+        let w = omega_max * i as f64 / (n - 1) as f64;
+        target.push(target_psd(w));
+        cosines.push((w * time_step_s).cos());
+    }
+    let objective = |phi: f64| -> f64 {
+        let scale = target_variance * (1.0 - phi * phi) * time_step_s / PI;
+        let p2 = 1.0 + phi * phi;
+        target
+            .iter()
+            .zip(&cosines)
+            .map(|(t, c)| {
+                let d = t - scale / (p2 - 2.0 * phi * c);
+                d * d
+            })
+            .sum()
+    };
+    // Bracket on s = −log10(1 − φ) ∈ [0, 9]: φ from 0 to 1 − 1e-9.
+    let phi_of = |s: f64| 1.0 - 10f64.powf(-s);
+    let scan = 90;
+    let mut best = (0usize, f64::INFINITY);
+    for i in 0..=scan {
+        let v = objective(phi_of(9.0 * i as f64 / scan as f64));
+        if v < best.1 {
+            best = (i, v);
+        }
+    }
+    let lo = phi_of(9.0 * best.0.saturating_sub(1) as f64 / scan as f64);
+    let hi = phi_of(9.0 * (best.0 + 1).min(scan) as f64 / scan as f64);
+    let min = minimise_bounded(objective, lo, hi, 1e-13, 500);
+    let phi = min.x;
+    Ok(SpectralFit {
+        process: Ar1 {
+            phi,
+            noise_std: (target_variance * (1.0 - phi * phi)).sqrt(),
+            time_step_s,
+        },
+        residual_sum_of_squares: min.value,
+        evaluations: min.evaluations + scan + 1,
+    })
+}
+
+/// Yule–Walker estimate from a series: φ = r₁/r₀, σ² = r₀(1 − φ²), mean removed.
+pub fn yule_walker(series: &[f64], time_step_s: f64) -> Result<(Ar1, f64), ModelError> {
+    let n = series.len();
+    if n < 3 {
+        return Err(ModelError::InvalidParameter(
+            "Yule–Walker needs at least 3 samples".into(),
+        ));
+    }
+    let mean = series.iter().sum::<f64>() / n as f64;
+    let r0 = series.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+    if r0 <= 0.0 {
+        return Err(ModelError::InvalidParameter(
+            "the series is constant: its variance is zero".into(),
+        ));
+    }
+    let r1 = series
+        .windows(2)
+        .map(|w| (w[0] - mean) * (w[1] - mean))
+        .sum::<f64>()
+        / n as f64;
+    let phi = r1 / r0;
+    Ok((
+        Ar1 {
+            phi,
+            noise_std: (r0 * (1.0 - phi * phi)).sqrt(),
+            time_step_s,
+        },
+        mean,
+    ))
+}

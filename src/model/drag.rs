@@ -1,0 +1,177 @@
+//! Quadratic drag along the tower projected on one mode (MODEL.md §7):
+//! R = Â v² + B̂ v + Ĉ for Gaussian turbulence v ~ N(0, σ_v²).
+
+use std::f64::consts::{PI, SQRT_2};
+
+use serde::Serialize;
+
+use super::tower::LumpedTower;
+
+/// Aerodynamic parameters of the drag load.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DragParams {
+    pub v_ref_m_per_s: f64,
+    pub sigma_v_m_per_s: f64,
+    pub drag_coefficient: f64,
+    pub air_density_kg_per_m3: f64,
+    pub shear_exponent: f64,
+    pub z_ref_m: f64,
+}
+
+/// The modal drag force R = a v² + b v + c (N) and its distribution for v ~ N(0, σ_v²).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ModalDrag {
+    pub a: f64,
+    pub b: f64,
+    pub c: f64,
+    pub sigma_v_m_per_s: f64,
+}
+
+/// Standard normal CDF Φ(x).
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * libm::erfc(-x / SQRT_2)
+}
+
+/// Normal density N(mean, std²) at x.
+pub fn normal_pdf(x: f64, mean: f64, std: f64) -> f64 {
+    let z = (x - mean) / std;
+    (-0.5 * z * z).exp() / (std * (2.0 * PI).sqrt())
+}
+
+impl ModalDrag {
+    /// Â = Σφ_i a_i, B̂ = Σφ_i 2a_i V_ref p_i, Ĉ = Σφ_i a_i V_ref² p_i², a_i = ½ρC_D d_i dz_i,
+    /// p_i = (z_i/z_ref)^α, d_i the outer diameter and dz_i the lumped segment length at DOF i.
+    pub fn project(tower: &LumpedTower, shape: &[f64], params: &DragParams) -> Self {
+        let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
+        for i in 0..tower.n_dofs() {
+            let ai = 0.5
+                * params.air_density_kg_per_m3
+                * params.drag_coefficient
+                * tower.outer_diameters_m[i]
+                * tower.segment_lengths_m[i];
+            let p = (tower.heights_m[i] / params.z_ref_m).powf(params.shear_exponent);
+            a += shape[i] * ai;
+            b += shape[i] * 2.0 * ai * params.v_ref_m_per_s * p;
+            c += shape[i] * ai * params.v_ref_m_per_s.powi(2) * p * p;
+        }
+        Self {
+            a,
+            b,
+            c,
+            sigma_v_m_per_s: params.sigma_v_m_per_s,
+        }
+    }
+
+    /// Extreme value r_c = Ĉ − B̂²/(4Â): the minimum of R when Â > 0, its maximum when Â < 0.
+    pub fn critical_force_n(&self) -> f64 {
+        if self.a == 0.0 {
+            return if self.b == 0.0 { self.c } else { f64::NAN };
+        }
+        self.c - self.b * self.b / (4.0 * self.a)
+    }
+
+    /// E[R] = Â σ_v² + Ĉ.
+    pub fn mean_n(&self) -> f64 {
+        self.a * self.sigma_v_m_per_s.powi(2) + self.c
+    }
+
+    /// Standard deviation: Var R = 2Â²σ⁴ + B̂²σ² (v², v uncorrelated for a centred Gaussian).
+    pub fn std_n(&self) -> f64 {
+        let s2 = self.sigma_v_m_per_s.powi(2);
+        (2.0 * self.a * self.a * s2 * s2 + self.b * self.b * s2).sqrt()
+    }
+
+    /// The two roots v₁ ≤ v₂ of Â v² + B̂ v + Ĉ = r, where they exist.
+    fn roots(&self, r: f64) -> Option<(f64, f64)> {
+        let disc = self.b * self.b - 4.0 * self.a * (self.c - r);
+        if disc < 0.0 {
+            return None;
+        }
+        let s = disc.sqrt();
+        let v1 = (-self.b - s) / (2.0 * self.a);
+        let v2 = (-self.b + s) / (2.0 * self.a);
+        Some((v1.min(v2), v1.max(v2)))
+    }
+
+    /// P(R ≤ r), exact from Φ at the roots.
+    pub fn cdf(&self, r: f64) -> f64 {
+        let s = self.sigma_v_m_per_s;
+        if self.a == 0.0 {
+            // Linear: R = B̂ v + Ĉ is Gaussian (B̂ ≠ 0 is checked by the caller's range).
+            let z = (r - self.c) / (self.b.abs() * s);
+            return normal_cdf(z);
+        }
+        match self.roots(r) {
+            None => {
+                if self.a > 0.0 {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
+            Some((lo, hi)) => {
+                let inside = normal_cdf(hi / s) - normal_cdf(lo / s);
+                if self.a > 0.0 {
+                    inside
+                } else {
+                    1.0 - inside
+                }
+            }
+        }
+    }
+
+    /// Density f_R(r) = Σ f_v(v_i)/|B̂ + 2Âv_i| over the two roots (eq. 111); zero outside the
+    /// valid domain, infinite (integrably) at r_c.
+    pub fn pdf(&self, r: f64) -> f64 {
+        let s = self.sigma_v_m_per_s;
+        if self.a == 0.0 {
+            return normal_pdf(r, self.c, self.b.abs() * s);
+        }
+        match self.roots(r) {
+            None => 0.0,
+            Some((v1, v2)) => {
+                let d = (self.b * self.b - 4.0 * self.a * (self.c - r)).sqrt();
+                (normal_pdf(v1, 0.0, s) + normal_pdf(v2, 0.0, s)) / d
+            }
+        }
+    }
+
+    /// The range of R for v within ±`n_std` σ_v, starting at r_c on the bounded side.
+    pub fn support(&self, n_std: f64) -> (f64, f64) {
+        let v = n_std * self.sigma_v_m_per_s;
+        let r = |v: f64| self.a * v * v + self.b * v + self.c;
+        let (lo, hi) = (r(-v).min(r(v)), r(-v).max(r(v)));
+        if self.a > 0.0 {
+            (self.critical_force_n().max(lo.min(self.critical_force_n())), hi)
+        } else if self.a < 0.0 {
+            (lo, self.critical_force_n().min(hi.max(self.critical_force_n())))
+        } else {
+            (lo, hi)
+        }
+    }
+
+    /// Cell-averaged densities on `n_cells` equal cells spanning [lower, upper]: the exact
+    /// probability of each cell divided by its width. Unlike point values this stays finite at
+    /// r_c and integrates to exactly the probability the range holds. Returns cell centres,
+    /// densities and that probability.
+    pub fn cell_densities(
+        &self,
+        lower_n: f64,
+        upper_n: f64,
+        n_cells: usize,
+    ) -> (Vec<f64>, Vec<f64>, f64) {
+        let width = (upper_n - lower_n) / n_cells as f64;
+        let mut centres = Vec::with_capacity(n_cells);
+        let mut densities = Vec::with_capacity(n_cells);
+        let mut previous = self.cdf(lower_n);
+        let first = previous;
+        for i in 0..n_cells {
+            let edge = lower_n + (i + 1) as f64 * width;
+            let next = self.cdf(edge);
+            centres.push(lower_n + (i as f64 + 0.5) * width);
+            densities.push((next - previous).max(0.0) / width);
+            previous = next;
+        }
+        (centres, densities, previous - first)
+    }
+}

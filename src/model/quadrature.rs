@@ -1,0 +1,192 @@
+//! Globally adaptive Gauss–Kronrod (7, 15) quadrature with breakpoints and a mapped tail.
+//!
+//! The resonance of a ζ = 1 % mode is a peak of relative width 2ζ: the caller passes breakpoints
+//! around it, and the routine bisects whichever interval has the largest error estimate
+//! (QUADPACK QAGS without extrapolation) until the total estimate meets the tolerance.
+//! A semi-infinite upper range [b, ∞) is integrated on t ∈ [0, 1) with x = b + t/(1 − t).
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use super::ModelError;
+
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_18,
+    0.140_653_259_715_525_92,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_83,
+];
+/// Gauss weights of the 7-point rule at XGK[1], XGK[3], XGK[5], XGK[7].
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
+];
+
+/// Where the integration range ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Upper {
+    /// At the last breakpoint.
+    AtLastBreakpoint,
+    /// At +∞, beyond the last breakpoint.
+    Infinity,
+}
+
+/// Tolerances and limits of [`integrate`].
+#[derive(Debug, Clone, Copy)]
+pub struct QuadratureConfig {
+    pub relative_tolerance: f64,
+    pub absolute_tolerance: f64,
+    pub max_intervals: usize,
+}
+
+impl Default for QuadratureConfig {
+    fn default() -> Self {
+        Self {
+            relative_tolerance: 1e-10,
+            absolute_tolerance: 0.0,
+            max_intervals: 4000,
+        }
+    }
+}
+
+/// The value of an integral and its error estimate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Integral {
+    pub value: f64,
+    pub error_estimate: f64,
+    pub evaluations: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Piece {
+    a: f64,
+    b: f64,
+    value: f64,
+    error: f64,
+    tail: bool,
+}
+
+impl PartialEq for Piece {
+    fn eq(&self, other: &Self) -> bool {
+        self.error.total_cmp(&other.error) == Ordering::Equal
+    }
+}
+impl Eq for Piece {}
+impl PartialOrd for Piece {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Piece {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.error.total_cmp(&other.error)
+    }
+}
+
+fn gauss_kronrod(f: &impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    let centre = 0.5 * (a + b);
+    let half = 0.5 * (b - a);
+    let fc = f(centre);
+    let mut kronrod = WGK[7] * fc;
+    let mut gauss = WG[3] * fc;
+    for j in 0..7 {
+        let dx = half * XGK[j];
+        let sum = f(centre - dx) + f(centre + dx);
+        kronrod += WGK[j] * sum;
+        if j % 2 == 1 {
+            gauss += WG[j / 2] * sum;
+        }
+    }
+    (kronrod * half, ((kronrod - gauss) * half).abs())
+}
+
+/// Integrates `f` over the consecutive intervals of `breakpoints` (ascending, at least two, or one
+/// with `Upper::Infinity`), and over [last, ∞) when `upper` is `Infinity`.
+///
+/// Returns `NoConvergence` when `max_intervals` is reached above the tolerance.
+pub fn integrate(
+    f: impl Fn(f64) -> f64,
+    breakpoints: &[f64],
+    upper: Upper,
+    config: QuadratureConfig,
+) -> Result<Integral, ModelError> {
+    let last = *breakpoints
+        .last()
+        .ok_or_else(|| ModelError::InvalidParameter("no integration range".into()))?;
+    // On the tail, x = last + t/(1 − t) and dx = dt/(1 − t)²; GK never evaluates t = 1.
+    let tail_f = |t: f64| {
+        let s = 1.0 - t;
+        f(last + t / s) / (s * s)
+    };
+    let eval = |a: f64, b: f64, tail: bool| {
+        let (value, error) = if tail {
+            gauss_kronrod(&tail_f, a, b)
+        } else {
+            gauss_kronrod(&f, a, b)
+        };
+        Piece {
+            a,
+            b,
+            value,
+            error,
+            tail,
+        }
+    };
+    let mut heap = BinaryHeap::new();
+    for w in breakpoints.windows(2) {
+        if w[1] > w[0] {
+            heap.push(eval(w[0], w[1], false));
+        }
+    }
+    if upper == Upper::Infinity {
+        heap.push(eval(0.0, 1.0, true));
+    }
+    let mut evaluations = 15 * heap.len();
+    loop {
+        let value: f64 = heap.iter().map(|p| p.value).sum();
+        let error: f64 = heap.iter().map(|p| p.error).sum();
+        let target = config
+            .absolute_tolerance
+            .max(config.relative_tolerance * value.abs());
+        if error <= target || !error.is_finite() {
+            if !value.is_finite() {
+                return Err(ModelError::NoConvergence {
+                    iterations: heap.len(),
+                    residual: error,
+                });
+            }
+            return Ok(Integral {
+                value,
+                error_estimate: error,
+                evaluations,
+            });
+        }
+        if heap.len() >= config.max_intervals {
+            return Err(ModelError::NoConvergence {
+                iterations: heap.len(),
+                residual: error,
+            });
+        }
+        let worst = heap.pop().expect("non-empty");
+        let mid = 0.5 * (worst.a + worst.b);
+        heap.push(eval(worst.a, mid, worst.tail));
+        heap.push(eval(mid, worst.b, worst.tail));
+        evaluations += 30;
+    }
+}
