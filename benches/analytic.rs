@@ -1,1 +1,91 @@
-fn main(){}
+//! Benchmark: the analytic response of the NREL 5-MW tower for all 15 thesis load cases
+//! (IEC class B), modes 1–3. `cargo bench --bench analytic`.
+//!
+//! Two figures: the spectral solves alone (modal analysis done once), and the whole `analytic`
+//! process per case (modal analysis, integrals, PDFs and the results document).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use serde_json::json;
+use stochtower::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
+use stochtower::model::oscillator::Oscillator;
+use stochtower::model::presets::{iec_class_b_load_cases, thesis_thrust_model};
+use stochtower::model::quadrature::QuadratureConfig;
+use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal};
+use stochtower::processes::inputs::{StiffnessRoute, TowerModel};
+use stochtower::processes::{run_to_completion, Silent};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let tower = TowerModel {
+        name: "nrel5mw-thesis".into(),
+        params: stochtower::model::presets::nrel5mw_thesis_tower(),
+        dofs: 20,
+        stiffness: StiffnessRoute::BeamFe,
+        elements: Some(40),
+    };
+    let analysis = tower.analyse().unwrap();
+    let thrust = thesis_thrust_model();
+    let cases = iec_class_b_load_cases();
+    let mut solve_ms = Vec::new();
+    let mut evaluations = 0;
+    for _ in 0..50 {
+        let t0 = Instant::now();
+        evaluations = 0;
+        for case in cases {
+            let regime = thrust.regime(case.v_ref_m_per_s);
+            for mode in &analysis.modal.modes[..3] {
+                let load = ModalLoad {
+                    oscillator: Oscillator {
+                        mass_kg: mode.modal_mass_kg,
+                        stiffness_n_per_m: mode.modal_stiffness_n_per_m,
+                        damping_kg_per_s: mode.modal_damping_kg_per_s,
+                    },
+                    participation: mode.top(),
+                    mean_force_n: regime.mean_n(case.v_ref_m_per_s),
+                    spectrum: ForceSpectrum::Kaimal {
+                        spectrum: Kaimal {
+                            mean_speed_m_per_s: case.v_ref_m_per_s,
+                            sigma_v_m_per_s: case.sigma_v_m_per_s,
+                            length_scale_m: kaimal_length_scale_m(90.55),
+                        },
+                        gain: regime.gain_n_per_m_per_s(case.v_ref_m_per_s),
+                    },
+                };
+                let m = response_moments(&load, QuadratureConfig::default()).unwrap();
+                evaluations += m.evaluations;
+                black_box(m);
+            }
+        }
+        solve_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    let mut process_ms = Vec::new();
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        for case in cases {
+            for mode in 1..=3 {
+                let inputs = json!({
+                    "structure": {"tower": "nrel5mw-thesis", "mode": mode},
+                    "load": {"wind": {"v_ref_m_per_s": case.v_ref_m_per_s, "turbulence_class": "B"}},
+                });
+                black_box(run_to_completion("analytic", &inputs, &Silent).unwrap());
+            }
+        }
+        process_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    println!("| what (15 load cases × modes 1-3 = 45 responses) | median time |");
+    println!("| --- | --- |");
+    println!(
+        "| spectral solves (σ_u, σ_u̇, σ_ü to 1e-10; {evaluations} integrand evaluations) | {:.2} ms |",
+        median(solve_ms)
+    );
+    println!(
+        "| whole `analytic` process per case (modal analysis, PDFs, JSON document) | {:.1} ms |",
+        median(process_ms)
+    );
+}

@@ -42,8 +42,8 @@ fn rel(a: f64, b: f64) -> f64 {
 fn flexibility_route() -> ModalAnalysis {
     let tower = nrel5mw_thesis_tower();
     let lumped = tower.discretise(20);
-    let k = stiffness_from_flexibility(&flexibility_from_rows(nrel5mw_thesis_flexibility()))
-        .unwrap();
+    let k =
+        stiffness_from_flexibility(&flexibility_from_rows(nrel5mw_thesis_flexibility())).unwrap();
     modal_analysis(&k, &lumped.lumped_masses_kg, tower.damping_ratio).unwrap()
 }
 
@@ -63,7 +63,12 @@ fn lumped_masses_match_thesis_table_2_within_1e_4() {
     for (i, row) in data["dofs"].as_array().unwrap().iter().enumerate() {
         let golden = row["lumped_mass_kg"].as_f64().unwrap();
         let err = rel(lumped.lumped_masses_kg[i], golden);
-        assert!(err < 1e-4, "DOF {}: {} vs {golden} ({err:e})", i + 1, lumped.lumped_masses_kg[i]);
+        assert!(
+            err < 1e-4,
+            "DOF {}: {} vs {golden} ({err:e})",
+            i + 1,
+            lumped.lumped_masses_kg[i]
+        );
         let dz = row["dz_m"].as_f64().unwrap();
         assert!((lumped.segment_lengths_m[i] - dz).abs() < 1e-9);
         let d = row["outer_diameter_m"].as_f64().unwrap();
@@ -85,10 +90,26 @@ fn flexibility_route_reproduces_table_6_and_reports_two_negative_eigenvalues() {
     ];
     for (mode, (f, m, k, c)) in modal.modes.iter().zip(golden) {
         // Table 6 prints f to 4 decimals: compare it at half a unit of its last digit.
-        assert!((mode.frequency_hz - f).abs() <= 0.5e-4, "f {}", mode.frequency_hz);
-        assert!(rel(mode.modal_mass_kg, m) < 1e-5, "M {}", mode.modal_mass_kg);
-        assert!(rel(mode.modal_stiffness_n_per_m, k) < 1e-5, "K {}", mode.modal_stiffness_n_per_m);
-        assert!(rel(mode.modal_damping_kg_per_s, c) < 1e-5, "C {}", mode.modal_damping_kg_per_s);
+        assert!(
+            (mode.frequency_hz - f).abs() <= 0.5e-4,
+            "f {}",
+            mode.frequency_hz
+        );
+        assert!(
+            rel(mode.modal_mass_kg, m) < 1e-5,
+            "M {}",
+            mode.modal_mass_kg
+        );
+        assert!(
+            rel(mode.modal_stiffness_n_per_m, k) < 1e-5,
+            "K {}",
+            mode.modal_stiffness_n_per_m
+        );
+        assert!(
+            rel(mode.modal_damping_kg_per_s, c) < 1e-5,
+            "C {}",
+            mode.modal_damping_kg_per_s
+        );
     }
 }
 
@@ -96,11 +117,21 @@ fn flexibility_route_reproduces_table_6_and_reports_two_negative_eigenvalues() {
 fn flexibility_route_shapes_match_table_5_within_1e_4() {
     let modal = flexibility_route();
     let data = shared_tower();
-    for (i, row) in data["mode_shapes"]["rows"].as_array().unwrap().iter().enumerate() {
+    for (i, row) in data["mode_shapes"]["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+    {
         for (j, key) in ["phi1", "phi2", "phi3"].iter().enumerate() {
             let golden = row[key].as_f64().unwrap();
             let got = modal.modes[j].shape[i];
-            assert!((got - golden).abs() < 1e-4, "mode {} dof {}: {got} vs {golden}", j + 1, i + 1);
+            assert!(
+                (got - golden).abs() < 1e-4,
+                "mode {} dof {}: {got} vs {golden}",
+                j + 1,
+                i + 1
+            );
         }
     }
     assert!((modal.modes[1].top() + 0.168547).abs() < 1e-5);
@@ -110,7 +141,11 @@ fn flexibility_route_shapes_match_table_5_within_1e_4() {
 fn beam_route_frequencies_within_0_1_percent_of_table_6() {
     let (_, modal) = beam_route(40);
     for (mode, f) in modal.modes.iter().zip([0.3361, 3.0723, 9.1793]) {
-        assert!(rel(mode.frequency_hz, f) < 1e-3, "{} vs {f}", mode.frequency_hz);
+        assert!(
+            rel(mode.frequency_hz, f) < 1e-3,
+            "{} vs {f}",
+            mode.frequency_hz
+        );
     }
     assert!(modal.discarded_eigenvalues.is_empty());
 }
@@ -146,7 +181,10 @@ fn beam_flexibility_equals_unit_load_integral() {
                     let prim = |s: f64| zi * zj * s - (zi + zj) * s * s / 2.0 + s.powi(3) / 3.0;
                     f += (prim(s1) - prim(s0)) / ei;
                 }
-                assert!(rel(flex[(i, j)], f) < 1e-8, "{n_dofs}/{n_elements} ({i},{j})");
+                assert!(
+                    rel(flex[(i, j)], f) < 1e-8,
+                    "{n_dofs}/{n_elements} ({i},{j})"
+                );
             }
         }
     }
@@ -157,7 +195,10 @@ fn beam_stiffness_is_symmetric_positive_definite_and_shapes_m_orthogonal() {
     for n_elements in [20, 40, 100] {
         let (k, modal) = beam_route(n_elements);
         assert!((&k - k.transpose()).norm() <= 1e-12 * k.norm());
-        assert!(k.clone().cholesky().is_some(), "K not SPD for {n_elements} elements");
+        assert!(
+            k.clone().cholesky().is_some(),
+            "K not SPD for {n_elements} elements"
+        );
         let masses = nrel5mw_thesis_tower().discretise(20).lumped_masses_kg;
         assert!(masses.iter().all(|m| *m > 0.0));
         for a in &modal.modes {
@@ -167,7 +208,12 @@ fn beam_stiffness_is_symmetric_positive_definite_and_shapes_m_orthogonal() {
                     assert!(rel(dot, a.modal_mass_kg) < 1e-12);
                 } else {
                     let scale = (a.modal_mass_kg * b.modal_mass_kg).sqrt();
-                    assert!(dot.abs() < 1e-8 * scale, "modes {} {}: {dot}", a.mode, b.mode);
+                    assert!(
+                        dot.abs() < 1e-8 * scale,
+                        "modes {} {}: {dot}",
+                        a.mode,
+                        b.mode
+                    );
                 }
             }
             let peak = a.shape.iter().fold(0.0_f64, |p, v| p.max(v.abs()));
@@ -196,11 +242,23 @@ fn sdof_white_noise_spectral_and_discrete_golden() {
     assert!((m.mean_m - 3.0).abs() < 1e-12);
     // σ_u² = 0.19764 (the band above Nyquist adds 3e-6 relative); σ_u̇² = 1.97008 to Nyquist.
     assert!(rel(m.std_m.powi(2), 0.19764) < 2e-5, "{}", m.std_m.powi(2));
-    assert!(rel(m.std_m_per_s.powi(2), 1.97008) < 5e-6, "{}", m.std_m_per_s.powi(2));
+    assert!(
+        rel(m.std_m_per_s.powi(2), 1.97008) < 5e-6,
+        "{}",
+        m.std_m_per_s.powi(2)
+    );
     let d = discrete_time_moments(&load).unwrap().unwrap();
     assert!((d.mean_m - 3.0).abs() < 1e-10);
-    assert!(rel(d.std_m.powi(2), 0.19723) < 2.5e-5, "{}", d.std_m.powi(2));
-    assert!(rel(d.std_m_per_s.powi(2), 1.97227) < 2.5e-5, "{}", d.std_m_per_s.powi(2));
+    assert!(
+        rel(d.std_m.powi(2), 0.19723) < 2.5e-5,
+        "{}",
+        d.std_m.powi(2)
+    );
+    assert!(
+        rel(d.std_m_per_s.powi(2), 1.97227) < 2.5e-5,
+        "{}",
+        d.std_m_per_s.powi(2)
+    );
     assert!(rel(d.std_m, 0.44411) < 1e-5, "{}", d.std_m);
 }
 
@@ -222,7 +280,12 @@ fn sdof_ar1_force_golden() {
     // scipy.integrate.quad of the same integral: 0.9718397854.
     assert!(rel(m.std_m, 0.9718397854) < 1e-7, "{}", m.std_m);
     let d = discrete_time_moments(&load).unwrap().unwrap();
-    assert!(rel(d.std_m, m.std_m) < 0.01, "discrete {} spectral {}", d.std_m, m.std_m);
+    assert!(
+        rel(d.std_m, m.std_m) < 0.01,
+        "discrete {} spectral {}",
+        d.std_m,
+        m.std_m
+    );
 }
 
 fn tower_mode1_load(v: f64, sigma_v: f64) -> ModalLoad {
@@ -255,14 +318,22 @@ fn tower_mode1_load_cases_2_and_10() {
         (20.0, 2.884, 0.2389, 0.11148, 0.111607354),
     ] {
         assert!((TurbulenceClass::B.sigma_v_m_per_s(v) - sigma_v).abs() < 1e-12);
-        let m = response_moments(&tower_mode1_load(v, sigma_v), QuadratureConfig::default())
-            .unwrap();
+        let m =
+            response_moments(&tower_mode1_load(v, sigma_v), QuadratureConfig::default()).unwrap();
         assert!((m.mean_m - mean).abs() < 0.5e-4, "mean {}", m.mean_m);
         // Against scipy.integrate.quad (epsrel 1e-12) of the same integral: 1e-6.
-        assert!(rel(m.std_m, std_scipy) < 1e-6, "std {} vs {std_scipy}", m.std_m);
+        assert!(
+            rel(m.std_m, std_scipy) < 1e-6,
+            "std {} vs {std_scipy}",
+            m.std_m
+        );
         // MODEL.md's printed golden is 0.1 % lower; it is reproduced with L_k ≈ 341.75 m instead
         // of 340.2 m, so it follows another length-scale convention. Stated tolerance: 0.2 %.
-        assert!(rel(m.std_m, std_golden) < 2e-3, "std {} vs golden {std_golden}", m.std_m);
+        assert!(
+            rel(m.std_m, std_golden) < 2e-3,
+            "std {} vs golden {std_golden}",
+            m.std_m
+        );
         assert!(m.relative_error_estimate < 1e-8);
     }
 }
@@ -284,7 +355,11 @@ fn analytic_variance_equals_fine_grid_integration() {
     // Tail: |H|² ≈ 1/(M²ω⁴), S ∝ ω^(−5/3) ⇒ ∫_W^∞ f ≈ f(W)·W/(4 + 5/3 − 1).
     let tail = f(upper) * upper / (4.0 + 5.0 / 3.0 - 1.0);
     let brute = (sum * h / 3.0 + tail).sqrt();
-    assert!(rel(adaptive.std_m, brute) < 1e-6, "{} vs {brute}", adaptive.std_m);
+    assert!(
+        rel(adaptive.std_m, brute) < 1e-6,
+        "{} vs {brute}",
+        adaptive.std_m
+    );
 }
 
 #[test]
@@ -331,7 +406,11 @@ fn rice_mean_crossing_rate_of_white_noise_sdof_is_natural_frequency() {
     };
     let m = response_moments(&load, QuadratureConfig::default()).unwrap();
     let fn_hz = 10f64.sqrt() / (2.0 * PI);
-    assert!(rel(m.mean_upcrossing_rate_hz(), fn_hz) < 2e-3, "{}", m.mean_upcrossing_rate_hz());
+    assert!(
+        rel(m.mean_upcrossing_rate_hz(), fn_hz) < 2e-3,
+        "{}",
+        m.mean_upcrossing_rate_hz()
+    );
 }
 
 #[test]
@@ -350,8 +429,16 @@ fn ar1_fit_to_kaimal_golden_eq_71() {
     .unwrap();
     // Thesis: φ = 0.9966, σ = 0.203 (rounded). A precise fit: φ ≈ 0.99663, σ ≈ 0.2020;
     // scipy's bounded minimiser on the same 100 001-point grid gives 0.9966335, 0.2020119.
-    assert!((fit.process.phi - 0.9966335).abs() < 2e-7, "phi {}", fit.process.phi);
-    assert!((fit.process.noise_std - 0.2020119).abs() < 5e-5, "sigma {}", fit.process.noise_std);
+    assert!(
+        (fit.process.phi - 0.9966335).abs() < 2e-7,
+        "phi {}",
+        fit.process.phi
+    );
+    assert!(
+        (fit.process.noise_std - 0.2020119).abs() < 5e-5,
+        "sigma {}",
+        fit.process.noise_std
+    );
     assert!((fit.process.phi - 0.9966).abs() < 0.5e-4);
     assert!((fit.process.noise_std - 0.203).abs() < 1.5e-3);
 }
@@ -361,7 +448,9 @@ fn yule_walker_recovers_an_ar1_series() {
     // A deterministic LCG + Box–Muller keeps the test free of RNG crates.
     let mut state: u64 = 0x2545_F491_4F6C_DD1D;
     let mut uniform = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
     };
     let (phi, sigma, n) = (0.8, 1.5, 400_000);
@@ -398,7 +487,10 @@ fn tower_drag_golden_mode_1_load_case_2() {
     assert!((drag.mean_n() - 400.0).abs() < 1.5, "{}", drag.mean_n());
     let rc = drag.critical_force_n();
     // r_c = Ĉ − B̂²/(4Â) ≈ 0.82 N is a difference of two 362 N terms: compare absolutely.
-    assert!((rc - (362.7748 - 190.2907f64.powi(2) / (4.0 * 25.0108))).abs() < 0.01, "{rc}");
+    assert!(
+        (rc - (362.7748 - 190.2907f64.powi(2) / (4.0 * 25.0108))).abs() < 0.01,
+        "{rc}"
+    );
     // The density integrates to the CDF: trapezoid on a fine grid away from the r_c singularity.
     let (lo, hi) = (rc + 50.0, rc + 400.0);
     let n = 200_000;

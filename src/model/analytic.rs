@@ -175,7 +175,8 @@ pub fn response_moments(
     let i2 = moment(2)?;
     let i4 = moment(4)?;
     let gain = load.participation * load.participation;
-    let rel = |i: &super::quadrature::Integral| i.error_estimate / i.value.abs().max(f64::MIN_POSITIVE);
+    let rel =
+        |i: &super::quadrature::Integral| i.error_estimate / i.value.abs().max(f64::MIN_POSITIVE);
     Ok(ResponseMoments {
         mean_m: gain * load.mean_force_n / osc.stiffness_n_per_m,
         std_m: gain * i0.value.sqrt(),

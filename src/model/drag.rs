@@ -43,16 +43,18 @@ impl ModalDrag {
     /// p_i = (z_i/z_ref)^α, d_i the outer diameter and dz_i the lumped segment length at DOF i.
     pub fn project(tower: &LumpedTower, shape: &[f64], params: &DragParams) -> Self {
         let (mut a, mut b, mut c) = (0.0, 0.0, 0.0);
-        for i in 0..tower.n_dofs() {
-            let ai = 0.5
-                * params.air_density_kg_per_m3
-                * params.drag_coefficient
-                * tower.outer_diameters_m[i]
-                * tower.segment_lengths_m[i];
-            let p = (tower.heights_m[i] / params.z_ref_m).powf(params.shear_exponent);
-            a += shape[i] * ai;
-            b += shape[i] * 2.0 * ai * params.v_ref_m_per_s * p;
-            c += shape[i] * ai * params.v_ref_m_per_s.powi(2) * p * p;
+        let dofs = tower
+            .heights_m
+            .iter()
+            .zip(&tower.outer_diameters_m)
+            .zip(&tower.segment_lengths_m)
+            .zip(shape);
+        for (((z, d), dz), phi) in dofs {
+            let ai = 0.5 * params.air_density_kg_per_m3 * params.drag_coefficient * d * dz;
+            let p = (z / params.z_ref_m).powf(params.shear_exponent);
+            a += phi * ai;
+            b += phi * 2.0 * ai * params.v_ref_m_per_s * p;
+            c += phi * ai * params.v_ref_m_per_s.powi(2) * p * p;
         }
         Self {
             a,
@@ -142,9 +144,15 @@ impl ModalDrag {
         let r = |v: f64| self.a * v * v + self.b * v + self.c;
         let (lo, hi) = (r(-v).min(r(v)), r(-v).max(r(v)));
         if self.a > 0.0 {
-            (self.critical_force_n().max(lo.min(self.critical_force_n())), hi)
+            (
+                self.critical_force_n().max(lo.min(self.critical_force_n())),
+                hi,
+            )
         } else if self.a < 0.0 {
-            (lo, self.critical_force_n().min(hi.max(self.critical_force_n())))
+            (
+                lo,
+                self.critical_force_n().min(hi.max(self.critical_force_n())),
+            )
         } else {
             (lo, hi)
         }

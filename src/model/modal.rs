@@ -56,7 +56,9 @@ pub fn modal_analysis(
         )));
     }
     let inv_sqrt_m: Vec<f64> = lumped_masses_kg.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let a = DMatrix::from_fn(n, n, |i, j| inv_sqrt_m[i] * stiffness[(i, j)] * inv_sqrt_m[j]);
+    let a = DMatrix::from_fn(n, n, |i, j| {
+        inv_sqrt_m[i] * stiffness[(i, j)] * inv_sqrt_m[j]
+    });
     let eig = SymmetricEigen::new(a);
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
@@ -73,7 +75,9 @@ pub fn modal_analysis(
         }
         let y = eig.eigenvectors.column(idx);
         let mut phi = DVector::from_fn(n, |i, _| inv_sqrt_m[i] * y[i]);
-        let peak = phi.iter().fold(0.0_f64, |p, v| if v.abs() > p.abs() { *v } else { p });
+        let peak = phi
+            .iter()
+            .fold(0.0_f64, |p, v| if v.abs() > p.abs() { *v } else { p });
         phi /= peak;
         let modal_mass: f64 = (0..n).map(|i| lumped_masses_kg[i] * phi[i] * phi[i]).sum();
         let modal_stiffness = (phi.transpose() * stiffness * &phi)[(0, 0)];

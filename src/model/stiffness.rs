@@ -43,7 +43,12 @@ pub fn beam_flexibility(
         let ei = tower.youngs_modulus_pa * tower.second_moment_m4(z_mid);
         let ke = element_stiffness(ei, l);
         // Global indices of the element's (w, θ) at node e and e + 1, shifted by the clamp.
-        let idx = [2 * e as isize - 2, 2 * e as isize - 1, 2 * e as isize, 2 * e as isize + 1];
+        let idx = [
+            2 * e as isize - 2,
+            2 * e as isize - 1,
+            2 * e as isize,
+            2 * e as isize + 1,
+        ];
         for (a, &ia) in idx.iter().enumerate() {
             if ia < 0 {
                 continue;

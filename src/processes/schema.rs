@@ -1,0 +1,43 @@
+//! Self-contained JSON Schemas from utoipa's `ToSchema`: the root schema plus its dependencies
+//! under `$defs`, with `#/components/schemas/` references rewritten to `#/$defs/`.
+
+use serde_json::{Map, Value};
+use utoipa::openapi::{RefOr, Schema};
+use utoipa::ToSchema;
+
+/// The JSON Schema of `T` with every referenced type under `$defs`.
+pub fn json_schema<T: ToSchema>() -> Value {
+    let mut deps: Vec<(String, RefOr<Schema>)> = Vec::new();
+    T::schemas(&mut deps);
+    let mut root = serde_json::to_value(T::schema()).unwrap_or(Value::Null);
+    let mut defs = Map::new();
+    for (name, schema) in deps {
+        defs.insert(name, serde_json::to_value(schema).unwrap_or(Value::Null));
+    }
+    if let Value::Object(map) = &mut root {
+        if !defs.is_empty() {
+            map.insert("$defs".into(), Value::Object(defs));
+        }
+        map.insert(
+            "$schema".into(),
+            Value::String("https://json-schema.org/draft/2020-12/schema".into()),
+        );
+    }
+    rewrite_refs(&mut root);
+    root
+}
+
+fn rewrite_refs(value: &mut Value) {
+    match value {
+        Value::Object(map) => {
+            if let Some(Value::String(r)) = map.get_mut("$ref") {
+                if let Some(name) = r.strip_prefix("#/components/schemas/") {
+                    *r = format!("#/$defs/{name}");
+                }
+            }
+            map.values_mut().for_each(rewrite_refs);
+        }
+        Value::Array(items) => items.iter_mut().for_each(rewrite_refs),
+        _ => {}
+    }
+}
