@@ -3,8 +3,17 @@
 //! Layers, arrows pointing down only:
 //! - [`model`]: physics and numerics (MODEL.md), no I/O;
 //! - [`processes`]: one file per process: typed inputs, validation, results documents;
+//! - [`jobs`]: the durable queue (SQLite) and the worker pool;
+//! - [`http`]: OGC API – Processes over the job service; [`server`] starts and stops it;
 //! - [`problem`]: RFC 9457 problem details shared by the CLI and the service.
 
+pub mod config;
+pub mod dashboard;
+pub mod http;
+pub mod jobs;
 pub mod model;
 pub mod problem;
 pub mod processes;
+pub mod server;
+
+pub use http::{router as app, AppState};

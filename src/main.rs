@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use serde_json::Value;
+use stochtower::config::Config;
 use stochtower::problem::Problem;
 use stochtower::processes::{self, ProcessError, Silent};
 
@@ -31,6 +32,24 @@ enum Command {
     },
     /// Lists the processes.
     Processes,
+    /// Starts the service (OGC API - Processes, dashboard at /).
+    Serve {
+        /// TOML file overriding config/default.toml (any subset of keys).
+        #[arg(long)]
+        config: Option<String>,
+        /// Address to listen on (default 127.0.0.1:8080).
+        #[arg(long, env = "STOCHTOWER_BIND")]
+        bind: Option<String>,
+        /// SQLite database file (default ./stochtower.db).
+        #[arg(long, env = "STOCHTOWER_DATABASE")]
+        database: Option<String>,
+        /// Solver workers (default one per core).
+        #[arg(long, env = "STOCHTOWER_WORKERS")]
+        workers: Option<usize>,
+    },
+    /// Prints the OpenAPI document (regenerate the committed copy with
+    /// `cargo run -- openapi > openapi/openapi.json`).
+    Openapi,
 }
 
 fn read_inputs(path: &str) -> Result<Value, Box<Problem>> {
@@ -69,6 +88,16 @@ fn fail(problem: &Problem, code: u8) -> ExitCode {
     ExitCode::from(code)
 }
 
+fn init_tracing() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info,sqlx=warn"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .try_init();
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -92,6 +121,55 @@ fn main() -> ExitCode {
                 ) => fail(&e.to_problem(), 2),
                 Err(e) => fail(&e.to_problem(), 1),
             }
+        }
+        Command::Serve {
+            config,
+            bind,
+            database,
+            workers,
+        } => {
+            init_tracing();
+            let mut cfg = match config.as_deref().map(Config::from_file).transpose() {
+                Ok(c) => c.unwrap_or_default(),
+                Err(e) => {
+                    eprintln!("stochtower: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            if let Some(b) = bind {
+                cfg.bind = b;
+            }
+            if let Some(d) = database {
+                cfg.database = d;
+            }
+            if let Some(w) = workers {
+                cfg.workers = w;
+            }
+            if let Err(e) = cfg.check("command line") {
+                eprintln!("stochtower: {e}");
+                return ExitCode::from(2);
+            }
+            let runtime = match tokio::runtime::Builder::new_multi_thread()
+                .enable_all()
+                .build()
+            {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("stochtower: cannot start the runtime: {e}");
+                    return ExitCode::FAILURE;
+                }
+            };
+            match runtime.block_on(stochtower::server::serve(cfg)) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("stochtower: {e:#}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        Command::Openapi => {
+            print!("{}", stochtower::http::openapi::document_json());
+            ExitCode::SUCCESS
         }
         Command::Processes => {
             for p in processes::registry() {

@@ -12,7 +12,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Prepared, Process, ProcessError, Progress};
+use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::analytic::{
     discrete_time_moments, response_moments, DiscreteMoments, ForceSpectrum, ModalLoad,
     ResponseMoments,
@@ -338,7 +338,7 @@ impl Process for AnalyticProcess {
     fn outputs_schema(&self) -> Value {
         json_schema::<AnalyticResults>()
     }
-    fn prepare(&self, inputs: &Value) -> Result<Box<dyn Prepared>, ProcessError> {
+    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: AnalyticInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);

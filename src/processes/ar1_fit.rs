@@ -13,7 +13,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Prepared, Process, ProcessError, Progress};
+use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::ar1::{fit_to_spectrum, yule_walker, Ar1, SpectralFitConfig};
 
 /// Inputs of `ar1-fit`.
@@ -121,7 +121,7 @@ impl Process for Ar1FitProcess {
     fn outputs_schema(&self) -> Value {
         json_schema::<Ar1FitResults>()
     }
-    fn prepare(&self, inputs: &Value) -> Result<Box<dyn Prepared>, ProcessError> {
+    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: Ar1FitInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let mut time_step_s = resolve_time_step(&raw.discretisation, &mut checks);

@@ -4,13 +4,13 @@
 //! A process is registered in [`registry`]; the CLI and the job service only see the
 //! [`Process`] trait, so a new solver plugs in by adding one file and one line there.
 
-mod analytic;
-mod ar1_fit;
+pub mod analytic;
+pub mod ar1_fit;
 pub mod documents;
 pub mod inputs;
-mod modal;
+pub mod modal;
 pub mod schema;
-mod tower_drag;
+pub mod tower_drag;
 pub mod validate;
 
 use serde_json::Value;
@@ -120,6 +120,21 @@ fn summarise(errors: &[FieldError]) -> String {
     }
 }
 
+/// Resource limits a process checks before anything is queued or allocated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest working set a solver may allocate, bytes.
+    pub memory_budget_bytes: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            memory_budget_bytes: 2 << 30,
+        }
+    }
+}
+
 /// A process whose inputs passed validation, ready to run.
 pub trait Prepared: Send {
     /// Whether it normally finishes within a fraction of a second (eligible for a synchronous
@@ -142,7 +157,7 @@ pub trait Process: Send + Sync {
     fn outputs_schema(&self) -> Value;
     /// Parses and validates `inputs` (the value of the body's `inputs` member). Errors point
     /// into the request body, `/inputs/...`.
-    fn prepare(&self, inputs: &Value) -> Result<Box<dyn Prepared>, ProcessError>;
+    fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError>;
 }
 
 static PROCESSES: &[&dyn Process] = &[
@@ -172,5 +187,5 @@ pub fn run_to_completion(
     inputs: &Value,
     progress: &dyn Progress,
 ) -> Result<Value, ProcessError> {
-    find(id)?.prepare(inputs)?.run(progress)
+    find(id)?.prepare(inputs, &Limits::default())?.run(progress)
 }

@@ -9,7 +9,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Prepared, Process, ProcessError, Progress};
+use super::{Limits, Prepared, Process, ProcessError, Progress};
 
 /// Inputs of `modal`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -91,7 +91,7 @@ impl Process for ModalProcess {
     fn outputs_schema(&self) -> Value {
         json_schema::<ModalResults>()
     }
-    fn prepare(&self, inputs: &Value) -> Result<Box<dyn Prepared>, ProcessError> {
+    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: ModalInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);

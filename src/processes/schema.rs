@@ -41,3 +41,34 @@ fn rewrite_refs(value: &mut Value) {
         _ => {}
     }
 }
+
+/// A copy of `schema` with every `#/$defs/` reference replaced by its definition, so that a
+/// part of the schema (one input) stands alone. The input types are not recursive; a depth
+/// guard keeps a future recursive one from looping.
+pub fn inline_refs(schema: &Value, defs: &Map<String, Value>) -> Value {
+    fn walk(v: &Value, defs: &Map<String, Value>, depth: usize) -> Value {
+        if depth > 32 {
+            return v.clone();
+        }
+        match v {
+            Value::Object(map) => {
+                if let Some(Value::String(r)) = map.get("$ref") {
+                    if let Some(def) = r.strip_prefix("#/$defs/").and_then(|n| defs.get(n)) {
+                        return walk(def, defs, depth + 1);
+                    }
+                }
+                Value::Object(
+                    map.iter()
+                        .filter(|(k, _)| k.as_str() != "$defs")
+                        .map(|(k, x)| (k.clone(), walk(x, defs, depth + 1)))
+                        .collect(),
+                )
+            }
+            Value::Array(items) => {
+                Value::Array(items.iter().map(|x| walk(x, defs, depth + 1)).collect())
+            }
+            other => other.clone(),
+        }
+    }
+    walk(schema, defs, 0)
+}

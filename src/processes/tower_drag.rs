@@ -11,7 +11,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Prepared, Process, ProcessError, Progress};
+use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::drag::{DragParams, ModalDrag};
 
 /// Inputs of `tower-drag`.
@@ -99,7 +99,7 @@ impl Process for TowerDragProcess {
     fn outputs_schema(&self) -> Value {
         json_schema::<TowerDragResults>()
     }
-    fn prepare(&self, inputs: &Value) -> Result<Box<dyn Prepared>, ProcessError> {
+    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: TowerDragInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);

@@ -1,0 +1,10 @@
+//! The durable job queue: the store (SQLite through sqlx), the records it keeps, and the worker
+//! pool that runs processes on a bounded rayon pool.
+
+pub mod record;
+pub mod service;
+pub mod store;
+pub mod worker;
+
+pub use record::{JobRecord, JobStatus};
+pub use store::{ListFilter, Store, StoreError};

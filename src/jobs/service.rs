@@ -1,0 +1,140 @@
+//! The job service: submission, dismissal and the events workers and handlers share.
+//! Handlers talk to this, never to the workers directly.
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::{Arc, Mutex};
+
+use tokio::sync::{broadcast, watch, Notify};
+
+use super::record::{JobRecord, JobStatus};
+use super::store::{Store, StoreError};
+use crate::config::Config;
+
+/// Why a running solver is asked to stop.
+pub mod cancel {
+    pub const NONE: u8 = 0;
+    /// The job was dismissed.
+    pub const DISMISSED: u8 = 1;
+    /// The server is shutting down: the job goes back to the queue.
+    pub const SHUTDOWN: u8 = 2;
+}
+
+/// A change of a job's status or progress, for synchronous waits and live views.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JobEvent {
+    pub job_id: String,
+    pub status: JobStatus,
+    pub progress: u8,
+    pub message: String,
+}
+
+/// Why a submission was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum SubmitError {
+    #[error("the queue holds {queued} jobs (limit {limit})")]
+    QueueFull { queued: u64, limit: u64 },
+    #[error(transparent)]
+    Store(#[from] StoreError),
+}
+
+/// Shared state of the job service.
+pub struct JobService {
+    pub store: Store,
+    pub config: Config,
+    pub events: broadcast::Sender<JobEvent>,
+    /// Wakes idle workers when a job is queued.
+    pub wakeup: Notify,
+    /// `true` once shutdown began: workers stop claiming.
+    pub shutdown: watch::Sender<bool>,
+    cancels: Mutex<HashMap<String, Arc<AtomicU8>>>,
+    /// The bounded pool every solver runs on (never the async runtime).
+    pub pool: rayon::ThreadPool,
+}
+
+impl JobService {
+    pub fn new(store: Store, config: Config) -> Result<Arc<Self>, rayon::ThreadPoolBuildError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(config.effective_workers())
+            .thread_name(|i| format!("solver-{i}"))
+            .build()?;
+        let (events, _) = broadcast::channel(1024);
+        let (shutdown, _) = watch::channel(false);
+        Ok(Arc::new(Self {
+            store,
+            config,
+            events,
+            wakeup: Notify::new(),
+            shutdown,
+            cancels: Mutex::new(HashMap::new()),
+            pool,
+        }))
+    }
+
+    /// Stores a new job (inputs already validated) and wakes a worker.
+    pub async fn submit(&self, process_id: &str, inputs: &str) -> Result<JobRecord, SubmitError> {
+        let queued = self.store.queued_count().await?;
+        if queued >= self.config.max_queued_jobs {
+            return Err(SubmitError::QueueFull {
+                queued,
+                limit: self.config.max_queued_jobs,
+            });
+        }
+        let id = uuid::Uuid::new_v4().to_string();
+        let job = self.store.insert(&id, process_id, inputs).await?;
+        self.publish(&job.id, JobStatus::Accepted, 0, "queued");
+        self.wakeup.notify_one();
+        Ok(job)
+    }
+
+    /// Dismisses a job; a running solver on this host is told at once, and one elsewhere sees
+    /// it at its next heartbeat.
+    pub async fn dismiss(&self, id: &str) -> Result<Option<JobRecord>, StoreError> {
+        let job = self.store.dismiss(id).await?;
+        if job.is_some() {
+            if let Some(flag) = self.cancels.lock().expect("cancel registry").get(id) {
+                flag.store(cancel::DISMISSED, Ordering::SeqCst);
+            }
+            self.publish(id, JobStatus::Dismissed, 0, "dismissed");
+        }
+        Ok(job)
+    }
+
+    /// Publishes a job event (nobody listening is fine).
+    pub fn publish(&self, id: &str, status: JobStatus, progress: u8, message: &str) {
+        let _ = self.events.send(JobEvent {
+            job_id: id.to_string(),
+            status,
+            progress,
+            message: message.to_string(),
+        });
+    }
+
+    pub(crate) fn register_cancel(&self, id: &str, flag: Arc<AtomicU8>) {
+        self.cancels
+            .lock()
+            .expect("cancel registry")
+            .insert(id.to_string(), flag);
+    }
+
+    pub(crate) fn unregister_cancel(&self, id: &str) {
+        self.cancels.lock().expect("cancel registry").remove(id);
+    }
+
+    /// Asks every running solver to stop for shutdown.
+    pub(crate) fn cancel_all_for_shutdown(&self) {
+        for flag in self.cancels.lock().expect("cancel registry").values() {
+            let _ = flag.compare_exchange(
+                cancel::NONE,
+                cancel::SHUTDOWN,
+                Ordering::SeqCst,
+                Ordering::SeqCst,
+            );
+        }
+    }
+
+    /// Jobs running on this host.
+    pub fn running_here(&self) -> usize {
+        self.cancels.lock().expect("cancel registry").len()
+    }
+}

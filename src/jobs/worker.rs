@@ -1,0 +1,269 @@
+//! Workers: each claims a job, runs its solver on the rayon pool, renews the lease, records
+//! progress at most every `progress_interval_ms`, and stores the outcome. A panic fails that
+//! job alone; a dismissal stops the solver at its next iteration; a shutdown puts the job back.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+use tokio::sync::oneshot;
+use tokio::task::JoinHandle;
+use tracing::{error, info, warn, Instrument};
+
+use super::record::{ClaimedJob, JobStatus};
+use super::service::{cancel, JobService};
+use crate::problem::Problem;
+use crate::processes::{self, Limits, ProcessError, Progress};
+
+/// Progress shared between a solver thread and its worker.
+struct JobProgress {
+    cancel: Arc<AtomicU8>,
+    state: Mutex<(f64, String)>,
+    dirty: AtomicBool,
+}
+
+impl Progress for JobProgress {
+    fn report(&self, fraction: f64, message: &str) {
+        if let Ok(mut s) = self.state.lock() {
+            *s = (fraction.clamp(0.0, 1.0), message.to_string());
+        }
+        self.dirty.store(true, Ordering::Release);
+    }
+    fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed) != cancel::NONE
+    }
+}
+
+type Outcome = std::thread::Result<Result<Value, ProcessError>>;
+
+/// Starts `n` workers and the lease reaper; they stop when `service.shutdown` turns true.
+pub fn spawn_workers(service: Arc<JobService>, n: usize) -> Vec<JoinHandle<()>> {
+    let instance = uuid::Uuid::new_v4().simple().to_string();
+    let mut handles: Vec<JoinHandle<()>> = (0..n)
+        .map(|i| {
+            let svc = service.clone();
+            let worker_id = format!("{}-{i}", &instance[..12]);
+            tokio::spawn(worker_loop(svc, worker_id))
+        })
+        .collect();
+    handles.push(tokio::spawn(reaper_loop(service)));
+    handles
+}
+
+async fn reaper_loop(service: Arc<JobService>) {
+    let mut shutdown = service.shutdown.subscribe();
+    let period = Duration::from_millis(service.config.heartbeat_ms.max(100));
+    loop {
+        tokio::select! {
+            _ = tokio::time::sleep(period) => {}
+            _ = shutdown.changed() => return,
+        }
+        match service.store.requeue_expired().await {
+            Ok(0) => {}
+            Ok(n) => {
+                warn!(jobs = n, "re-queued jobs whose lease lapsed");
+                service.wakeup.notify_waiters();
+            }
+            Err(e) => error!(error = %e, "lease reaper"),
+        }
+    }
+}
+
+async fn worker_loop(service: Arc<JobService>, worker_id: String) {
+    let mut shutdown = service.shutdown.subscribe();
+    let lease = Duration::from_secs(service.config.lease_s);
+    let poll = Duration::from_millis(service.config.poll_interval_ms.max(10));
+    loop {
+        if *shutdown.borrow() {
+            return;
+        }
+        match service.store.claim(&worker_id, lease).await {
+            Ok(Some(job)) => run_job(&service, &worker_id, job).await,
+            Ok(None) => {
+                tokio::select! {
+                    _ = service.wakeup.notified() => {}
+                    _ = tokio::time::sleep(poll) => {}
+                    _ = shutdown.changed() => {}
+                }
+            }
+            Err(e) => {
+                error!(error = %e, worker = %worker_id, "claim failed");
+                tokio::time::sleep(poll).await;
+            }
+        }
+    }
+}
+
+fn panic_problem() -> Problem {
+    Problem::new("solver-panicked", "Solver crashed", 500)
+        .with_detail("the solver stopped on an internal error; it has been logged")
+}
+
+async fn run_job(service: &Arc<JobService>, worker_id: &str, job: ClaimedJob) {
+    let span = tracing::info_span!(
+        "job",
+        job_id = %job.id,
+        process = %job.process_id,
+        attempt = job.attempts
+    );
+    async {
+        let started = Instant::now();
+        service.publish(&job.id, JobStatus::Running, 0, "running");
+        let store = &service.store;
+        let job_id = job.id.as_str();
+        let fail = |problem: Problem| async move {
+            let doc = serde_json::to_string(&problem).unwrap_or_default();
+            let message = problem.detail.clone().unwrap_or(problem.title.clone());
+            match store.fail(job_id, worker_id, &message, &doc).await {
+                Ok(true) => service.publish(job_id, JobStatus::Failed, 0, &message),
+                Ok(false) => {}
+                Err(e) => error!(error = %e, "recording a failure"),
+            }
+        };
+        if job.attempts > service.config.max_attempts {
+            warn!("giving up: interrupted on every attempt");
+            fail(
+                Problem::new("abandoned", "Job abandoned", 500).with_detail(format!(
+                    "the job was interrupted {} times (restarts or crashes) and is not run again",
+                    job.attempts - 1
+                )),
+            )
+            .await;
+            return;
+        }
+        let prepared = serde_json::from_str::<Value>(&job.inputs)
+            .map_err(|e| ProcessError::field("/inputs", e.to_string()))
+            .and_then(|inputs| {
+                let limits = Limits {
+                    memory_budget_bytes: service.config.memory_budget_bytes,
+                };
+                processes::find(&job.process_id)?.prepare(&inputs, &limits)
+            });
+        let prepared = match prepared {
+            Ok(p) => p,
+            Err(e) => {
+                fail(e.to_problem()).await;
+                return;
+            }
+        };
+        let flag = Arc::new(AtomicU8::new(cancel::NONE));
+        let progress = Arc::new(JobProgress {
+            cancel: flag.clone(),
+            state: Mutex::new((0.0, "running".into())),
+            dirty: AtomicBool::new(false),
+        });
+        service.register_cancel(&job.id, flag.clone());
+        let (tx, mut rx) = oneshot::channel::<Outcome>();
+        let solver_progress = progress.clone();
+        service.pool.spawn(move || {
+            let outcome = catch_unwind(AssertUnwindSafe(|| prepared.run(&*solver_progress)));
+            let _ = tx.send(outcome);
+        });
+
+        let lease = Duration::from_secs(service.config.lease_s);
+        let heartbeat = Duration::from_millis(service.config.heartbeat_ms);
+        let mut ticker =
+            tokio::time::interval(Duration::from_millis(service.config.progress_interval_ms.max(50)));
+        let mut last_beat = Instant::now();
+        let outcome: Option<Outcome> = loop {
+            tokio::select! {
+                r = &mut rx => break r.ok(),
+                _ = ticker.tick() => {
+                    let dirty = progress.dirty.swap(false, Ordering::AcqRel);
+                    if !dirty && last_beat.elapsed() < heartbeat {
+                        continue;
+                    }
+                    let (fraction, message) = progress.state.lock().map(|s| s.clone()).unwrap_or_default();
+                    let percent = (fraction * 100.0).floor() as u8;
+                    last_beat = Instant::now();
+                    match store.heartbeat(&job.id, worker_id, lease, percent, &message).await {
+                        Ok(true) => {
+                            if dirty {
+                                service.publish(&job.id, JobStatus::Running, percent, &message);
+                            }
+                        }
+                        // Dismissed (or taken over after a lapsed lease): stop the solver.
+                        Ok(false) => {
+                            let _ = flag.compare_exchange(cancel::NONE, cancel::DISMISSED, Ordering::SeqCst, Ordering::SeqCst);
+                        }
+                        Err(e) => error!(error = %e, "heartbeat"),
+                    }
+                }
+            }
+        };
+        service.unregister_cancel(&job.id);
+        let duration_ms = started.elapsed().as_millis() as u64;
+        match outcome {
+            Some(Ok(Ok(document))) => {
+                let text = serde_json::to_string(&document).unwrap_or_default();
+                match store.complete(&job.id, worker_id, &text).await {
+                    Ok(true) => {
+                        info!(duration_ms, "job successful");
+                        service.publish(&job.id, JobStatus::Successful, 100, "done");
+                    }
+                    Ok(false) => info!(duration_ms, "result discarded: the job was dismissed"),
+                    Err(e) => error!(error = %e, "storing the result"),
+                }
+            }
+            Some(Ok(Err(ProcessError::Cancelled))) => {
+                if flag.load(Ordering::SeqCst) == cancel::SHUTDOWN {
+                    if let Err(e) = store
+                        .release(&job.id, worker_id, "re-queued: the server shut down while it ran")
+                        .await
+                    {
+                        error!(error = %e, "releasing on shutdown");
+                    }
+                    info!(duration_ms, "job put back in the queue for shutdown");
+                } else {
+                    info!(duration_ms, "job dismissed while running");
+                }
+            }
+            Some(Ok(Err(e))) => {
+                info!(duration_ms, error = %e, "job failed");
+                fail(e.to_problem()).await;
+            }
+            Some(Err(_panic)) => {
+                error!(duration_ms, "solver panicked");
+                fail(panic_problem()).await;
+            }
+            None => {
+                error!(duration_ms, "solver thread vanished");
+                fail(panic_problem()).await;
+            }
+        }
+    }
+    .instrument(span)
+    .await
+}
+
+/// Graceful stop: no more claims, running jobs get `grace` to finish, then are asked to stop
+/// and put back in the queue; returns when the workers are done (or after a further second).
+pub async fn shutdown(service: &Arc<JobService>, handles: Vec<JoinHandle<()>>, grace: Duration) {
+    let _ = service.shutdown.send(true);
+    let deadline = Instant::now() + grace;
+    while service.running_here() > 0 && Instant::now() < deadline {
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    if service.running_here() > 0 {
+        warn!(
+            jobs = service.running_here(),
+            "grace period over: stopping running jobs"
+        );
+        service.cancel_all_for_shutdown();
+    }
+    let all = futures_join(handles);
+    if tokio::time::timeout(Duration::from_secs(2), all)
+        .await
+        .is_err()
+    {
+        warn!("workers did not stop in time; their jobs are re-queued at the next start");
+    }
+}
+
+async fn futures_join(handles: Vec<JoinHandle<()>>) {
+    for h in handles {
+        let _ = h.await;
+    }
+}
