@@ -417,7 +417,7 @@ fn validation_corpus_names_each_field() {
         }
         let problem = processes::find(process)
             .unwrap()
-            .prepare(&inputs)
+            .prepare(&inputs, &Default::default())
             .err()
             .unwrap()
             .to_problem();
