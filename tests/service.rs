@@ -1,0 +1,577 @@
+//! The service end to end: the real server on an ephemeral port with a temporary database.
+
+mod common;
+
+use std::time::Duration;
+
+use common::*;
+use serde_json::{json, Value};
+use stochtower::jobs::Store;
+use stochtower::processes::{run_to_completion, Silent};
+
+fn sdof_white() -> Value {
+    json!({"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+                      "load": {"white_noise": {"mean_n": 30, "std_n": 5}}}})
+}
+
+fn cases() -> Vec<(&'static str, Value)> {
+    vec![
+        (
+            "modal",
+            json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"}}}),
+        ),
+        ("analytic", sdof_white()),
+        (
+            "ar1-fit",
+            json!({"inputs": {"load": {"wind": {"v_ref_m_per_s": 16}}}}),
+        ),
+        (
+            "tower-drag",
+            json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"},
+                              "load": {"tower_drag": {"v_ref_m_per_s": 4, "sigma_v_m_per_s": 1.204}}}}),
+        ),
+    ]
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn landing_page_negotiates_json_and_html() {
+    let dir = TempDir::new("landing");
+    let s = server(test_config(&dir.database())).await;
+    for accept in ["*/*", "application/json", "application/json, text/html"] {
+        let r = send(s.addr, "GET", "/", &[("Accept", accept)], None).await;
+        assert_eq!(r.status, 200);
+        assert!(
+            r.header("content-type")
+                .unwrap()
+                .starts_with("application/json"),
+            "{accept}"
+        );
+        let links = r.json()["links"].as_array().unwrap().clone();
+        for rel in [
+            "service-desc",
+            "http://www.opengis.net/def/rel/ogc/1.0/conformance",
+            "http://www.opengis.net/def/rel/ogc/1.0/processes",
+            "http://www.opengis.net/def/rel/ogc/1.0/job-list",
+        ] {
+            assert!(links.iter().any(|l| l["rel"] == rel), "{rel}");
+        }
+    }
+    let no_accept = get(s.addr, "/").await;
+    assert!(no_accept
+        .header("content-type")
+        .unwrap()
+        .starts_with("application/json"));
+    let browser = send(
+        s.addr,
+        "GET",
+        "/",
+        &[("Accept", "text/html,application/xhtml+xml,*/*;q=0.8")],
+        None,
+    )
+    .await;
+    assert!(browser
+        .header("content-type")
+        .unwrap()
+        .starts_with("text/html"));
+    assert!(browser.body.contains("<html"));
+    assert!(get(s.addr, "/?f=html").await.body.contains("<html"));
+    let forced = send(s.addr, "GET", "/?f=json", &[("Accept", "text/html")], None).await;
+    assert!(forced.json()["links"].is_array());
+    assert_eq!(get(s.addr, "/?f=xml").await.status, 400);
+    let conf = get(s.addr, "/conformance").await.json();
+    assert!(conf["conformsTo"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c.as_str().unwrap().ends_with("/conf/core")));
+    assert_eq!(get(s.addr, "/healthz").await.json()["status"], "ok");
+    assert_eq!(get(s.addr, "/api-docs/").await.status, 200);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn processes_are_listed_and_described_with_schemas() {
+    let dir = TempDir::new("processes");
+    let s = server(test_config(&dir.database())).await;
+    let list = get(s.addr, "/processes").await.json();
+    let ids: Vec<&str> = list["processes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["id"].as_str().unwrap())
+        .collect();
+    for id in ["modal", "analytic", "ar1-fit", "tower-drag"] {
+        assert!(ids.contains(&id), "{id}");
+        let d = get(s.addr, &format!("/processes/{id}")).await.json();
+        assert_eq!(d["id"], id);
+        assert!(d["jobControlOptions"]
+            .as_array()
+            .unwrap()
+            .contains(&json!("async-execute")));
+        assert!(d["inputs"].as_object().unwrap().len() >= 2);
+        assert!(d["outputs"]["results"]["schema"]["properties"].is_object());
+        // Inlined input schemas stand alone: no dangling references.
+        assert!(!d["inputs"].to_string().contains("$ref"), "{id}");
+    }
+    let analytic = get(s.addr, "/processes/analytic").await.json();
+    assert_eq!(analytic["inputs"]["load"]["minOccurs"], 1);
+    assert_eq!(analytic["inputs"]["options"]["minOccurs"], 0);
+    let missing = get(s.addr, "/processes/nope").await;
+    assert_eq!(missing.status, 404);
+    assert_eq!(
+        missing.header("content-type"),
+        Some("application/problem+json")
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_process_end_to_end_sync_and_async_matches_the_cli() {
+    let dir = TempDir::new("e2e");
+    let s = server(test_config(&dir.database())).await;
+    for (process, body) in cases() {
+        let expected = run_to_completion(process, &body["inputs"], &Silent).unwrap();
+        // Synchronous: 200 with the results document.
+        let sync = execute(s.addr, process, &body, Some("respond-sync")).await;
+        assert_eq!(sync.status, 200, "{process}: {}", sync.body);
+        assert!(
+            sync.json() == expected,
+            "{process}: the sync result differs from the CLI's"
+        );
+        assert!(sync.header("location").unwrap().starts_with("/jobs/"));
+        // Asynchronous: 201, Location, statusInfo; then poll and fetch.
+        let r = execute(s.addr, process, &body, Some("respond-async")).await;
+        assert_eq!(r.status, 201, "{process}: {}", r.body);
+        let info = r.json();
+        assert_eq!(info["processID"], process);
+        assert_eq!(info["status"], "accepted");
+        let id = info["jobID"].as_str().unwrap().to_string();
+        assert_eq!(r.header("location"), Some(format!("/jobs/{id}").as_str()));
+        let done = wait_terminal(s.addr, &id, Duration::from_secs(30)).await;
+        assert_eq!(done["status"], "successful");
+        assert_eq!(done["progress"], 100);
+        assert!(done["finished"].is_string() && done["started"].is_string());
+        let results = send(
+            s.addr,
+            "GET",
+            &format!("/jobs/{id}/results"),
+            &[("Accept", "*/*")],
+            None,
+        )
+        .await;
+        assert_eq!(results.status, 200);
+        assert!(
+            results.json() == expected,
+            "{process}: the async result differs from the CLI's"
+        );
+    }
+    // Without Prefer, a quick process answers synchronously; wait=N too.
+    assert_eq!(
+        execute(s.addr, "modal", &cases()[0].1, None).await.status,
+        200
+    );
+    assert_eq!(
+        execute(s.addr, "modal", &cases()[0].1, Some("wait=10"))
+            .await
+            .status,
+        200
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn job_list_filters_and_pages_newest_first() {
+    let dir = TempDir::new("list");
+    let s = server(test_config(&dir.database())).await;
+    let mut ids = Vec::new();
+    for i in 0..7 {
+        let (process, body) = if i % 2 == 0 {
+            cases()[0].clone()
+        } else {
+            cases()[1].clone()
+        };
+        let r = execute(s.addr, process, &body, Some("respond-sync")).await;
+        assert_eq!(r.status, 200);
+        ids.push(
+            r.header("location")
+                .unwrap()
+                .trim_start_matches("/jobs/")
+                .to_string(),
+        );
+    }
+    let all = get(s.addr, "/jobs").await.json();
+    assert_eq!(all["numberMatched"], 7);
+    let listed: Vec<String> = all["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["jobID"].as_str().unwrap().to_string())
+        .collect();
+    let mut newest_first = ids.clone();
+    newest_first.reverse();
+    assert_eq!(listed, newest_first);
+    let modal = get(s.addr, "/jobs?processID=modal").await.json();
+    assert_eq!(modal["numberMatched"], 4);
+    assert!(modal["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|j| j["processID"] == "modal"));
+    let both = get(
+        s.addr,
+        "/jobs?processID=modal&processID=analytic&status=successful",
+    )
+    .await
+    .json();
+    assert_eq!(both["numberMatched"], 7);
+    assert_eq!(
+        get(s.addr, "/jobs?status=failed,running").await.json()["numberMatched"],
+        0
+    );
+    // Paging: 3 + 3 + 1 with next/prev links.
+    let p1 = get(s.addr, "/jobs?limit=3").await.json();
+    assert_eq!(p1["numberReturned"], 3);
+    let next = p1["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["rel"] == "next")
+        .unwrap()["href"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let p2 = get(s.addr, &next).await.json();
+    assert_eq!(p2["jobs"][0]["jobID"], json!(newest_first[3]));
+    assert!(p2["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|l| l["rel"] == "prev"));
+    let p3 = get(s.addr, "/jobs?limit=3&offset=6").await.json();
+    assert_eq!(p3["numberReturned"], 1);
+    assert!(!p3["links"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|l| l["rel"] == "next"));
+    for bad in [
+        "/jobs?limit=0",
+        "/jobs?limit=5000",
+        "/jobs?limit=x",
+        "/jobs?status=done",
+        "/jobs?offset=-1",
+        "/jobs?colour=red",
+    ] {
+        let r = get(s.addr, bad).await;
+        assert_eq!(r.status, 400, "{bad}");
+        assert_eq!(r.header("content-type"), Some("application/problem+json"));
+    }
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn bad_requests_get_problems_and_store_nothing() {
+    let dir = TempDir::new("bad");
+    let mut config = test_config(&dir.database());
+    config.max_body_bytes = 64 * 1024;
+    let s = server(config).await;
+    let big = format!(
+        "{{\"inputs\": {{\"pad\": \"{}\"}}}}",
+        "x".repeat(100 * 1024)
+    );
+    let deep = format!("{}1{}", "[".repeat(100), "]".repeat(100));
+    let raw: Vec<(&str, String, u16, Option<&str>)> = vec![
+        ("analytic", "{not json".into(), 400, None),
+        ("analytic", "{\"inputs\": {\"structure\": NaN}}".into(), 400, None),
+        ("analytic", "[1, 2]".into(), 422, None),
+        ("analytic", big, 413, None),
+        ("analytic", deep, 400, None),
+        ("analytic", json!({"inputs": {"structure": {"sdof": {"mass_kg": "heavy", "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": {"white_noise": {"std_n": 5}}}}).to_string(), 422, Some("/inputs/structure/sdof/mass_kg")),
+        ("analytic", json!({"inputs": {"structure": {"sdof": {"mass_kg": -1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": {"white_noise": {"std_n": 5}}}}).to_string(), 422, Some("/inputs/structure/sdof/mass_kg")),
+        ("analytic", json!({"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": {"white_noise": {"std_n": 5}}, "options": {"grid_points": 1_000_000_000}}}).to_string(), 422, Some("/inputs/options/grid_points")),
+        ("modal", json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"dofs": 1_000_000_000u64}}}).to_string(), 422, Some("/inputs/discretisation/dofs")),
+        ("modal", json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"elements": -4}}}).to_string(), 422, Some("/inputs/discretisation/elements")),
+        ("modal", json!({"inputs": {"structure": {"tower": "atlantis"}}}).to_string(), 422, Some("/inputs/structure/tower")),
+        ("modal", json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"}}, "extra": 1}).to_string(), 422, Some("/extra")),
+        ("no-such-process", "{\"inputs\": {}}".into(), 404, None),
+    ];
+    for (process, body, status, pointer) in raw {
+        let r = send(
+            s.addr,
+            "POST",
+            &format!("/processes/{process}/execution"),
+            &[("Content-Type", "application/json")],
+            Some(body.as_bytes()),
+        )
+        .await;
+        assert_eq!(
+            r.status,
+            status,
+            "{process} {}: {}",
+            &body[..body.len().min(80)],
+            r.body
+        );
+        assert_eq!(r.header("content-type"), Some("application/problem+json"));
+        let p = r.json();
+        assert!(p["type"].as_str().unwrap().starts_with("/problems/"));
+        assert_eq!(p["status"], status);
+        if let Some(ptr) = pointer {
+            assert!(
+                p["errors"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .any(|e| e["pointer"] == ptr),
+                "{ptr}: {p}"
+            );
+        }
+    }
+    let wrong_type = send(
+        s.addr,
+        "POST",
+        "/processes/modal/execution",
+        &[("Content-Type", "text/plain")],
+        Some(b"{}"),
+    )
+    .await;
+    assert_eq!(wrong_type.status, 415);
+    assert_eq!(
+        job_count(s.addr).await,
+        0,
+        "a rejected request stored a job"
+    );
+    for path in ["/jobs/does-not-exist", "/jobs/does-not-exist/results"] {
+        let r = get(s.addr, path).await;
+        assert_eq!(r.status, 404);
+        assert_eq!(r.json()["type"], "/problems/no-such-job");
+    }
+    assert_eq!(
+        send(s.addr, "DELETE", "/jobs/does-not-exist", &[], None)
+            .await
+            .status,
+        404
+    );
+    assert_eq!(send(s.addr, "PATCH", "/jobs", &[], None).await.status, 405);
+    assert_eq!(get(s.addr, "/no/such/path").await.status, 404);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn hundred_concurrent_submissions_are_stored_once_and_complete() {
+    let dir = TempDir::new("concurrent");
+    let s = server(test_config(&dir.database())).await;
+    let addr = s.addr;
+    let body = cases()[0].1.clone();
+    let tasks: Vec<_> = (0..100)
+        .map(|_| {
+            let body = body.clone();
+            tokio::spawn(async move { execute(addr, "modal", &body, Some("respond-async")).await })
+        })
+        .collect();
+    let mut ids = std::collections::HashSet::new();
+    for t in tasks {
+        let r = t.await.unwrap();
+        assert_eq!(r.status, 201, "{}", r.body);
+        assert!(ids.insert(r.json()["jobID"].as_str().unwrap().to_string()));
+    }
+    assert_eq!(job_count(addr).await, 100);
+    for id in &ids {
+        assert_eq!(
+            wait_terminal(addr, id, Duration::from_secs(60)).await["status"],
+            "successful"
+        );
+    }
+    let done = get(addr, "/jobs?status=successful&limit=1").await.json();
+    assert_eq!(done["numberMatched"], 100);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dismissing_a_finished_job_removes_its_results() {
+    let dir = TempDir::new("dismiss-done");
+    let s = server(test_config(&dir.database())).await;
+    let r = execute(s.addr, "modal", &cases()[0].1, Some("respond-sync")).await;
+    let id = r
+        .header("location")
+        .unwrap()
+        .trim_start_matches("/jobs/")
+        .to_string();
+    let d = send(s.addr, "DELETE", &format!("/jobs/{id}"), &[], None).await;
+    assert_eq!(d.status, 200);
+    assert_eq!(d.json()["status"], "dismissed");
+    let results = get(s.addr, &format!("/jobs/{id}/results")).await;
+    assert_eq!(results.status, 410);
+    assert_eq!(results.json()["type"], "/problems/dismissed");
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn bearer_token_guards_post_and_delete() {
+    let dir = TempDir::new("auth");
+    let mut config = test_config(&dir.database());
+    config.auth_token = Some("s3cret".into());
+    let s = server(config).await;
+    let body = serde_json::to_vec(&cases()[0].1).unwrap();
+    let denied = send(
+        s.addr,
+        "POST",
+        "/processes/modal/execution",
+        &[("Content-Type", "application/json")],
+        Some(&body),
+    )
+    .await;
+    assert_eq!(denied.status, 401);
+    assert_eq!(denied.json()["type"], "/problems/unauthorized");
+    assert!(denied
+        .header("www-authenticate")
+        .unwrap()
+        .starts_with("Bearer"));
+    let wrong = send(
+        s.addr,
+        "POST",
+        "/processes/modal/execution",
+        &[
+            ("Content-Type", "application/json"),
+            ("Authorization", "Bearer nope"),
+        ],
+        Some(&body),
+    )
+    .await;
+    assert_eq!(wrong.status, 401);
+    let ok = send(
+        s.addr,
+        "POST",
+        "/processes/modal/execution",
+        &[
+            ("Content-Type", "application/json"),
+            ("Authorization", "Bearer s3cret"),
+        ],
+        Some(&body),
+    )
+    .await;
+    assert_eq!(ok.status, 200);
+    assert_eq!(get(s.addr, "/jobs").await.status, 200, "reads stay open");
+    assert_eq!(
+        send(s.addr, "DELETE", "/jobs/x", &[], None).await.status,
+        401
+    );
+    assert_eq!(job_count(s.addr).await, 1);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_queue_answers_503_with_retry_after() {
+    let dir = TempDir::new("queue");
+    let mut config = test_config(&dir.database());
+    config.max_queued_jobs = 0;
+    let s = server(config).await;
+    let r = execute(s.addr, "modal", &cases()[0].1, Some("respond-async")).await;
+    assert_eq!(r.status, 503);
+    assert_eq!(r.header("retry-after"), Some("5"));
+    assert_eq!(r.json()["limit"], 0.0);
+    assert_eq!(job_count(s.addr).await, 0);
+    s.stop().await;
+}
+
+/// A job a dead process left `running` is re-queued at start-up and gives the same result.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn jobs_left_running_by_a_dead_process_rerun_at_startup() {
+    let dir = TempDir::new("recover");
+    let (process, body) = cases()[1].clone();
+    let inputs = body["inputs"].to_string();
+    {
+        let store = Store::open(&dir.database(), 2).await.unwrap();
+        store.insert("orphan", process, &inputs).await.unwrap();
+        let claimed = store
+            .claim("dead-worker", Duration::from_secs(3600))
+            .await
+            .unwrap()
+            .unwrap();
+        assert_eq!(claimed.id, "orphan");
+        store.close().await;
+    }
+    let s = server(test_config(&dir.database())).await;
+    let done = wait_terminal(s.addr, "orphan", Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "successful");
+    assert_eq!(done["attempts"], 2);
+    let expected = run_to_completion(process, &body["inputs"], &Silent).unwrap();
+    assert!(
+        get(s.addr, "/jobs/orphan/results").await.json() == expected,
+        "recovered result differs"
+    );
+    s.stop().await;
+}
+
+/// A running job whose worker stops renewing its lease is taken back and run again.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_lapsed_lease_is_requeued_while_serving() {
+    let dir = TempDir::new("lease");
+    let s = server(test_config(&dir.database())).await;
+    let other = Store::open(&dir.database(), 2).await.unwrap();
+    other
+        .insert("stolen", "modal", &cases()[0].1["inputs"].to_string())
+        .await
+        .unwrap();
+    // Race the service's workers for it; if they win, the job simply completes normally.
+    let _ = other
+        .claim("hung-worker", Duration::from_millis(300))
+        .await
+        .unwrap();
+    let done = wait_terminal(s.addr, "stolen", Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "successful");
+    other.close().await;
+    s.stop().await;
+}
+
+/// A job interrupted on every attempt fails instead of looping.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_job_interrupted_too_often_is_abandoned() {
+    let dir = TempDir::new("abandon");
+    {
+        let store = Store::open(&dir.database(), 2).await.unwrap();
+        store
+            .insert("cursed", "modal", &cases()[0].1["inputs"].to_string())
+            .await
+            .unwrap();
+        for _ in 0..3 {
+            store
+                .claim("dead", Duration::from_secs(3600))
+                .await
+                .unwrap()
+                .unwrap();
+            store.requeue_all_running().await.unwrap();
+        }
+        store.close().await;
+    }
+    let s = server(test_config(&dir.database())).await;
+    let done = wait_terminal(s.addr, "cursed", Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "failed");
+    let problem = get(s.addr, "/jobs/cursed/results").await;
+    assert_eq!(problem.json()["type"], "/problems/abandoned");
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn served_openapi_matches_the_committed_document() {
+    let dir = TempDir::new("openapi");
+    let s = server(test_config(&dir.database())).await;
+    let served = get(s.addr, "/openapi.json").await.json();
+    let committed: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    assert!(
+        served == committed,
+        "openapi/openapi.json is stale: regenerate it with `cargo run -- openapi > openapi/openapi.json`"
+    );
+    assert_eq!(served["openapi"], "3.1.0");
+    for path in [
+        "/processes/{processId}/execution",
+        "/jobs/{jobId}/results",
+        "/jobs",
+    ] {
+        assert!(served["paths"][path].is_object(), "{path}");
+    }
+    s.stop().await;
+}
