@@ -1,0 +1,244 @@
+//! Load benchmark of the service: `cargo bench --bench load`.
+//!
+//! Starts the release binary (`stochtower serve --bind 127.0.0.1:0`) on a temporary database,
+//! then drives it over keep-alive HTTP/1.1 connections from this process:
+//! 1. async submissions (`modal`, `Prefer: respond-async`) per second;
+//! 2. status GETs per second with p50/p99 latency;
+//! 3. status p99 while two long jobs keep both cores busy.
+//! Every loop is bounded in count and time and targets loopback only.
+
+use std::io::{BufRead, BufReader};
+use std::net::SocketAddr;
+use std::process::{Command, Stdio};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use tokio::io::{AsyncBufReadExt, AsyncReadExt, AsyncWriteExt, BufReader as AsyncBufReader};
+use tokio::net::TcpStream;
+
+struct Conn {
+    stream: AsyncBufReader<TcpStream>,
+}
+
+impl Conn {
+    async fn open(addr: SocketAddr) -> Self {
+        let s = TcpStream::connect(addr).await.expect("connect");
+        s.set_nodelay(true).ok();
+        Self {
+            stream: AsyncBufReader::new(s),
+        }
+    }
+
+    /// One request on the kept-alive connection; returns status and body.
+    async fn request(
+        &mut self,
+        method: &str,
+        path: &str,
+        headers: &str,
+        body: &[u8],
+    ) -> (u16, Vec<u8>) {
+        let head = format!(
+            "{method} {path} HTTP/1.1\r\nHost: bench\r\nContent-Length: {}\r\n{headers}\r\n",
+            body.len()
+        );
+        let inner = self.stream.get_mut();
+        inner.write_all(head.as_bytes()).await.unwrap();
+        inner.write_all(body).await.unwrap();
+        let mut line = String::new();
+        self.stream.read_line(&mut line).await.unwrap();
+        let status: u16 = line
+            .split(' ')
+            .nth(1)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0);
+        let mut length = 0usize;
+        loop {
+            line.clear();
+            self.stream.read_line(&mut line).await.unwrap();
+            if line == "\r\n" || line.is_empty() {
+                break;
+            }
+            if let Some((k, v)) = line.split_once(':') {
+                if k.eq_ignore_ascii_case("content-length") {
+                    length = v.trim().parse().unwrap_or(0);
+                }
+            }
+        }
+        let mut body = vec![0; length];
+        self.stream.read_exact(&mut body).await.unwrap();
+        (status, body)
+    }
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+/// Runs `per_conn` requests on each of `conns` connections; returns (requests/s, latencies ms).
+async fn hammer<F>(
+    addr: SocketAddr,
+    conns: usize,
+    per_conn: usize,
+    make: F,
+) -> (f64, Vec<f64>, usize)
+where
+    F: Fn(usize) -> (String, String, String, Vec<u8>) + Send + Sync + 'static,
+{
+    let make = Arc::new(make);
+    let t0 = Instant::now();
+    let tasks: Vec<_> = (0..conns)
+        .map(|c| {
+            let make = make.clone();
+            tokio::spawn(async move {
+                let mut conn = Conn::open(addr).await;
+                let mut lat = Vec::with_capacity(per_conn);
+                let mut bad = 0;
+                for i in 0..per_conn {
+                    let (m, p, h, b) = make(c * per_conn + i);
+                    let t = Instant::now();
+                    let (status, _) = conn.request(&m, &p, &h, &b).await;
+                    lat.push(t.elapsed().as_secs_f64() * 1e3);
+                    if status >= 400 {
+                        bad += 1;
+                    }
+                }
+                (lat, bad)
+            })
+        })
+        .collect();
+    let mut all = Vec::new();
+    let mut failures = 0;
+    for t in tasks {
+        let (lat, bad) = t.await.unwrap();
+        all.extend(lat);
+        failures += bad;
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    all.sort_by(f64::total_cmp);
+    (all.len() as f64 / secs, all, failures)
+}
+
+/// The long job of phase 3: a PDE solve when that process exists, else the heaviest AR(1) fit.
+fn long_job_body() -> (String, Vec<u8>) {
+    (
+        "/processes/ar1-fit/execution".into(),
+        br#"{"inputs": {"load": {"wind": {"v_ref_m_per_s": 16}}, "options": {"fit_points": 1000001}}}"#.to_vec(),
+    )
+}
+
+#[tokio::main(flavor = "multi_thread", worker_threads = 1)]
+async fn main() {
+    let dir = std::env::temp_dir().join(format!("stochtower-load-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("load.db");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--database",
+            db.to_str().unwrap(),
+        ])
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start stochtower");
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    let addr: SocketAddr = first
+        .trim()
+        .rsplit("//")
+        .next()
+        .unwrap()
+        .parse()
+        .expect("address");
+
+    let submit_body =
+        br#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}, "options": {"modes": 3}}}"#
+            .to_vec();
+    let json = "Content-Type: application/json\r\nPrefer: respond-async\r\n".to_string();
+
+    // 1. Submissions.
+    let (subs_per_s, sub_lat, sub_bad) = {
+        let body = submit_body.clone();
+        let headers = json.clone();
+        hammer(addr, 16, 250, move |_| {
+            (
+                "POST".into(),
+                "/processes/modal/execution".into(),
+                headers.clone(),
+                body.clone(),
+            )
+        })
+        .await
+    };
+    // A job id to poll.
+    let mut conn = Conn::open(addr).await;
+    let (_, body) = conn
+        .request("POST", "/processes/modal/execution", &json, &submit_body)
+        .await;
+    let doc: serde_json::Value = serde_json::from_slice(&body).unwrap();
+    let job = doc["jobID"].as_str().unwrap().to_string();
+    tokio::time::sleep(Duration::from_secs(3)).await;
+
+    // 2. Status GETs on an idle server.
+    let path = format!("/jobs/{job}");
+    let (gets_per_s, get_lat, get_bad) = {
+        let path = path.clone();
+        hammer(addr, 16, 2000, move |_| {
+            ("GET".into(), path.clone(), String::new(), Vec::new())
+        })
+        .await
+    };
+
+    // 3. Status GETs while two long jobs keep both cores busy.
+    let (long_path, long_body) = long_job_body();
+    let mut long_ids = Vec::new();
+    for _ in 0..8 {
+        let (_, b) = conn.request("POST", &long_path, &json, &long_body).await;
+        let d: serde_json::Value = serde_json::from_slice(&b).unwrap();
+        long_ids.push(d["jobID"].as_str().unwrap().to_string());
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let (busy_per_s, busy_lat, busy_bad) = {
+        let path = path.clone();
+        hammer(addr, 16, 500, move |_| {
+            ("GET".into(), path.clone(), String::new(), Vec::new())
+        })
+        .await
+    };
+    let (_, b) = conn.request("GET", "/healthz", "", &[]).await;
+    let health: serde_json::Value = serde_json::from_slice(&b).unwrap();
+
+    println!("| measurement (16 keep-alive connections, loopback) | result |");
+    println!("| --- | --- |");
+    println!(
+        "| async submissions (`modal`, stored + queued) | {subs_per_s:.0} /s (p50 {:.2} ms, p99 {:.2} ms, {sub_bad} errors) |",
+        percentile(&sub_lat, 0.5),
+        percentile(&sub_lat, 0.99)
+    );
+    println!(
+        "| status GETs, idle workers | {gets_per_s:.0} /s (p50 {:.2} ms, p99 {:.2} ms, {get_bad} errors) |",
+        percentile(&get_lat, 0.5),
+        percentile(&get_lat, 0.99)
+    );
+    println!(
+        "| status GETs, both cores solving long jobs ({} running) | {busy_per_s:.0} /s (p50 {:.2} ms, p99 {:.2} ms, {busy_bad} errors) |",
+        health["running_jobs_here"],
+        percentile(&busy_lat, 0.5),
+        percentile(&busy_lat, 0.99)
+    );
+    for id in long_ids {
+        conn.request("DELETE", &format!("/jobs/{id}"), "", &[])
+            .await;
+    }
+    let _ = Command::new("kill").arg(child.id().to_string()).status();
+    let _ = child.wait();
+    let _ = std::fs::remove_dir_all(&dir);
+}
