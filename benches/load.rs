@@ -5,6 +5,7 @@
 //! 1. async submissions (`modal`, `Prefer: respond-async`) per second;
 //! 2. status GETs per second with p50/p99 latency;
 //! 3. status p99 while two long jobs keep both cores busy.
+//!
 //! Every loop is bounded in count and time and targets loopback only.
 
 use std::io::{BufRead, BufReader};

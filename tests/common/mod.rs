@@ -45,15 +45,16 @@ impl Drop for TempDir {
 
 /// A test configuration on `database`, port 0, two workers, fast heartbeats.
 pub fn test_config(database: &str) -> Config {
-    let mut c = Config::default();
-    c.bind = "127.0.0.1:0".into();
-    c.database = database.into();
-    c.workers = 2;
-    c.heartbeat_ms = 200;
-    c.lease_s = 2;
-    c.poll_interval_ms = 50;
-    c.shutdown_grace_s = 1;
-    c
+    Config {
+        bind: "127.0.0.1:0".into(),
+        database: database.into(),
+        workers: 2,
+        heartbeat_ms: 200,
+        lease_s: 2,
+        poll_interval_ms: 50,
+        shutdown_grace_s: 1,
+        ..Default::default()
+    }
 }
 
 /// Starts the real service.
@@ -85,10 +86,10 @@ impl Reply {
 
 fn decode_chunked(mut body: &[u8]) -> Vec<u8> {
     let mut out = Vec::new();
-    loop {
-        let Some(line_end) = body.windows(2).position(|w| w == b"\r\n") else {
-            break;
-        };
+    while let Some(line_end) = body.windows(2).position(|w| {
+        w == b"
+"
+    }) {
         let size = usize::from_str_radix(
             std::str::from_utf8(&body[..line_end])
                 .unwrap()
