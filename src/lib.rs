@@ -17,3 +17,4 @@ pub mod processes;
 pub mod server;
 
 pub use http::{router as app, AppState};
+pub mod pde;

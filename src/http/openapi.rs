@@ -49,6 +49,8 @@ impl Modify for BearerAuth {
         crate::processes::ar1_fit::Ar1FitResults,
         crate::processes::tower_drag::TowerDragInputs,
         crate::processes::tower_drag::TowerDragResults,
+        crate::processes::pde::PdeInputs,
+        crate::processes::pde::PdeResults,
     )),
     modifiers(&BearerAuth),
     tags(

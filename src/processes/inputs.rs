@@ -551,6 +551,16 @@ pub struct SeriesInput {
     pub time_step_s: Option<f64>,
 }
 
+/// A force PDF tabulated by the user (white forcing in the PDE): densities at increasing
+/// forces, interpolated linearly onto the force cells.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ForcePdfInput {
+    pub force_n: Vec<f64>,
+    /// 1/N, non-negative; normalised by the solver.
+    pub density: Vec<f64>,
+}
+
 /// `load`: exactly one of these members.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -560,6 +570,7 @@ pub enum LoadInput {
     Ar1(Ar1Input),
     TowerDrag(TowerDragInput),
     Series(SeriesInput),
+    ForcePdf(ForcePdfInput),
 }
 
 impl LoadInput {
@@ -571,6 +582,7 @@ impl LoadInput {
             Self::Ar1(_) => "ar1",
             Self::TowerDrag(_) => "tower_drag",
             Self::Series(_) => "series",
+            Self::ForcePdf(_) => "force_pdf",
         }
     }
 }

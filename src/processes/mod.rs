@@ -9,6 +9,7 @@ pub mod ar1_fit;
 pub mod documents;
 pub mod inputs;
 pub mod modal;
+pub mod pde;
 pub mod schema;
 pub mod tower_drag;
 pub mod validate;
@@ -59,6 +60,9 @@ pub enum ProcessError {
     /// The job was dismissed while running.
     #[error("cancelled")]
     Cancelled,
+    /// The solution left the grid: the domain must be widened.
+    #[error("{0}")]
+    DomainTooSmall(String),
 }
 
 impl ProcessError {
@@ -99,6 +103,12 @@ impl ProcessError {
             Self::Solver(e) => {
                 Problem::new("solver-failed", "Solver failed", 422).with_detail(e.to_string())
             }
+            Self::DomainTooSmall(detail) => Problem::new("domain-too-small", "Grid too small", 422)
+                .with_detail(detail.clone())
+                .with_errors(vec![FieldError::new(
+                    "/inputs/discretisation/grid",
+                    detail.clone(),
+                )]),
             Self::Cancelled => Problem::new("dismissed", "Job dismissed", 410)
                 .with_detail("the job was dismissed before it finished"),
         }
@@ -165,6 +175,7 @@ static PROCESSES: &[&dyn Process] = &[
     &analytic::AnalyticProcess,
     &ar1_fit::Ar1FitProcess,
     &tower_drag::TowerDragProcess,
+    &pde::PdeProcess,
 ];
 
 /// All processes, in the order `GET /processes` lists them.

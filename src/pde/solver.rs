@@ -1,0 +1,524 @@
+//! Stationary solvers for p = P p, Σp = 1: the thesis' power iteration, and restarted GMRES on
+//! (I − P + u 1ᵀ) p = u (u the warm start, so the constraint Σp = 1 is built in).
+//!
+//! The executor owns the iteration budget, tolerance, residual history, progress and
+//! cancellation; the operator only knows how to apply one step.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::Transition;
+
+/// How to find the fixed point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "method")]
+pub enum Method {
+    /// p ← P p / Σ(P p) (the thesis).
+    Power,
+    /// Restarted GMRES with `restart` Krylov vectors per cycle.
+    Gmres { restart: usize },
+}
+
+/// How the change per iteration is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Criterion {
+    /// Σ|P p − p| (probability moved per step).
+    L1,
+    /// √(mean (P p − p)²), the thesis' RMS change.
+    Rms,
+}
+
+/// Settings of the executor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SolverConfig {
+    pub method: Method,
+    pub criterion: Criterion,
+    pub tolerance: f64,
+    /// Operator applications allowed.
+    pub max_iterations: usize,
+    /// Fail when the probability on the domain's frame exceeds this fraction of the interior.
+    pub frame_limit: f64,
+}
+
+/// Why the solver stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    Converged,
+    MaxIterations,
+}
+
+/// What the solve did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Convergence {
+    /// Operator applications.
+    pub iterations: usize,
+    pub converged: bool,
+    pub termination: Termination,
+    /// Final residual in the configured criterion.
+    pub residual: f64,
+    /// (iteration, residual) pairs, at most a few hundred.
+    pub residual_history: Vec<(usize, f64)>,
+}
+
+/// Failures of a solve.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error("cancelled")]
+    Cancelled,
+    #[error("the probability on the domain's frame reached {frame_fraction:.3e} of the interior at iteration {iteration} (limit {limit:e}): widen the grid")]
+    OutOfDomain {
+        frame_fraction: f64,
+        limit: f64,
+        iteration: usize,
+    },
+    #[error("the iteration diverged (non-finite values) at iteration {iteration}")]
+    Diverged { iteration: usize },
+}
+
+/// Receives progress and says whether to stop.
+pub trait Observer {
+    /// Called after every operator application with the current residual estimate.
+    fn iteration(&self, iteration: usize, residual: f64);
+    fn cancelled(&self) -> bool;
+}
+
+const PAR_MIN: usize = 1 << 16;
+
+/// Dot product; in parallel over fixed chunks whose partial sums are added in order, so the
+/// result does not depend on the thread count or scheduling (jobs are reproducible).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() >= PAR_MIN {
+        let partial: Vec<f64> = a
+            .par_chunks(8192)
+            .zip(b.par_chunks(8192))
+            .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
+            .collect();
+        partial.iter().sum()
+    } else {
+        a.iter().zip(b).map(|(p, q)| p * q).sum()
+    }
+}
+
+/// y += alpha·x
+fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
+    if y.len() >= PAR_MIN {
+        y.par_chunks_mut(8192)
+            .zip(x.par_chunks(8192))
+            .for_each(|(ys, xs)| ys.iter_mut().zip(xs).for_each(|(a, b)| *a += alpha * b));
+    } else {
+        y.iter_mut().zip(x).for_each(|(a, b)| *a += alpha * b);
+    }
+}
+
+fn normalise(p: &mut [f64]) -> Option<f64> {
+    let total: f64 = p.iter().sum();
+    if !(total.is_finite() && total != 0.0) {
+        return None;
+    }
+    p.iter_mut().for_each(|x| *x /= total);
+    Some(total)
+}
+
+fn change(criterion: Criterion, p: &[f64], q: &[f64]) -> f64 {
+    match criterion {
+        Criterion::L1 => p.iter().zip(q).map(|(a, b)| (a - b).abs()).sum(),
+        Criterion::Rms => {
+            (p.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / p.len() as f64).sqrt()
+        }
+    }
+}
+
+struct History {
+    points: Vec<(usize, f64)>,
+    every: usize,
+}
+
+impl History {
+    fn new(max_iterations: usize) -> Self {
+        Self {
+            points: Vec::new(),
+            every: (max_iterations / 400).max(1),
+        }
+    }
+    fn record(&mut self, iteration: usize, residual: f64, force: bool) {
+        if force || iteration % self.every == 0 {
+            self.points.push((iteration, residual));
+        }
+    }
+}
+
+/// Finds the stationary density from `start`; `frame_fraction(p)` is the probability on the
+/// domain's frame over that of the interior.
+pub fn solve(
+    op: &dyn Transition,
+    start: Vec<f64>,
+    frame_fraction: &dyn Fn(&[f64]) -> f64,
+    config: &SolverConfig,
+    observer: &dyn Observer,
+) -> Result<(Vec<f64>, Convergence), SolveError> {
+    match config.method {
+        Method::Power => power(op, start, frame_fraction, config, observer),
+        Method::Gmres { restart } => {
+            gmres(op, start, frame_fraction, config, restart.max(2), observer)
+        }
+    }
+}
+
+fn check_frame(
+    p: &[f64],
+    frame_fraction: &dyn Fn(&[f64]) -> f64,
+    config: &SolverConfig,
+    iteration: usize,
+) -> Result<(), SolveError> {
+    let f = frame_fraction(p);
+    if f > config.frame_limit {
+        return Err(SolveError::OutOfDomain {
+            frame_fraction: f,
+            limit: config.frame_limit,
+            iteration,
+        });
+    }
+    Ok(())
+}
+
+fn power(
+    op: &dyn Transition,
+    mut p: Vec<f64>,
+    frame_fraction: &dyn Fn(&[f64]) -> f64,
+    config: &SolverConfig,
+    observer: &dyn Observer,
+) -> Result<(Vec<f64>, Convergence), SolveError> {
+    normalise(&mut p).ok_or(SolveError::Diverged { iteration: 0 })?;
+    let mut q = vec![0.0; p.len()];
+    let mut history = History::new(config.max_iterations);
+    let mut residual = f64::INFINITY;
+    for it in 1..=config.max_iterations {
+        op.apply(&p, &mut q);
+        normalise(&mut q).ok_or(SolveError::Diverged { iteration: it })?;
+        residual = change(config.criterion, &p, &q);
+        std::mem::swap(&mut p, &mut q);
+        let converged = residual < config.tolerance;
+        history.record(it, residual, converged);
+        observer.iteration(it, residual);
+        if observer.cancelled() {
+            return Err(SolveError::Cancelled);
+        }
+        if it % 50 == 0 || converged {
+            check_frame(&p, frame_fraction, config, it)?;
+        }
+        if converged {
+            return Ok((
+                p,
+                Convergence {
+                    iterations: it,
+                    converged: true,
+                    termination: Termination::Converged,
+                    residual,
+                    residual_history: history.points,
+                },
+            ));
+        }
+    }
+    check_frame(&p, frame_fraction, config, config.max_iterations)?;
+    Ok((
+        p,
+        Convergence {
+            iterations: config.max_iterations,
+            converged: false,
+            termination: Termination::MaxIterations,
+            residual,
+            residual_history: history.points,
+        },
+    ))
+}
+
+fn gmres(
+    op: &dyn Transition,
+    mut x: Vec<f64>,
+    frame_fraction: &dyn Fn(&[f64]) -> f64,
+    config: &SolverConfig,
+    restart: usize,
+    observer: &dyn Observer,
+) -> Result<(Vec<f64>, Convergence), SolveError> {
+    let n = x.len();
+    normalise(&mut x).ok_or(SolveError::Diverged { iteration: 0 })?;
+    let u = x.clone();
+    let mut scratch = vec![0.0; n];
+    // M v = v − P v + u Σv
+    let apply_m = |v: &[f64], out: &mut Vec<f64>| {
+        op.apply(v, out);
+        let s: f64 = v.iter().sum();
+        out.iter_mut()
+            .zip(v)
+            .zip(&u)
+            .for_each(|((o, vi), ui)| *o = vi - *o + ui * s);
+    };
+    let true_residual = |x: &[f64], scratch: &mut Vec<f64>| {
+        op.apply(x, scratch);
+        let mut px = scratch.clone();
+        normalise(&mut px);
+        change(config.criterion, x, &px)
+    };
+    let mut history = History::new(config.max_iterations);
+    let mut iterations = 1;
+    let mut residual = true_residual(&x, &mut scratch);
+    history.record(0, residual, true);
+    // The inner estimate is a 2-norm; stop a cycle once it implies the L1 target.
+    let inner_target = 0.5 * config.tolerance / (n as f64).sqrt();
+    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(restart + 1);
+    while residual >= config.tolerance && iterations < config.max_iterations {
+        apply_m(&x, &mut scratch);
+        let mut r: Vec<f64> = u.iter().zip(&scratch).map(|(a, b)| a - b).collect();
+        let beta = dot(&r, &r).sqrt();
+        if !beta.is_finite() {
+            return Err(SolveError::Diverged {
+                iteration: iterations,
+            });
+        }
+        if beta == 0.0 {
+            break;
+        }
+        r.iter_mut().for_each(|v| *v /= beta);
+        basis.clear();
+        basis.push(r);
+        let mut h = vec![vec![0.0; restart]; restart + 1];
+        let (mut cs, mut sn) = (vec![0.0; restart], vec![0.0; restart]);
+        let mut g = vec![0.0; restart + 1];
+        g[0] = beta;
+        let mut k_used = 0;
+        for k in 0..restart {
+            let mut w = vec![0.0; n];
+            apply_m(&basis[k], &mut w);
+            iterations += 1;
+            for (i, vi) in basis.iter().enumerate() {
+                let hik = dot(&w, vi);
+                h[i][k] = hik;
+                axpy(&mut w, -hik, vi);
+            }
+            let hn = dot(&w, &w).sqrt();
+            h[k + 1][k] = hn;
+            for i in 0..k {
+                let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                h[i][k] = t;
+            }
+            let denom = (h[k][k] * h[k][k] + h[k + 1][k] * h[k + 1][k]).sqrt();
+            if denom == 0.0 {
+                break;
+            }
+            cs[k] = h[k][k] / denom;
+            sn[k] = h[k + 1][k] / denom;
+            h[k][k] = denom;
+            h[k + 1][k] = 0.0;
+            g[k + 1] = -sn[k] * g[k];
+            g[k] *= cs[k];
+            k_used = k + 1;
+            let estimate = g[k + 1].abs();
+            observer.iteration(iterations, estimate * (n as f64).sqrt());
+            if observer.cancelled() {
+                return Err(SolveError::Cancelled);
+            }
+            if estimate < inner_target || hn == 0.0 || iterations >= config.max_iterations {
+                break;
+            }
+            w.iter_mut().for_each(|v| *v /= hn);
+            basis.push(w);
+        }
+        // y = H⁻¹ g (upper triangular), x += V y.
+        let mut y = vec![0.0; k_used];
+        for i in (0..k_used).rev() {
+            let s: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
+            y[i] = (g[i] - s) / h[i][i];
+        }
+        for (yi, vi) in y.iter().zip(&basis) {
+            axpy(&mut x, *yi, vi);
+        }
+        normalise(&mut x).ok_or(SolveError::Diverged {
+            iteration: iterations,
+        })?;
+        residual = true_residual(&x, &mut scratch);
+        iterations += 1;
+        history.record(iterations, residual, true);
+        check_frame(&x, frame_fraction, config, iterations)?;
+    }
+    let converged = residual < config.tolerance;
+    Ok((
+        x,
+        Convergence {
+            iterations,
+            converged,
+            termination: if converged {
+                Termination::Converged
+            } else {
+                Termination::MaxIterations
+            },
+            residual,
+            residual_history: history.points,
+        },
+    ))
+}
+
+/// A chain aggregated into blocks for [`solve_aggregated`]: row-major `blocks × blocks`
+/// transition probabilities (`matrix[dest · blocks + src]`) and the band that holds them.
+#[derive(Debug, Clone)]
+pub struct Coarse {
+    pub blocks: usize,
+    pub matrix: Vec<f64>,
+    /// Largest dest − src and src − dest over the nonzeros.
+    pub lower: usize,
+    pub upper: usize,
+}
+
+/// An operator that can build its coarse chain (iterative aggregation–disaggregation).
+pub trait Aggregate: Transition {
+    /// Number of blocks and the block of every cell.
+    fn blocks(&self) -> (usize, &[u32]);
+    /// The chain aggregated with weights `p`, given each block's probability `mass`
+    /// (uniform weights in blocks without mass).
+    fn aggregate(&self, p: &[f64], mass: &[f64]) -> Coarse;
+}
+
+/// Stationary vector of a column-stochastic chain (row-major `c[i·n + j]` = P(j → i)) whose
+/// nonzeros lie within a band: the most probable state (by `guess`) is fixed to 1 and the
+/// remaining system, column diagonally dominant, is eliminated in band storage without
+/// pivoting. Removing the pivot row and column can only narrow the band.
+fn coarse_stationary(coarse: &Coarse, guess: &[f64]) -> Option<Vec<f64>> {
+    let (c, n) = (&coarse.matrix, coarse.blocks);
+    let pivot = (0..n).max_by(|&a, &b| guess[a].total_cmp(&guess[b]))?;
+    let (lower, upper) = (coarse.lower, coarse.upper);
+    // Reduced indices skip the pivot.
+    let m = n - 1;
+    let red = |k: usize| if k < pivot { k } else { k + 1 };
+    let width = lower + upper + 1;
+    // band[r][d] = A[r][r − lower + d]; fill stays within [r − lower, r + upper + lower].
+    let w = width + lower;
+    let mut band = vec![0.0; m * w];
+    let mut rhs = vec![0.0; m];
+    for r in 0..m {
+        let i = red(r);
+        rhs[r] = c[i * n + pivot];
+        let lo = r.saturating_sub(lower);
+        let hi = (r + upper).min(m - 1);
+        for col in lo..=hi {
+            let j = red(col);
+            let a = if i == j { 1.0 } else { 0.0 } - c[i * n + j];
+            band[r * w + (col + lower - r)] = a;
+        }
+    }
+    let at = |r: usize, col: usize| r * w + (col + lower - r);
+    for k in 0..m {
+        let pivot_value = band[at(k, k)];
+        if pivot_value.abs() < 1e-300 {
+            return None;
+        }
+        let last_row = (k + lower).min(m - 1);
+        let last_col = (k + upper + lower).min(m - 1);
+        for r in k + 1..=last_row {
+            let f = band[at(r, k)] / pivot_value;
+            if f == 0.0 {
+                continue;
+            }
+            band[at(r, k)] = 0.0;
+            for col in k + 1..=last_col {
+                band[at(r, col)] -= f * band[at(k, col)];
+            }
+            rhs[r] -= f * rhs[k];
+        }
+    }
+    let mut z = vec![0.0; m];
+    for r in (0..m).rev() {
+        let last_col = (r + upper + lower).min(m - 1);
+        let s: f64 = (r + 1..=last_col)
+            .map(|col| band[at(r, col)] * z[col])
+            .sum();
+        z[r] = (rhs[r] - s) / band[at(r, r)];
+    }
+    let mut full = vec![0.0; n];
+    for r in 0..m {
+        full[red(r)] = z[r].max(0.0);
+    }
+    full[pivot] = 1.0;
+    let total: f64 = full.iter().sum();
+    full.iter_mut().for_each(|v| *v /= total);
+    Some(full)
+}
+
+/// Iterative aggregation–disaggregation (Takahashi; Koury–McAllister–Stewart): solve the
+/// aggregated chain exactly, rescale each block to its coarse probability, then `smoothing`
+/// steps of the fine operator. The slow, smooth modes that stall power iteration are removed
+/// on the coarse level.
+pub fn solve_aggregated(
+    op: &dyn Aggregate,
+    mut p: Vec<f64>,
+    frame_fraction: &dyn Fn(&[f64]) -> f64,
+    config: &SolverConfig,
+    smoothing: usize,
+    observer: &dyn Observer,
+) -> Result<(Vec<f64>, Convergence), SolveError> {
+    normalise(&mut p).ok_or(SolveError::Diverged { iteration: 0 })?;
+    let mut q = vec![0.0; p.len()];
+    let mut history = History::new(config.max_iterations);
+    let mut iterations = 0;
+    let mut residual = f64::INFINITY;
+    let (blocks, block_of) = op.blocks();
+    let mut count = vec![0usize; blocks];
+    for &b in block_of {
+        count[b as usize] += 1;
+    }
+    while iterations < config.max_iterations {
+        let mut mass = vec![0.0; blocks];
+        for (cell, &b) in block_of.iter().enumerate() {
+            mass[b as usize] += p[cell];
+        }
+        let coarse = op.aggregate(&p, &mass);
+        if let Some(z) = coarse_stationary(&coarse, &mass) {
+            for (cell, &b) in block_of.iter().enumerate() {
+                let b = b as usize;
+                p[cell] = if mass[b] > 0.0 {
+                    p[cell] * z[b] / mass[b]
+                } else {
+                    z[b] / count[b] as f64
+                };
+            }
+            normalise(&mut p).ok_or(SolveError::Diverged {
+                iteration: iterations,
+            })?;
+        }
+        for _ in 0..smoothing.max(1) {
+            op.apply(&p, &mut q);
+            normalise(&mut q).ok_or(SolveError::Diverged {
+                iteration: iterations,
+            })?;
+            residual = change(config.criterion, &p, &q);
+            std::mem::swap(&mut p, &mut q);
+            iterations += 1;
+            observer.iteration(iterations, residual);
+            if observer.cancelled() {
+                return Err(SolveError::Cancelled);
+            }
+        }
+        let converged = residual < config.tolerance;
+        history.record(iterations, residual, true);
+        check_frame(&p, frame_fraction, config, iterations)?;
+        if converged {
+            break;
+        }
+    }
+    let converged = residual < config.tolerance;
+    Ok((
+        p,
+        Convergence {
+            iterations,
+            converged,
+            termination: if converged {
+                Termination::Converged
+            } else {
+                Termination::MaxIterations
+            },
+            residual,
+            residual_history: history.points,
+        },
+    ))
+}

@@ -1,0 +1,89 @@
+//! Marginals, moments and the frame probability of a density on the cells.
+
+use super::grid::Axis;
+
+/// The state grid: (x, ẋ) or (x, ẋ, F), laid out `f·n_x·n_v + i·n_v + j`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateGrid {
+    pub x: Axis,
+    pub v: Axis,
+    pub f: Option<Axis>,
+}
+
+impl StateGrid {
+    pub fn plane(&self) -> usize {
+        self.x.cells * self.v.cells
+    }
+    pub fn slices(&self) -> usize {
+        self.f.map_or(1, |f| f.cells)
+    }
+    pub fn len(&self) -> usize {
+        self.plane() * self.slices()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Joint (x, ẋ) probabilities, summed over F.
+    pub fn joint(&self, p: &[f64]) -> Vec<f64> {
+        let n2 = self.plane();
+        let mut joint = vec![0.0; n2];
+        for slice in p.chunks(n2) {
+            joint.iter_mut().zip(slice).for_each(|(a, b)| *a += b);
+        }
+        joint
+    }
+
+    /// Marginal probabilities of x, ẋ and F.
+    pub fn marginals(&self, p: &[f64]) -> (Vec<f64>, Vec<f64>, Option<Vec<f64>>) {
+        let joint = self.joint(p);
+        let nv = self.v.cells;
+        let px = joint.chunks(nv).map(|r| r.iter().sum()).collect();
+        let mut pv = vec![0.0; nv];
+        for row in joint.chunks(nv) {
+            pv.iter_mut().zip(row).for_each(|(a, b)| *a += b);
+        }
+        let pf = self
+            .f
+            .map(|_| p.chunks(self.plane()).map(|s| s.iter().sum()).collect());
+        (px, pv, pf)
+    }
+
+    /// Probability on cells at the edge of any axis over that of the interior.
+    pub fn frame_fraction(&self, p: &[f64]) -> f64 {
+        let (nx, nv, nf) = (self.x.cells, self.v.cells, self.slices());
+        let mut frame = 0.0;
+        let mut total = 0.0;
+        for (f, slice) in p.chunks(self.plane()).enumerate() {
+            let f_edge = self.f.is_some() && (f == 0 || f == nf - 1);
+            for (i, row) in slice.chunks(nv).enumerate() {
+                let row_sum: f64 = row.iter().sum();
+                total += row_sum;
+                if f_edge || i == 0 || i == nx - 1 {
+                    frame += row_sum;
+                } else {
+                    frame += row[0] + row[nv - 1];
+                }
+            }
+        }
+        let interior = total - frame;
+        if interior <= 0.0 {
+            f64::INFINITY
+        } else {
+            frame.abs() / interior
+        }
+    }
+}
+
+/// Mean and standard deviation of probabilities `p` at `centres`.
+pub fn moments(centres: &[f64], p: &[f64]) -> (f64, f64) {
+    let total: f64 = p.iter().sum();
+    let mean = centres.iter().zip(p).map(|(c, q)| c * q).sum::<f64>() / total;
+    let var = centres
+        .iter()
+        .zip(p)
+        .map(|(c, q)| (c - mean).powi(2) * q)
+        .sum::<f64>()
+        / total;
+    (mean, var.max(0.0).sqrt())
+}
