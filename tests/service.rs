@@ -575,3 +575,175 @@ async fn served_openapi_matches_the_committed_document() {
     }
     s.stop().await;
 }
+
+/// A PDE job that runs until it is stopped (its tolerance cannot be met).
+fn endless_pde() -> Value {
+    json!({"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+                      "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
+                      "options": {"solver": "power", "tolerance": 1e-300, "max_iterations": 1000000}}})
+}
+
+/// A PDE job of a few seconds.
+fn long_pde() -> Value {
+    json!({"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+                      "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
+                      "options": {"solver": "power", "tolerance": 1e-12}}})
+}
+
+async fn wait_running(addr: std::net::SocketAddr, id: &str) {
+    let t0 = std::time::Instant::now();
+    loop {
+        let s = get(addr, &format!("/jobs/{id}")).await.json();
+        let iterating = s["message"]
+            .as_str()
+            .is_some_and(|m| m.starts_with("iteration"));
+        if s["status"] == "running" && iterating {
+            return;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(30), "job never ran: {s}");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dismissing_a_running_job_stops_its_solver_within_a_second() {
+    let dir = TempDir::new("dismiss-running");
+    let s = server(test_config(&dir.database())).await;
+    let r = execute(s.addr, "pde", &endless_pde(), None).await;
+    assert_eq!(
+        r.status, 201,
+        "a long process answers asynchronously without Prefer"
+    );
+    let id = r.json()["jobID"].as_str().unwrap().to_string();
+    wait_running(s.addr, &id).await;
+    let progress = get(s.addr, &format!("/jobs/{id}")).await.json();
+    assert!(
+        progress["message"].as_str().unwrap().contains("iteration"),
+        "{progress}"
+    );
+    let t0 = std::time::Instant::now();
+    let d = send(s.addr, "DELETE", &format!("/jobs/{id}"), &[], None).await;
+    assert_eq!(d.status, 200);
+    assert_eq!(d.json()["status"], "dismissed");
+    loop {
+        let h = get(s.addr, "/healthz").await.json();
+        if h["running_jobs_here"] == 0 {
+            break;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_millis(1500),
+            "the solver still runs after {:?}",
+            t0.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    assert_eq!(
+        get(s.addr, &format!("/jobs/{id}")).await.json()["status"],
+        "dismissed"
+    );
+    assert_eq!(
+        get(s.addr, &format!("/jobs/{id}/results")).await.status,
+        410
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_graceful_stop_mid_job_requeues_it_and_the_next_server_finishes_it_identically() {
+    let dir = TempDir::new("graceful");
+    let body = long_pde();
+    let expected = run_to_completion("pde", &body["inputs"], &Silent).unwrap();
+    let s = server(test_config(&dir.database())).await;
+    let id = execute(s.addr, "pde", &body, Some("respond-async"))
+        .await
+        .json()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    wait_running(s.addr, &id).await;
+    s.stop().await;
+    let store = Store::open(&dir.database(), 2).await.unwrap();
+    let job = store.get(&id).await.unwrap().unwrap();
+    assert_eq!(
+        job.status.as_str(),
+        "accepted",
+        "shutdown put it back: {job:?}"
+    );
+    store.close().await;
+    let s = server(test_config(&dir.database())).await;
+    let done = wait_terminal(s.addr, &id, Duration::from_secs(120)).await;
+    assert_eq!(done["status"], "successful");
+    let mut got = get(s.addr, &format!("/jobs/{id}/results")).await.json();
+    let mut want = expected.clone();
+    // Wall-clock seconds differ between runs; everything else is identical.
+    got["convergence"]["seconds"] = json!(0);
+    want["convergence"]["seconds"] = json!(0);
+    assert!(
+        got == want,
+        "the resumed job's result differs from a clean run"
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigkill_of_a_spawned_server_mid_job_loses_nothing() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let dir = TempDir::new("sigkill");
+    let body = long_pde();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .args([
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--database",
+            &dir.database(),
+            "--workers",
+            "1",
+        ])
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr: std::net::SocketAddr = line.trim().rsplit("//").next().unwrap().parse().unwrap();
+    let id = execute(addr, "pde", &body, Some("respond-async"))
+        .await
+        .json()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let queued = execute(addr, "modal", &cases()[0].1, Some("respond-async"))
+        .await
+        .json()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    wait_running(addr, &id).await;
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let expected = run_to_completion("pde", &body["inputs"], &Silent).unwrap();
+    let s = server(test_config(&dir.database())).await;
+    for job in [&id, &queued] {
+        assert_eq!(
+            wait_terminal(s.addr, job, Duration::from_secs(120)).await["status"],
+            "successful"
+        );
+    }
+    let info = get(s.addr, &format!("/jobs/{id}")).await.json();
+    assert_eq!(info["attempts"], 2);
+    let mut got = get(s.addr, &format!("/jobs/{id}/results")).await.json();
+    let mut want = expected;
+    got["convergence"]["seconds"] = json!(0);
+    want["convergence"]["seconds"] = json!(0);
+    assert!(
+        got == want,
+        "the re-run after SIGKILL differs from a clean run"
+    );
+    s.stop().await;
+}
