@@ -122,11 +122,14 @@ where
     (all.len() as f64 / secs, all, failures)
 }
 
-/// The long job of phase 3: a PDE solve when that process exists, else the heaviest AR(1) fit.
+/// The long job of phase 3: a PDE solve that runs until dismissed.
 fn long_job_body() -> (String, Vec<u8>) {
     (
-        "/processes/ar1-fit/execution".into(),
-        br#"{"inputs": {"load": {"wind": {"v_ref_m_per_s": 16}}, "options": {"fit_points": 1000001}}}"#.to_vec(),
+        "/processes/pde/execution".into(),
+        br#"{"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+             "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
+             "options": {"solver": "power", "tolerance": 1e-300, "max_iterations": 1000000}}}"#
+            .to_vec(),
     )
 }
 
@@ -201,12 +204,12 @@ async fn main() {
     // 3. Status GETs while two long jobs keep both cores busy.
     let (long_path, long_body) = long_job_body();
     let mut long_ids = Vec::new();
-    for _ in 0..8 {
+    for _ in 0..2 {
         let (_, b) = conn.request("POST", &long_path, &json, &long_body).await;
         let d: serde_json::Value = serde_json::from_slice(&b).unwrap();
         long_ids.push(d["jobID"].as_str().unwrap().to_string());
     }
-    tokio::time::sleep(Duration::from_millis(300)).await;
+    tokio::time::sleep(Duration::from_millis(1500)).await;
     let (busy_per_s, busy_lat, busy_bad) = {
         let path = path.clone();
         hammer(addr, 16, 500, move |_| {
