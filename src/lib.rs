@@ -17,4 +17,5 @@ pub mod processes;
 pub mod server;
 
 pub use http::{router as app, AppState};
+pub mod montecarlo;
 pub mod pde;

@@ -51,6 +51,8 @@ impl Modify for BearerAuth {
         crate::processes::tower_drag::TowerDragResults,
         crate::processes::pde::PdeInputs,
         crate::processes::pde::PdeResults,
+        crate::processes::monte_carlo::MonteCarloInputs,
+        crate::processes::monte_carlo::MonteCarloResults,
     )),
     modifiers(&BearerAuth),
     tags(

@@ -176,6 +176,8 @@ pub struct TowerModel {
 #[derive(Debug, Clone)]
 pub struct TowerAnalysis {
     pub lumped: LumpedTower,
+    /// The condensed lateral stiffness, N/m.
+    pub stiffness: nalgebra::DMatrix<f64>,
     pub modal: ModalAnalysis,
     pub top_flexibility_m_per_n: f64,
     pub warnings: Vec<String>,
@@ -214,6 +216,7 @@ impl TowerModel {
         let n = self.dofs;
         Ok(TowerAnalysis {
             lumped,
+            stiffness: k,
             modal,
             top_flexibility_m_per_n: flex[(n - 1, n - 1)],
             warnings,

@@ -9,6 +9,7 @@ pub mod ar1_fit;
 pub mod documents;
 pub mod inputs;
 pub mod modal;
+pub mod monte_carlo;
 pub mod pde;
 pub mod schema;
 pub mod tower_drag;
@@ -176,6 +177,7 @@ static PROCESSES: &[&dyn Process] = &[
     &ar1_fit::Ar1FitProcess,
     &tower_drag::TowerDragProcess,
     &pde::PdeProcess,
+    &monte_carlo::MonteCarloProcess,
 ];
 
 /// All processes, in the order `GET /processes` lists them.
