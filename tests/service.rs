@@ -747,3 +747,54 @@ async fn sigkill_of_a_spawned_server_mid_job_loses_nothing() {
     );
     s.stop().await;
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn presets_inputs_etags_and_dashboard_assets() {
+    let dir = TempDir::new("dashboard");
+    let s = server(test_config(&dir.database())).await;
+    let presets = get(s.addr, "/presets").await.json();
+    assert_eq!(
+        presets["load_cases_iec_class_b"].as_array().unwrap().len(),
+        15
+    );
+    assert_eq!(presets["load_cases_iec_class_b"][9]["v_ref_m_per_s"], 20.0);
+    let body = cases()[0].1.clone();
+    let r = execute(s.addr, "modal", &body, Some("respond-sync")).await;
+    let id = r
+        .header("location")
+        .unwrap()
+        .trim_start_matches("/jobs/")
+        .to_string();
+    assert_eq!(
+        get(s.addr, &format!("/jobs/{id}/inputs")).await.json(),
+        body["inputs"]
+    );
+    for path in [format!("/jobs/{id}"), "/jobs".to_string()] {
+        let first = get(s.addr, &path).await;
+        let tag = first.header("etag").unwrap().to_string();
+        let again = send(s.addr, "GET", &path, &[("If-None-Match", &tag)], None).await;
+        assert_eq!(again.status, 304, "{path}");
+        assert!(again.body.is_empty());
+    }
+    execute(s.addr, "modal", &body, Some("respond-sync")).await;
+    let list = get(s.addr, "/jobs").await;
+    assert_eq!(
+        list.json()["numberMatched"],
+        2,
+        "a change gives a new ETag and body"
+    );
+    for (path, media) in [
+        ("/dashboard/app.js", "text/javascript"),
+        ("/dashboard/app.css", "text/css"),
+        ("/dashboard/vendor/uPlot.iife.min.js", "text/javascript"),
+        ("/dashboard/vendor/uPlot.min.css", "text/css"),
+    ] {
+        let a = get(s.addr, path).await;
+        assert_eq!(a.status, 200, "{path}");
+        assert!(a.header("content-type").unwrap().starts_with(media));
+        assert!(a.body.len() > 1000, "{path}");
+    }
+    let page = send(s.addr, "GET", "/", &[("Accept", "text/html")], None).await;
+    assert!(page.body.contains("/dashboard/app.js") && !page.body.contains("https://"));
+    s.stop().await;
+}

@@ -173,12 +173,14 @@ fn page_link(filter: &ListFilter, offset: u64, rel: &str) -> Link {
         ("limit" = Option<u32>, Query, description = "Page size, 1-1000 (default 100)"),
         ("offset" = Option<u64>, Query, description = "Jobs to skip"),
     ),
-    responses((status = 200, body = JobList),
+    responses((status = 200, body = JobList, headers(("ETag" = String, description = "weak validator; send If-None-Match"))),
+              (status = 304, description = "Not modified since the ETag sent"),
               (status = 400, body = Problem, content_type = "application/problem+json")))]
 pub async fn list_jobs(
     State(state): State<AppState>,
+    headers: axum::http::HeaderMap,
     RawQuery(raw): RawQuery,
-) -> Result<Json<JobList>, ApiError> {
+) -> Result<Response, ApiError> {
     let filter = parse_filter(raw.as_deref())?;
     let (jobs, matched) = state.service.store.list(&filter).await?;
     let mut links = vec![page_link(&filter, filter.offset, "self")];
@@ -196,12 +198,15 @@ pub async fn list_jobs(
             "prev",
         ));
     }
-    Ok(Json(JobList {
-        number_returned: jobs.len(),
-        jobs: jobs.iter().map(StatusInfo::from_record).collect(),
-        links,
-        number_matched: matched,
-    }))
+    Ok(with_etag(
+        &headers,
+        &JobList {
+            number_returned: jobs.len(),
+            jobs: jobs.iter().map(StatusInfo::from_record).collect(),
+            links,
+            number_matched: matched,
+        },
+    ))
 }
 
 pub fn no_such_job(id: &str) -> ApiError {
@@ -214,7 +219,8 @@ pub fn no_such_job(id: &str) -> ApiError {
 /// One job's status.
 #[utoipa::path(get, path = "/jobs/{jobId}", tag = "jobs",
     params(("jobId" = String, Path, description = "The job id")),
-    responses((status = 200, body = StatusInfo),
+    responses((status = 200, body = StatusInfo, headers(("ETag" = String, description = "weak validator; send If-None-Match"))),
+              (status = 304, description = "Not modified since the ETag sent"),
               (status = 404, body = Problem, content_type = "application/problem+json")))]
 pub async fn get_job(
     State(state): State<AppState>,
@@ -291,6 +297,57 @@ pub async fn results_response(state: &AppState, job: &JobRecord) -> Result<Respo
                 .into())
         }
     }
+}
+
+/// The inputs a job was submitted with.
+#[utoipa::path(get, path = "/jobs/{jobId}/inputs", tag = "jobs",
+    params(("jobId" = String, Path, description = "The job id")),
+    responses((status = 200, description = "The execute request's `inputs`", body = Object),
+              (status = 404, body = Problem, content_type = "application/problem+json")))]
+pub async fn get_inputs(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, ApiError> {
+    let job = state
+        .service
+        .store
+        .get(&id)
+        .await?
+        .ok_or_else(|| no_such_job(&id))?;
+    let mut response = (StatusCode::OK, job.inputs).into_response();
+    response.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    Ok(response)
+}
+
+/// A JSON response with a weak ETag of its body; `304 Not Modified` when the client's
+/// `If-None-Match` already names it (cheap polling for the dashboard).
+pub fn with_etag<T: Serialize>(headers: &axum::http::HeaderMap, value: &T) -> Response {
+    use std::hash::{Hash, Hasher};
+    let body = serde_json::to_vec(value).unwrap_or_default();
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    body.hash(&mut hasher);
+    let tag = format!("W/\"{:016x}\"", hasher.finish());
+    let matches = headers
+        .get(header::IF_NONE_MATCH)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.split(',').any(|t| t.trim() == tag));
+    let mut response = if matches {
+        StatusCode::NOT_MODIFIED.into_response()
+    } else {
+        let mut r = (StatusCode::OK, body).into_response();
+        r.headers_mut().insert(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static("application/json"),
+        );
+        r
+    };
+    if let Ok(v) = HeaderValue::from_str(&tag) {
+        response.headers_mut().insert(header::ETAG, v);
+    }
+    response
 }
 
 /// Dismisses a job: a queued one never runs, a running one stops within about a second, a

@@ -179,3 +179,23 @@ pub async fn healthz(State(state): State<AppState>) -> Result<Json<Health>, ApiE
         workers: state.service.config.effective_workers(),
     }))
 }
+
+/// Built-in presets: the towers and the thesis' IEC class B load cases.
+#[derive(Debug, Serialize, ToSchema)]
+pub struct Presets {
+    pub towers: Vec<String>,
+    #[schema(value_type = Vec<Object>)]
+    pub load_cases_iec_class_b: Vec<crate::model::presets::LoadCase>,
+}
+
+#[utoipa::path(get, path = "/presets", tag = "landing",
+    responses((status = 200, body = Presets)))]
+pub async fn presets() -> Json<Presets> {
+    Json(Presets {
+        towers: crate::model::presets::TOWER_PRESETS
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        load_cases_iec_class_b: crate::model::presets::iec_class_b_load_cases().to_vec(),
+    })
+}

@@ -64,6 +64,7 @@ pub fn router(state: AppState) -> Router {
         .route("/", get(landing::landing))
         .route("/conformance", get(landing::conformance))
         .route("/healthz", get(landing::healthz))
+        .route("/presets", get(landing::presets))
         .route("/processes", get(processes::list_processes))
         .route("/processes/{process_id}", get(processes::get_process))
         .route(
@@ -76,10 +77,12 @@ pub fn router(state: AppState) -> Router {
             get(jobs::get_job).delete(jobs::dismiss_job),
         )
         .route("/jobs/{job_id}/results", get(jobs::get_results))
+        .route("/jobs/{job_id}/inputs", get(jobs::get_inputs))
         .method_not_allowed_fallback(problem::method_not_allowed)
         .route_layer(middleware::from_fn_with_state(state.clone(), require_token))
         .with_state(state);
-    api.merge(SwaggerUi::new("/api-docs").url("/openapi.json", openapi::document()))
+    api.merge(crate::dashboard::router())
+        .merge(SwaggerUi::new("/api-docs").url("/openapi.json", openapi::document()))
         .fallback(problem::not_found)
         .layer(
             TraceLayer::new_for_http().make_span_with(|req: &Request| {

@@ -1,0 +1,431 @@
+// stochtower dashboard: submit, watch and compare jobs. Plain JS + uPlot (vendored).
+"use strict";
+
+const $ = (sel) => document.querySelector(sel);
+const el = (tag, attrs = {}, ...children) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === "class") e.className = v;
+    else if (k.startsWith("on")) e.addEventListener(k.slice(2), v);
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) e.append(c);
+  return e;
+};
+
+async function api(path, options = {}) {
+  const headers = Object.assign({ Accept: "application/json" }, options.headers || {});
+  const r = await fetch(path, Object.assign({}, options, { headers }));
+  const type = r.headers.get("content-type") || "";
+  const body = r.status === 304 ? null : type.includes("json") ? await r.json() : await r.text();
+  return { status: r.status, body, etag: r.headers.get("etag") };
+}
+
+// JSON pointers (RFC 6901) into the inputs object.
+function getAt(obj, pointer) {
+  return pointer.split("/").slice(1).reduce((o, k) => (o == null ? undefined : o[k]), obj);
+}
+function setAt(obj, pointer, value) {
+  const keys = pointer.split("/").slice(1);
+  let o = obj;
+  keys.slice(0, -1).forEach((k) => { if (typeof o[k] !== "object" || o[k] === null) o[k] = {}; o = o[k]; });
+  o[keys[keys.length - 1]] = value;
+}
+
+const SDOF = { sdof: { mass_kg: 1, stiffness_n_per_m: 10, damping_ratio: 0.05 } };
+const sdofFields = [
+  { pointer: "/structure/sdof/mass_kg", label: "Mass", unit: "kg", range: "> 0" },
+  { pointer: "/structure/sdof/stiffness_n_per_m", label: "Stiffness", unit: "N/m", range: "> 0" },
+  { pointer: "/structure/sdof/damping_ratio", label: "Damping ratio", unit: "–", range: "0 < ζ < 1", step: 0.01 },
+];
+const PRESETS = [
+  {
+    id: "sdof-white", title: "SDOF, white noise (thesis §2.1.3)", processes: ["pde", "analytic", "monte-carlo"],
+    inputs: { structure: SDOF, load: { white_noise: { mean_n: 30, std_n: 5 } }, discretisation: { time_step_s: 0.05 } },
+    fields: [...sdofFields,
+      { pointer: "/load/white_noise/mean_n", label: "Mean force", unit: "N", range: "any" },
+      { pointer: "/load/white_noise/std_n", label: "Force std", unit: "N", range: "> 0" },
+      { pointer: "/discretisation/time_step_s", label: "Time step", unit: "s", range: "0 < Δt ≤ 10", step: 0.01 }],
+  },
+  {
+    id: "sdof-ar1", title: "SDOF, AR(1) force (φ = 0.7)", processes: ["pde", "analytic", "monte-carlo"],
+    inputs: { structure: SDOF, load: { ar1: { mean_n: 30, phi: 0.7, noise_variance_n2: 12.75 } } },
+    fields: [...sdofFields,
+      { pointer: "/load/ar1/mean_n", label: "Mean force", unit: "N", range: "any" },
+      { pointer: "/load/ar1/phi", label: "φ", unit: "–", range: "−1 < φ < 1", step: 0.01 },
+      { pointer: "/load/ar1/noise_variance_n2", label: "Noise variance", unit: "N²", range: "> 0" }],
+  },
+  {
+    id: "tower-lc", title: "NREL 5-MW tower, IEC class B load case", processes: ["analytic", "pde", "monte-carlo"],
+    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 20, turbulence_class: "B" } } },
+    fields: [
+      { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
+      { pointer: "/structure/mode", label: "Mode", unit: "–", range: "1 … 20", step: 1 },
+      { pointer: "/load/wind/forcing", label: "Forcing", unit: "", kind: "select", options: ["kaimal", "ar1", "white"] }],
+  },
+  {
+    id: "tower-drag", title: "Tower drag, load case 2", processes: ["tower-drag", "pde", "monte-carlo"],
+    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 },
+      load: { tower_drag: { v_ref_m_per_s: 4, sigma_v_m_per_s: 1.204, drag_coefficient: 0.3, air_density_kg_per_m3: 1.25, shear_exponent: 0.14, z_ref_m: 87.6 } } },
+    fields: [
+      { pointer: "/load/tower_drag/v_ref_m_per_s", label: "Mean wind", unit: "m/s", range: "0 < V ≤ 100" },
+      { pointer: "/load/tower_drag/sigma_v_m_per_s", label: "Turbulence σ_v", unit: "m/s", range: "0 < σ ≤ 50" },
+      { pointer: "/load/tower_drag/drag_coefficient", label: "Drag coefficient", unit: "–", range: "0 < C_D ≤ 10", step: 0.05 }],
+  },
+  {
+    id: "modal", title: "Modal analysis of the tower", processes: ["modal"],
+    inputs: { structure: { tower: "nrel5mw-thesis" }, discretisation: { dofs: 20, stiffness: "beam-fe", elements: 40 } },
+    fields: [
+      { pointer: "/discretisation/dofs", label: "DOFs", unit: "–", range: "1 … 200", step: 1 },
+      { pointer: "/discretisation/elements", label: "Beam elements", unit: "–", range: "multiple of DOFs, ≤ 800", step: 1 },
+      { pointer: "/discretisation/stiffness", label: "Stiffness", unit: "", kind: "select", options: ["beam-fe", "flexibility-matrix"] }],
+  },
+  {
+    id: "ar1-fit", title: "AR(1) fit to Kaimal (eq. 71)", processes: ["ar1-fit"],
+    inputs: { load: { wind: { v_ref_m_per_s: 16, turbulence_class: "B" } }, discretisation: { time_step_s: 0.05 } },
+    fields: [
+      { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
+      { pointer: "/discretisation/time_step_s", label: "Time step", unit: "s", range: "0 < Δt ≤ 10", step: 0.01 }],
+  },
+];
+
+const state = { preset: null, inputs: {}, loadCases: [], selected: null, etags: {}, jobs: [], results: null, compare: null };
+
+function renderPresets() {
+  const box = $("#presets");
+  box.textContent = "";
+  for (const p of PRESETS) {
+    box.append(el("button", { type: "button", "data-preset": p.id, "aria-pressed": String(state.preset === p), onclick: () => choosePreset(p) }, p.title));
+  }
+}
+
+function choosePreset(p) {
+  state.preset = p;
+  state.inputs = JSON.parse(JSON.stringify(p.inputs));
+  const sel = $("#process");
+  sel.textContent = "";
+  for (const id of p.processes) sel.append(el("option", { value: id }, id));
+  renderPresets();
+  renderFields();
+}
+
+function renderFields() {
+  const box = $("#fields");
+  box.textContent = "";
+  for (const f of state.preset.fields) {
+    const id = "in" + f.pointer.replaceAll("/", "-");
+    const hintId = id + "-hint";
+    const errId = id + "-err";
+    let input;
+    if (f.kind === "select") {
+      input = el("select", { id, "aria-describedby": `${hintId} ${errId}` });
+      for (const o of f.options) input.append(el("option", { value: o }, o));
+      input.value = getAt(state.inputs, f.pointer) ?? f.options[0];
+    } else if (f.kind === "loadcase") {
+      input = el("select", { id, "aria-describedby": `${hintId} ${errId}` });
+      for (const lc of state.loadCases) input.append(el("option", { value: lc.v_ref_m_per_s }, `LC${lc.load_case}: V = ${lc.v_ref_m_per_s} m/s, σ_v = ${lc.sigma_v_m_per_s} m/s`));
+      input.value = String(getAt(state.inputs, f.pointer));
+    } else {
+      input = el("input", { id, type: "number", step: f.step ?? "any", inputmode: "decimal", "aria-describedby": `${hintId} ${errId}` });
+      input.value = getAt(state.inputs, f.pointer);
+    }
+    input.dataset.pointer = f.pointer;
+    input.addEventListener("change", () => {
+      const raw = input.value;
+      const value = f.kind === "select" ? raw : raw === "" ? undefined : Number(raw);
+      setAt(state.inputs, f.pointer, value);
+      syncJson();
+    });
+    box.append(el("div", { class: "field" },
+      el("label", { for: id }, `${f.label}${f.unit ? " [" + f.unit + "]" : ""}`),
+      input,
+      el("div", { class: "hint", id: hintId }, f.range ? `valid: ${f.range}` : ""),
+      el("div", { class: "err", id: errId, role: "status" })));
+  }
+  syncJson();
+}
+
+function syncJson() { $("#json").value = JSON.stringify(state.inputs, null, 2); }
+
+function clearErrors() {
+  document.querySelectorAll(".field .err").forEach((e) => (e.textContent = ""));
+  document.querySelectorAll("[aria-invalid]").forEach((e) => e.removeAttribute("aria-invalid"));
+  const fe = $("#form-error");
+  fe.hidden = true;
+  fe.textContent = "";
+}
+
+function showProblem(problem) {
+  const rest = [];
+  for (const e of problem.errors || []) {
+    const input = [...document.querySelectorAll("#fields [data-pointer]")].find((i) => "/inputs" + i.dataset.pointer === e.pointer);
+    if (input) {
+      input.setAttribute("aria-invalid", "true");
+      document.getElementById(input.id + "-err").textContent = e.message;
+    } else rest.push(`${e.pointer}: ${e.message}`);
+  }
+  const fe = $("#form-error");
+  fe.textContent = `${problem.title} (${problem.status})${problem.detail ? ": " + problem.detail : ""}${rest.length ? "\n" + rest.join("\n") : ""}`;
+  fe.hidden = false;
+}
+
+async function submit(ev) {
+  ev.preventDefault();
+  clearErrors();
+  let inputs;
+  try { inputs = JSON.parse($("#json").value); } catch (e) { showProblem({ title: "Malformed JSON", status: 400, detail: String(e) }); return; }
+  state.inputs = inputs;
+  const process = $("#process").value;
+  const r = await api(`/processes/${process}/execution`, {
+    method: "POST", headers: { "Content-Type": "application/json", Prefer: "respond-async" }, body: JSON.stringify({ inputs }),
+  });
+  if (r.status === 201) { await refreshJobs(true); selectJob(r.body.jobID); }
+  else if (r.body && typeof r.body === "object") showProblem(r.body);
+  else showProblem({ title: "Request failed", status: r.status, detail: String(r.body) });
+}
+
+function badge(status) { return el("span", { class: `badge ${status}` }, status); }
+function shortTime(t) { return t ? new Date(t).toLocaleTimeString() : "–"; }
+
+async function refreshJobs(force) {
+  const q = new URLSearchParams({ limit: "30" });
+  if ($("#f-status").value) q.set("status", $("#f-status").value);
+  if ($("#f-process").value) q.set("processID", $("#f-process").value);
+  const path = `/jobs?${q}`;
+  const headers = !force && state.etags[path] ? { "If-None-Match": state.etags[path] } : {};
+  const r = await api(path, { headers });
+  if (r.status === 304 || r.status !== 200) return;
+  state.etags[path] = r.etag;
+  state.jobs = r.body.jobs;
+  const tb = $("#job-table tbody");
+  tb.textContent = "";
+  for (const j of state.jobs) {
+    const tr = el("tr", { tabindex: "0", "data-job": j.jobID, class: j.jobID === state.selected ? "selected" : "" },
+      el("td", {}, j.jobID.slice(0, 8)), el("td", {}, j.processID), el("td", {}, badge(j.status)),
+      el("td", {}, el("progress", { max: "100", value: String(j.progress), "aria-label": `progress ${j.progress} %` })),
+      el("td", {}, shortTime(j.created)));
+    tr.addEventListener("click", () => selectJob(j.jobID));
+    tr.addEventListener("keydown", (e) => { if (e.key === "Enter" || e.key === " ") { e.preventDefault(); selectJob(j.jobID); } });
+    tb.append(tr);
+  }
+  renderCompareOptions();
+}
+
+function renderCompareOptions() {
+  const sel = $("#compare");
+  const keep = sel.value;
+  sel.textContent = "";
+  sel.append(el("option", { value: "" }, "—"));
+  for (const j of state.jobs) {
+    if (j.status === "successful" && j.jobID !== state.selected && ["pde", "analytic", "monte-carlo"].includes(j.processID))
+      sel.append(el("option", { value: j.jobID }, `${j.processID} ${j.jobID.slice(0, 8)}`));
+  }
+  sel.value = keep;
+}
+
+let detailTimer = null;
+async function selectJob(id) {
+  state.selected = id;
+  state.results = null;
+  state.compare = null;
+  $("#compare").value = "";
+  document.querySelectorAll("#job-table tr").forEach((tr) => tr.classList.toggle("selected", tr.dataset.job === id));
+  $("#detail").hidden = false;
+  $("#results").textContent = "";
+  $("#problem").hidden = true;
+  const inputs = await api(`/jobs/${id}/inputs`);
+  $("#inputs").textContent = JSON.stringify(inputs.body, null, 2);
+  clearTimeout(detailTimer);
+  await pollDetail();
+}
+
+async function pollDetail() {
+  const id = state.selected;
+  const r = await api(`/jobs/${id}`);
+  if (r.status !== 200 || id !== state.selected) return;
+  const j = r.body;
+  const secs = j.started && j.finished ? ((new Date(j.finished) - new Date(j.started)) / 1000).toFixed(2) + " s" : "";
+  $("#detail-h").textContent = `Job ${j.jobID.slice(0, 8)} — ${j.processID}`;
+  const head = $("#detail-head");
+  head.textContent = "";
+  head.append(el("p", {}, badge(j.status), " ", el("progress", { max: "100", value: String(j.progress), "aria-label": "progress" }), ` ${j.progress} % — ${j.message || ""}`),
+    el("p", { class: "hint" }, `created ${shortTime(j.created)} · started ${shortTime(j.started)} · finished ${shortTime(j.finished)} ${secs ? "· ran " + secs : ""} · attempts ${j.attempts}`));
+  $("#dismiss").disabled = j.status === "dismissed";
+  if (j.status === "successful" && !state.results) {
+    const res = await api(`/jobs/${id}/results`);
+    state.results = res.body;
+    renderResults();
+  } else if (j.status === "failed") {
+    const res = await api(`/jobs/${id}/results`);
+    const p = $("#problem");
+    p.textContent = JSON.stringify(res.body, null, 2);
+    p.hidden = false;
+  }
+  if (j.status === "accepted" || j.status === "running") detailTimer = setTimeout(pollDetail, 700);
+}
+
+// ---- plots ----
+const COLORS = ["#0b63c4", "#d1495b", "#1a7f37", "#8b5cf6", "#e6a100"];
+function linePlot(title, xLabel, yLabel, x, series, opts = {}) {
+  const box = el("div", { class: "plot" }, el("h3", {}, title));
+  const width = Math.min(560, ($("#results").clientWidth || 900) - 20);
+  const data = [x, ...series.map((s) => s.y)];
+  const u = new uPlot({
+    width, height: 240, scales: { x: { time: false }, y: opts.logY ? { distr: 3 } : {} },
+    axes: [{ label: xLabel }, { label: yLabel, size: 70, values: opts.logY ? (u, vals) => vals.map((v) => (v == null ? "" : v.toExponential(0))) : undefined }],
+    series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.label, stroke: COLORS[i % COLORS.length], width: 1.6, dash: s.dash }))],
+  }, data, box);
+  box.dataset.plot = title;
+  return box;
+}
+
+function gaussian(x, m, s) { return x.map((v) => Math.exp(-0.5 * ((v - m) / s) ** 2) / (s * Math.sqrt(2 * Math.PI))); }
+
+function viridis(t) {
+  const stops = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
+  const p = Math.min(Math.max(t, 0), 1) * (stops.length - 1);
+  const i = Math.min(Math.floor(p), stops.length - 2), f = p - i;
+  return stops[i].map((c, k) => Math.round(c + f * (stops[i + 1][k] - c)));
+}
+
+function heatmap(joint) {
+  const nx = joint.x_m.length, nv = joint.v_m_per_s.length;
+  const box = el("div", { class: "plot" }, el("h3", {}, "Joint PDF f(x, ẋ)"));
+  const pad = 46, w = 420, h = 300;
+  const c = el("canvas", { width: String(w + pad + 10), height: String(h + pad), class: "heat", role: "img", "aria-label": "joint probability density of displacement and velocity" });
+  const ctx = c.getContext("2d");
+  let max = 0;
+  for (const row of joint.density) for (const d of row) max = Math.max(max, d);
+  const img = ctx.createImageData(w, h);
+  for (let py = 0; py < h; py++) for (let px = 0; px < w; px++) {
+    const i = Math.floor(px / w * nx), j = nv - 1 - Math.floor(py / h * nv);
+    const [r, g, b] = viridis(max > 0 ? joint.density[i][j] / max : 0);
+    const o = 4 * (py * w + px);
+    img.data[o] = r; img.data[o + 1] = g; img.data[o + 2] = b; img.data[o + 3] = 255;
+  }
+  ctx.putImageData(img, pad, 0);
+  ctx.fillStyle = "#1b1f24"; ctx.font = "11px system-ui";
+  ctx.fillText(`x [m]: ${joint.x_m[0].toPrecision(3)} … ${joint.x_m[nx - 1].toPrecision(3)}`, pad, h + 16);
+  ctx.save(); ctx.translate(12, h); ctx.rotate(-Math.PI / 2);
+  ctx.fillText(`ẋ [m/s]: ${joint.v_m_per_s[0].toPrecision(3)} … ${joint.v_m_per_s[nv - 1].toPrecision(3)}`, 0, 0);
+  ctx.restore();
+  box.append(c);
+  return box;
+}
+
+function table(rows) {
+  const t = el("table", { class: "moments" });
+  for (const [k, v] of rows) t.append(el("tr", {}, el("th", { scope: "row" }, k), el("td", {}, typeof v === "number" ? v.toPrecision(6) : String(v))));
+  return t;
+}
+
+function reference(r) {
+  if (r.process === "pde") return r.analytic;
+  if (r.process === "monte-carlo") return (r.analytic && (r.analytic.discrete_time || r.analytic.spectral)) || null;
+  if (r.process === "analytic") return { mean_m: r.displacement.mean_m, std_m: r.displacement.std_m, std_m_per_s: r.velocity.std_m_per_s };
+  return null;
+}
+
+function renderResults() {
+  const r = state.results;
+  const box = $("#results");
+  box.textContent = "";
+  const plots = el("div", { class: "plots" });
+  if (r.displacement && r.joint_pdf) {
+    const ref = reference(r);
+    const rows = [["mean x [m]", r.displacement.mean_m], ["std x [m]", r.displacement.std_m], ["std ẋ [m/s]", r.velocity.std_m_per_s]];
+    if (ref && r.process !== "analytic") rows.push(["Gaussian reference std x [m]", ref.std_m]);
+    if (r.convergence) rows.push(["iterations", r.convergence.iterations], ["residual", r.convergence.residual], ["solver", r.convergence.solver]);
+    if (r.samples) rows.push(["samples", r.samples]);
+    box.append(table(rows));
+    const x = r.displacement.pdf.x_m;
+    const series = [{ label: `${r.process} f(x)`, y: r.displacement.pdf.density }];
+    if (ref && ref.std_m) series.push({ label: "Gaussian (analytic)", y: gaussian(x, ref.mean_m, ref.std_m), dash: [6, 4] });
+    if (state.compare && state.compare.displacement) {
+      const other = state.compare.displacement.pdf;
+      series.push({ label: `compare ${state.compare.process}`, y: x.map((v) => interp(other.x_m, other.density, v)) });
+    }
+    plots.append(linePlot("Displacement PDF", "x [m]", "f(x) [1/m]", x, series));
+    const v = r.velocity.pdf.v_m_per_s;
+    const vs = [{ label: "f(ẋ)", y: r.velocity.pdf.density }];
+    if (ref && ref.std_m_per_s) vs.push({ label: "Gaussian (analytic)", y: gaussian(v, 0, ref.std_m_per_s), dash: [6, 4] });
+    plots.append(linePlot("Velocity PDF", "ẋ [m/s]", "f(ẋ) [s/m]", v, vs));
+    plots.append(heatmap(r.joint_pdf));
+    if (r.convergence && r.convergence.residual_history.length > 1) {
+      const h = r.convergence.residual_history;
+      plots.append(linePlot("PDE convergence", "iteration", "residual", h.map((p) => p[0]), [{ label: "residual", y: h.map((p) => Math.max(p[1], 1e-300)) }], { logY: true }));
+    }
+  } else if (r.process === "modal") {
+    box.append(table(r.modes.slice(0, 6).map((m) => [`mode ${m.mode}`, `${m.frequency_hz.toFixed(4)} Hz, M̃ = ${m.modal_mass_kg.toFixed(1)} kg, K̃ = ${m.modal_stiffness_n_per_m.toExponential(5)} N/m`])));
+    if (r.warnings.length) box.append(el("p", { class: "problem" }, r.warnings.join("\n")));
+    const z = [0, ...r.heights_m];
+    plots.append(linePlot("Mode shapes against height", "height [m]", "φ", z, r.modes.slice(0, 3).map((m) => ({ label: `mode ${m.mode} (${m.frequency_hz.toFixed(3)} Hz)`, y: [0, ...m.shape] }))));
+  } else if (r.process === "ar1-fit") {
+    box.append(table([["φ", r.phi], ["noise σ", r.noise_std], ["variance", r.variance], ["method", r.method]]));
+    const w = r.spectra.omega_rad_per_s.slice(1);
+    const s = [{ label: "AR(1)", y: r.spectra.ar1.slice(1) }];
+    if (r.spectra.target) s.unshift({ label: "Kaimal", y: r.spectra.target.slice(1) });
+    plots.append(linePlot("Kaimal vs AR(1) spectrum", "ω [rad/s]", "S(ω)", w, s, { logY: true }));
+  } else if (r.process === "tower-drag") {
+    box.append(table([["Â [N/(m/s)²]", r.a], ["B̂ [N/(m/s)]", r.b], ["Ĉ [N]", r.c], ["r_c [N]", r.r_c_n], ["mean [N]", r.mean_n], ["std [N]", r.std_n]]));
+    plots.append(linePlot("PDF of the modal drag force", "R [N]", "f(R) [1/N]", r.pdf.r_n, [{ label: "f(R)", y: r.pdf.density }]));
+  }
+  box.append(plots);
+}
+
+function interp(xs, ys, v) {
+  if (v <= xs[0] || v >= xs[xs.length - 1]) return 0;
+  let lo = 0, hi = xs.length - 1;
+  while (hi - lo > 1) { const m = (lo + hi) >> 1; if (xs[m] <= v) lo = m; else hi = m; }
+  const t = (v - xs[lo]) / (xs[hi] - xs[lo]);
+  return ys[lo] * (1 - t) + ys[hi] * t;
+}
+
+function download(name, text, type) {
+  const a = el("a", { href: URL.createObjectURL(new Blob([text], { type })), download: name });
+  document.body.append(a); a.click(); a.remove();
+}
+
+function csv(r) {
+  if (r.displacement) {
+    const lines = ["x_m,displacement_density,v_m_per_s,velocity_density"];
+    const n = Math.max(r.displacement.pdf.x_m.length, r.velocity.pdf.v_m_per_s.length);
+    for (let i = 0; i < n; i++) lines.push([r.displacement.pdf.x_m[i] ?? "", r.displacement.pdf.density[i] ?? "", r.velocity.pdf.v_m_per_s[i] ?? "", r.velocity.pdf.density[i] ?? ""].join(","));
+    return lines.join("\n");
+  }
+  if (r.modes) return ["height_m," + r.modes.map((m) => `mode${m.mode}`).join(","), ...r.heights_m.map((z, i) => [z, ...r.modes.map((m) => m.shape[i])].join(","))].join("\n");
+  if (r.spectra) return ["omega_rad_per_s,target,ar1", ...r.spectra.omega_rad_per_s.map((w, i) => [w, r.spectra.target ? r.spectra.target[i] : "", r.spectra.ar1[i]].join(","))].join("\n");
+  if (r.pdf && r.pdf.r_n) return ["r_n,density", ...r.pdf.r_n.map((x, i) => `${x},${r.pdf.density[i]}`)].join("\n");
+  return "";
+}
+
+async function init() {
+  const presets = await api("/presets");
+  state.loadCases = presets.status === 200 ? presets.body.load_cases_iec_class_b : [];
+  const procs = await api("/processes");
+  for (const p of procs.body.processes) $("#f-process").append(el("option", { value: p.id }, p.id));
+  choosePreset(PRESETS[0]);
+  $("#form").addEventListener("submit", submit);
+  $("#json").addEventListener("change", () => { try { state.inputs = JSON.parse($("#json").value); renderFieldsValues(); } catch (_) { /* shown on submit */ } });
+  $("#f-status").addEventListener("change", () => refreshJobs(true));
+  $("#f-process").addEventListener("change", () => refreshJobs(true));
+  $("#dismiss").addEventListener("click", async () => { if (state.selected) { await api(`/jobs/${state.selected}`, { method: "DELETE" }); await refreshJobs(true); pollDetail(); } });
+  $("#dl-json").addEventListener("click", () => state.results && download(`${state.selected}.json`, JSON.stringify(state.results, null, 2), "application/json"));
+  $("#dl-csv").addEventListener("click", () => state.results && download(`${state.selected}.csv`, csv(state.results), "text/csv"));
+  $("#compare").addEventListener("change", async () => {
+    const id = $("#compare").value;
+    state.compare = id ? (await api(`/jobs/${id}/results`)).body : null;
+    if (state.results) renderResults();
+  });
+  await refreshJobs(true);
+  setInterval(() => refreshJobs(false), 1500);
+}
+
+function renderFieldsValues() {
+  for (const input of document.querySelectorAll("#fields [data-pointer]")) {
+    const v = getAt(state.inputs, input.dataset.pointer);
+    if (v !== undefined) input.value = String(v);
+  }
+}
+
+init();

@@ -1,0 +1,89 @@
+// Real-browser test of the dashboard: starts `stochtower serve` on a free port with a
+// temporary database, submits a PDE job through the form, waits for it, checks the plots and
+// the console, and saves a screenshot. Needs Debian's Chromium at /usr/bin/chromium (or
+// CHROMIUM) and the debug binary (`cargo test` builds it, or STOCHTOWER_BIN).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { spawn } from "node:child_process";
+import { mkdtempSync, rmSync, mkdirSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, dirname } from "node:path";
+import { fileURLToPath } from "node:url";
+import { createInterface } from "node:readline";
+import { chromium } from "playwright-core";
+
+const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const binary = process.env.STOCHTOWER_BIN || join(root, "target", "debug", "stochtower");
+let server, base, browser, dir;
+
+before(async () => {
+  dir = mkdtempSync(join(tmpdir(), "stochtower-browser-"));
+  server = spawn(binary, ["serve", "--bind", "127.0.0.1:0", "--database", join(dir, "jobs.db"), "--workers", "2"], {
+    env: { ...process.env, RUST_LOG: "warn" }, stdio: ["ignore", "pipe", "inherit"],
+  });
+  base = await new Promise((resolve, reject) => {
+    const lines = createInterface({ input: server.stdout });
+    lines.on("line", (l) => { const m = l.match(/(http:\/\/\S+)/); if (m) resolve(m[1]); });
+    server.on("exit", (code) => reject(new Error(`stochtower exited with ${code}`)));
+  });
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+      "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic"],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill("SIGTERM");
+  rmSync(dir, { recursive: true, force: true });
+});
+
+test("a PDE job submitted through the form finishes and its plots render", async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const problems = [];
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  page.on("pageerror", (e) => problems.push(String(e)));
+  await page.goto(base + "/", { waitUntil: "networkidle" });
+  assert.equal(await page.title(), "stochtower");
+  await page.getByRole("button", { name: "SDOF, white noise (thesis §2.1.3)" }).click();
+  await page.getByLabel("Process", { exact: true }).selectOption("pde");
+
+  // Invalid input: the server's problem appears next to the field.
+  await page.getByLabel("Mass [kg]").fill("-1");
+  await page.getByLabel("Mass [kg]").dispatchEvent("change");
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForFunction(() => document.getElementById("in-structure-sdof-mass_kg-err").textContent.includes("positive"));
+  assert.equal(await page.getByLabel("Mass [kg]").getAttribute("aria-invalid"), "true");
+
+  await page.getByLabel("Mass [kg]").fill("1");
+  await page.getByLabel("Mass [kg]").dispatchEvent("change");
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  await page.waitForSelector('[data-plot="Displacement PDF"] canvas');
+  await page.waitForSelector('[data-plot="PDE convergence"] canvas');
+  const heat = await page.$eval("canvas.heat", (c) => {
+    const d = c.getContext("2d").getImageData(60, 20, 300, 250).data;
+    const values = new Set();
+    for (let i = 0; i < d.length; i += 4 * 97) values.add(d[i] * 65536 + d[i + 1] * 256 + d[i + 2]);
+    return values.size;
+  });
+  assert.ok(heat > 5, `the heatmap is blank (${heat} colours)`);
+  const std = await page.$eval("table.moments", (t) => t.textContent);
+  assert.match(std, /std x \[m\]0\.4441/);
+  // The jobs list shows it, live.
+  await page.waitForSelector("#job-table tbody .badge.successful");
+  mkdirSync(join(root, "target"), { recursive: true });
+  await page.screenshot({ path: join(root, "target", "dashboard-pde.png"), fullPage: true });
+  assert.deepEqual(problems.filter((p) => !p.includes("422")), [], "console errors");
+  await page.close();
+});
+
+test("the landing page is JSON for API clients and HTML for browsers", async () => {
+  const json = await fetch(base + "/", { headers: { Accept: "*/*" } });
+  assert.match(json.headers.get("content-type"), /application\/json/);
+  const html = await fetch(base + "/", { headers: { Accept: "text/html,application/xhtml+xml" } });
+  assert.match(html.headers.get("content-type"), /text\/html/);
+  const asset = await fetch(base + "/dashboard/vendor/uPlot.iife.min.js");
+  assert.equal(asset.status, 200);
+});
