@@ -760,6 +760,13 @@ async fn presets_inputs_etags_and_dashboard_assets() {
     assert_eq!(presets["load_cases_iec_class_b"][9]["v_ref_m_per_s"], 20.0);
     let body = cases()[0].1.clone();
     let r = execute(s.addr, "modal", &body, Some("respond-sync")).await;
+    assert_eq!(
+        r.status,
+        200,
+        "{:?} {}",
+        r.headers,
+        &r.body[..r.body.len().min(300)]
+    );
     let id = r
         .header("location")
         .unwrap()

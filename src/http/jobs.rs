@@ -224,15 +224,16 @@ pub fn no_such_job(id: &str) -> ApiError {
               (status = 404, body = Problem, content_type = "application/problem+json")))]
 pub async fn get_job(
     State(state): State<AppState>,
+    headers: axum::http::HeaderMap,
     Path(id): Path<String>,
-) -> Result<Json<StatusInfo>, ApiError> {
+) -> Result<Response, ApiError> {
     let job = state
         .service
         .store
         .get(&id)
         .await?
         .ok_or_else(|| no_such_job(&id))?;
-    Ok(Json(StatusInfo::from_record(&job)))
+    Ok(with_etag(&headers, &StatusInfo::from_record(&job)))
 }
 
 /// The results document of a successful job; the failure's problem of a failed one.
