@@ -696,6 +696,53 @@ pub fn resolve_wind(wind: &WindInput, default_hub_height_m: f64, checks: &mut Ch
     }
 }
 
+/// Resolves a `tower_drag` load (defaults: C_D 0.3, ρ 1.25 kg/m³, α 0.14, z_ref the tower
+/// height), recording every problem; an SDOF is refused.
+pub fn resolve_drag(
+    t: &TowerDragInput,
+    structure: Option<&ResolvedStructure>,
+    checks: &mut Checks,
+) -> crate::model::drag::DragParams {
+    let q = "/inputs/load/tower_drag";
+    checks.positive_at_most(
+        &format!("{q}/v_ref_m_per_s"),
+        t.v_ref_m_per_s,
+        MAX_WIND_SPEED_M_PER_S,
+    );
+    let (sigma, _) = resolve_sigma_v(
+        t.v_ref_m_per_s,
+        t.sigma_v_m_per_s,
+        t.turbulence_class,
+        q,
+        checks,
+    );
+    let cd = t.drag_coefficient.unwrap_or(0.3);
+    checks.positive_at_most(&format!("{q}/drag_coefficient"), cd, 10.0);
+    let rho = t.air_density_kg_per_m3.unwrap_or(1.25);
+    checks.positive_at_most(&format!("{q}/air_density_kg_per_m3"), rho, 10.0);
+    let alpha = t.shear_exponent.unwrap_or(0.14);
+    checks.open_range(&format!("{q}/shear_exponent"), alpha, -1.0, 1.0);
+    let z_ref = t.z_ref_m.unwrap_or(match structure {
+        Some(ResolvedStructure::Tower { model, .. }) => model.params.height_m,
+        _ => 87.6,
+    });
+    checks.positive_at_most(&format!("{q}/z_ref_m"), z_ref, 1000.0);
+    if matches!(structure, Some(ResolvedStructure::Sdof(_))) {
+        checks.error(
+            "/inputs/structure/sdof",
+            "drag along the tower needs a tower",
+        );
+    }
+    crate::model::drag::DragParams {
+        v_ref_m_per_s: t.v_ref_m_per_s,
+        sigma_v_m_per_s: sigma,
+        drag_coefficient: cd,
+        air_density_kg_per_m3: rho,
+        shear_exponent: alpha,
+        z_ref_m: z_ref,
+    }
+}
+
 /// Hub height used for a wind load on `structure` (the thesis' 90.55 m for an SDOF).
 pub fn hub_height_of(structure: &ResolvedStructure) -> f64 {
     match structure {

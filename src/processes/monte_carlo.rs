@@ -10,9 +10,9 @@ use utoipa::ToSchema;
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    hub_height_of, resolve_sigma_v, resolve_structure, resolve_time_step, resolve_wind, resolved,
+    hub_height_of, resolve_drag, resolve_structure, resolve_time_step, resolve_wind, resolved,
     DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StiffnessRoute, StructureInput,
-    WindLoad, MAX_WIND_SPEED_M_PER_S,
+    WindLoad,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -256,46 +256,11 @@ impl Process for MonteCarloProcess {
                 let hub = structure.as_ref().map(hub_height_of).unwrap_or(90.55);
                 Some(McForce::Wind(resolve_wind(w, hub, &mut checks)))
             }
-            LoadInput::TowerDrag(t) => {
-                let q = format!("{p}/tower_drag");
-                checks.positive_at_most(
-                    &format!("{q}/v_ref_m_per_s"),
-                    t.v_ref_m_per_s,
-                    MAX_WIND_SPEED_M_PER_S,
-                );
-                let (sigma, _) = resolve_sigma_v(
-                    t.v_ref_m_per_s,
-                    t.sigma_v_m_per_s,
-                    t.turbulence_class,
-                    &q,
-                    &mut checks,
-                );
-                let cd = t.drag_coefficient.unwrap_or(0.3);
-                checks.positive_at_most(&format!("{q}/drag_coefficient"), cd, 10.0);
-                let rho = t.air_density_kg_per_m3.unwrap_or(1.25);
-                checks.positive_at_most(&format!("{q}/air_density_kg_per_m3"), rho, 10.0);
-                let alpha = t.shear_exponent.unwrap_or(0.14);
-                checks.open_range(&format!("{q}/shear_exponent"), alpha, -1.0, 1.0);
-                let z_ref = t.z_ref_m.unwrap_or(match &structure {
-                    Some(ResolvedStructure::Tower { model, .. }) => model.params.height_m,
-                    _ => 87.6,
-                });
-                checks.positive_at_most(&format!("{q}/z_ref_m"), z_ref, 1000.0);
-                if matches!(structure, Some(ResolvedStructure::Sdof(_))) {
-                    checks.error(
-                        "/inputs/structure/sdof",
-                        "drag along the tower needs a tower",
-                    );
-                }
-                Some(McForce::Drag(DragParams {
-                    v_ref_m_per_s: t.v_ref_m_per_s,
-                    sigma_v_m_per_s: sigma,
-                    drag_coefficient: cd,
-                    air_density_kg_per_m3: rho,
-                    shear_exponent: alpha,
-                    z_ref_m: z_ref,
-                }))
-            }
+            LoadInput::TowerDrag(t) => Some(McForce::Drag(resolve_drag(
+                t,
+                structure.as_ref(),
+                &mut checks,
+            ))),
             other => {
                 checks.error(
                     format!("{p}/{}", other.kind()),

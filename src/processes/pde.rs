@@ -12,9 +12,8 @@ use utoipa::ToSchema;
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    resolve_sigma_v, resolve_structure, resolve_time_step, resolve_wind, resolved,
+    resolve_drag, resolve_structure, resolve_time_step, resolve_wind, resolved,
     DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StiffnessRoute, StructureInput,
-    MAX_WIND_SPEED_M_PER_S,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -355,46 +354,11 @@ impl Process for PdeProcess {
                 };
                 Some(ForceModel::Wind { wind, ar1 })
             }
-            LoadInput::TowerDrag(t) => {
-                let q = format!("{p}/tower_drag");
-                checks.positive_at_most(
-                    &format!("{q}/v_ref_m_per_s"),
-                    t.v_ref_m_per_s,
-                    MAX_WIND_SPEED_M_PER_S,
-                );
-                let (sigma, _) = resolve_sigma_v(
-                    t.v_ref_m_per_s,
-                    t.sigma_v_m_per_s,
-                    t.turbulence_class,
-                    &q,
-                    &mut checks,
-                );
-                let cd = t.drag_coefficient.unwrap_or(0.3);
-                checks.positive_at_most(&format!("{q}/drag_coefficient"), cd, 10.0);
-                let rho = t.air_density_kg_per_m3.unwrap_or(1.25);
-                checks.positive_at_most(&format!("{q}/air_density_kg_per_m3"), rho, 10.0);
-                let alpha = t.shear_exponent.unwrap_or(0.14);
-                checks.open_range(&format!("{q}/shear_exponent"), alpha, -1.0, 1.0);
-                let z_ref = t.z_ref_m.unwrap_or(match &structure {
-                    Some(ResolvedStructure::Tower { model, .. }) => model.params.height_m,
-                    _ => 87.6,
-                });
-                checks.positive_at_most(&format!("{q}/z_ref_m"), z_ref, 1000.0);
-                if matches!(structure, Some(ResolvedStructure::Sdof(_))) {
-                    checks.error(
-                        "/inputs/structure/sdof",
-                        "drag along the tower needs a tower",
-                    );
-                }
-                Some(ForceModel::Drag(DragParams {
-                    v_ref_m_per_s: t.v_ref_m_per_s,
-                    sigma_v_m_per_s: sigma,
-                    drag_coefficient: cd,
-                    air_density_kg_per_m3: rho,
-                    shear_exponent: alpha,
-                    z_ref_m: z_ref,
-                }))
-            }
+            LoadInput::TowerDrag(t) => Some(ForceModel::Drag(resolve_drag(
+                t,
+                structure.as_ref(),
+                &mut checks,
+            ))),
             LoadInput::ForcePdf(t) => {
                 let q = format!("{p}/force_pdf");
                 if t.force_n.len() != t.density.len() || t.force_n.len() < 2 {
@@ -634,7 +598,7 @@ impl Prepared for PdeRun {
         let dt = self.time_step_s;
         let (a, b) = eq.zoh_map(dt);
         progress.report(0.02, "force model");
-        let (dx_cells, dv_cells, df_cells, dz_cells) = default_cells(false);
+        let (dx_cells, dv_cells, df_cells, _) = default_cells(false);
         let (ax_cells, av_cells, af_cells, az_cells) = default_cells(true);
         let g = &self.grid;
         // White force distribution or AR(1) parameters.
@@ -798,7 +762,6 @@ impl Prepared for PdeRun {
             let (mean, cov) = stationary_moments(&a, &b, k, force.mean(), force.variance(), None)?;
             let x = axis_or(g.x.as_ref(), mean[0], 5.0 * cov[(0, 0)].sqrt(), dx_cells);
             let v = axis_or(g.v.as_ref(), 0.0, 5.0 * cov[(1, 1)].sqrt(), dv_cells);
-            let _ = dz_cells;
             progress.report(0.05, "building the transition operator");
             let op = match self.scheme {
                 Scheme::Moment => Operator::Any(Box::new(MomentWhite::new(a, b, x, v, &force))),

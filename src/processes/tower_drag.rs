@@ -6,8 +6,8 @@ use serde_json::{json, Value};
 use utoipa::ToSchema;
 
 use super::inputs::{
-    resolve_sigma_v, resolve_structure, resolved, DiscretisationInput, LoadInput,
-    ResolvedStructure, StructureInput, TowerModel, MAX_WIND_SPEED_M_PER_S,
+    resolve_drag, resolve_structure, resolved, DiscretisationInput, LoadInput, ResolvedStructure,
+    StructureInput, TowerModel,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -104,40 +104,7 @@ impl Process for TowerDragProcess {
         let mut checks = Checks::new();
         let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
         let params = match &raw.load {
-            LoadInput::TowerDrag(d) => {
-                let p = "/inputs/load/tower_drag";
-                checks.positive_at_most(
-                    &format!("{p}/v_ref_m_per_s"),
-                    d.v_ref_m_per_s,
-                    MAX_WIND_SPEED_M_PER_S,
-                );
-                let (sigma, _) = resolve_sigma_v(
-                    d.v_ref_m_per_s,
-                    d.sigma_v_m_per_s,
-                    d.turbulence_class,
-                    p,
-                    &mut checks,
-                );
-                let cd = d.drag_coefficient.unwrap_or(0.3);
-                checks.positive_at_most(&format!("{p}/drag_coefficient"), cd, 10.0);
-                let rho = d.air_density_kg_per_m3.unwrap_or(1.25);
-                checks.positive_at_most(&format!("{p}/air_density_kg_per_m3"), rho, 10.0);
-                let alpha = d.shear_exponent.unwrap_or(0.14);
-                checks.open_range(&format!("{p}/shear_exponent"), alpha, -1.0, 1.0);
-                let z_ref = d.z_ref_m.unwrap_or(match &structure {
-                    Some(ResolvedStructure::Tower { model, .. }) => model.params.height_m,
-                    _ => 87.6,
-                });
-                checks.positive_at_most(&format!("{p}/z_ref_m"), z_ref, 1000.0);
-                Some(DragParams {
-                    v_ref_m_per_s: d.v_ref_m_per_s,
-                    sigma_v_m_per_s: sigma,
-                    drag_coefficient: cd,
-                    air_density_kg_per_m3: rho,
-                    shear_exponent: alpha,
-                    z_ref_m: z_ref,
-                })
-            }
+            LoadInput::TowerDrag(d) => Some(resolve_drag(d, structure.as_ref(), &mut checks)),
             other => {
                 checks.error(
                     format!("/inputs/load/{}", other.kind()),
