@@ -7,8 +7,9 @@ use utoipa::ToSchema;
 
 use super::documents::{linspace, Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    hub_height_of, resolve_structure, resolve_time_step, resolve_wind, resolved,
-    DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StructureInput, WindLoad,
+    check_ar1, check_white_noise, hub_height_of, resolve_structure, resolve_time_step,
+    resolve_wind, resolved, DiscretisationInput, Forcing, LoadInput, ResolvedStructure,
+    StructureInput, WindLoad,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -152,8 +153,7 @@ impl ForceSpec {
         let p = "/inputs/load";
         match load {
             LoadInput::WhiteNoise(w) => {
-                checks.finite_value(&format!("{p}/white_noise/mean_n"), w.mean_n);
-                checks.positive(&format!("{p}/white_noise/std_n"), w.std_n);
+                check_white_noise(w, checks);
                 Some(Self::White {
                     mean_n: w.mean_n,
                     std_n: w.std_n,
@@ -161,14 +161,12 @@ impl ForceSpec {
                 })
             }
             LoadInput::Ar1(a) => {
-                checks.finite_value(&format!("{p}/ar1/mean_n"), a.mean_n);
-                checks.open_range(&format!("{p}/ar1/phi"), a.phi, -1.0, 1.0);
-                checks.positive(&format!("{p}/ar1/noise_variance_n2"), a.noise_variance_n2);
+                let noise_std_n = check_ar1(a, checks);
                 Some(Self::Ar1 {
                     mean_n: a.mean_n,
                     process: Ar1 {
                         phi: a.phi,
-                        noise_std: a.noise_variance_n2.max(0.0).sqrt(),
+                        noise_std: noise_std_n,
                         time_step_s,
                     },
                 })

@@ -696,6 +696,20 @@ pub fn resolve_wind(wind: &WindInput, default_hub_height_m: f64, checks: &mut Ch
     }
 }
 
+/// Checks a `white_noise` load.
+pub fn check_white_noise(w: &WhiteNoiseInput, checks: &mut Checks) {
+    checks.finite_value("/inputs/load/white_noise/mean_n", w.mean_n);
+    checks.positive("/inputs/load/white_noise/std_n", w.std_n);
+}
+
+/// Checks an `ar1` load and returns the innovations' standard deviation.
+pub fn check_ar1(a: &Ar1Input, checks: &mut Checks) -> f64 {
+    checks.finite_value("/inputs/load/ar1/mean_n", a.mean_n);
+    checks.open_range("/inputs/load/ar1/phi", a.phi, -1.0, 1.0);
+    checks.positive("/inputs/load/ar1/noise_variance_n2", a.noise_variance_n2);
+    a.noise_variance_n2.max(0.0).sqrt()
+}
+
 /// Resolves a `tower_drag` load (defaults: C_D 0.3, ρ 1.25 kg/m³, α 0.14, z_ref the tower
 /// height), recording every problem; an SDOF is refused.
 pub fn resolve_drag(

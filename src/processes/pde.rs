@@ -12,8 +12,9 @@ use utoipa::ToSchema;
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    resolve_drag, resolve_structure, resolve_time_step, resolve_wind, resolved,
-    DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StiffnessRoute, StructureInput,
+    check_ar1, check_white_noise, resolve_drag, resolve_structure, resolve_time_step, resolve_wind,
+    resolved, DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StiffnessRoute,
+    StructureInput,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -318,21 +319,18 @@ impl Process for PdeProcess {
         let p = "/inputs/load";
         let force = match &raw.load {
             LoadInput::WhiteNoise(w) => {
-                checks.finite_value(&format!("{p}/white_noise/mean_n"), w.mean_n);
-                checks.positive(&format!("{p}/white_noise/std_n"), w.std_n);
+                check_white_noise(w, &mut checks);
                 Some(ForceModel::Gaussian {
                     mean_n: w.mean_n,
                     std_n: w.std_n,
                 })
             }
             LoadInput::Ar1(a) => {
-                checks.finite_value(&format!("{p}/ar1/mean_n"), a.mean_n);
-                checks.open_range(&format!("{p}/ar1/phi"), a.phi, -1.0, 1.0);
-                checks.positive(&format!("{p}/ar1/noise_variance_n2"), a.noise_variance_n2);
+                let noise_std_n = check_ar1(a, &mut checks);
                 Some(ForceModel::Ar1Given {
                     mean_n: a.mean_n,
                     phi: a.phi,
-                    noise_std_n: a.noise_variance_n2.max(0.0).sqrt(),
+                    noise_std_n,
                 })
             }
             LoadInput::Wind(w) => {
