@@ -148,7 +148,9 @@ impl SimpleWhite {
             block_cells: (1, 1),
             block_of: Vec::new(),
         }
-        .with_blocks(8, 28)
+        // About 0.4 σ per block on the thesis grids (8 × 28 cells measured best); on large grids
+        // the blocks widen so that the dense coarse chain stays within 64 × 48 blocks (≈ 75 MB).
+        .with_blocks(8.max(x.cells.div_ceil(64)), 28.max(v.cells.div_ceil(48)))
     }
 }
 

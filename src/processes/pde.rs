@@ -566,6 +566,21 @@ fn axis_or(input: Option<&AxisInput>, mean: f64, half_width: f64, cells: u64) ->
     )
 }
 
+/// Refuses an axis whose bounds cross once the missing one took its default.
+fn check_bounds(name: &str, axis: &Axis) -> Result<(), ProcessError> {
+    if axis.min < axis.max && axis.min.is_finite() && axis.max.is_finite() {
+        Ok(())
+    } else {
+        Err(ProcessError::field(
+            format!("/inputs/discretisation/grid/{name}"),
+            format!(
+                "min {} is not below max {} (a bound left out is the mean ± 5σ): give both",
+                axis.min, axis.max
+            ),
+        ))
+    }
+}
+
 fn density_document(axis: &Axis, probabilities: &[f64]) -> Vec<f64> {
     let h = axis.spacing();
     probabilities.iter().map(|p| p.max(0.0) / h).collect()
@@ -726,6 +741,9 @@ impl Prepared for PdeRun {
             let f = axis_or(g.force.as_ref(), mean_f, 5.0 * var_f.sqrt(), af_cells);
             let noise_mean = (1.0 - phi) * mean_f;
             let z_axis = axis_or(g.noise.as_ref(), noise_mean, 4.5 * noise_std, az_cells);
+            for (name, axis) in [("x", &x), ("v", &v), ("force", &f), ("noise", &z_axis)] {
+                check_bounds(name, axis)?;
+            }
             let noise = Distribution::from_density(z_axis, |z| {
                 (-0.5 * ((z - noise_mean) / noise_std).powi(2)).exp()
             })
@@ -760,6 +778,9 @@ impl Prepared for PdeRun {
             let (mean, cov) = stationary_moments(&a, &b, k, force.mean(), force.variance(), None)?;
             let x = axis_or(g.x.as_ref(), mean[0], 5.0 * cov[(0, 0)].sqrt(), dx_cells);
             let v = axis_or(g.v.as_ref(), 0.0, 5.0 * cov[(1, 1)].sqrt(), dv_cells);
+            for (name, axis) in [("x", &x), ("v", &v), ("force", &force.axis)] {
+                check_bounds(name, axis)?;
+            }
             progress.report(0.05, "building the transition operator");
             let op = match self.scheme {
                 Scheme::Moment => Operator::Any(Box::new(MomentWhite::new(a, b, x, v, &force))),
