@@ -805,3 +805,49 @@ async fn presets_inputs_etags_and_dashboard_assets() {
     assert!(page.body.contains("/dashboard/app.js") && !page.body.contains("https://"));
     s.stop().await;
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn server_sent_events_follow_a_job_to_its_end() {
+    let dir = TempDir::new("sse");
+    let s = server(test_config(&dir.database())).await;
+    let id = execute(s.addr, "pde", &long_pde(), Some("respond-async"))
+        .await
+        .json()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let r = send(
+        s.addr,
+        "GET",
+        &format!("/jobs/{id}/events"),
+        &[("Accept", "text/event-stream")],
+        None,
+    )
+    .await;
+    assert_eq!(r.status, 200);
+    assert!(r
+        .header("content-type")
+        .unwrap()
+        .starts_with("text/event-stream"));
+    let statuses: Vec<Value> = r
+        .body
+        .lines()
+        .filter_map(|l| l.strip_prefix("data: "))
+        .map(|d| serde_json::from_str(d).unwrap())
+        .collect();
+    assert!(
+        statuses.len() >= 3,
+        "{} events: {:?}",
+        statuses.len(),
+        &r.body[..r.body.len().min(300)]
+    );
+    assert_eq!(statuses.last().unwrap()["status"], "successful");
+    assert!(statuses
+        .iter()
+        .any(|s| s["status"] == "running" && s["progress"].as_u64().unwrap() > 0));
+    // A finished job's stream is its final status, then the end.
+    let again = send(s.addr, "GET", &format!("/jobs/{id}/events"), &[], None).await;
+    assert_eq!(again.body.matches("event: status").count(), 1);
+    assert_eq!(get(s.addr, "/jobs/nope/events").await.status, 404);
+    s.stop().await;
+}

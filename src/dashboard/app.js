@@ -224,6 +224,7 @@ function renderCompareOptions() {
 }
 
 let detailTimer = null;
+let events = null;
 async function selectJob(id) {
   state.selected = id;
   state.results = null;
@@ -236,14 +237,37 @@ async function selectJob(id) {
   const inputs = await api(`/jobs/${id}/inputs`);
   $("#inputs").textContent = JSON.stringify(inputs.body, null, 2);
   clearTimeout(detailTimer);
-  await pollDetail();
+  if (events) { events.close(); events = null; }
+  const r = await api(`/jobs/${id}`);
+  if (r.status !== 200) return;
+  await showStatus(r.body);
+  if (!["successful", "failed", "dismissed"].includes(r.body.status)) follow(id);
+}
+
+// Live status: server-sent events, or polling where EventSource is missing.
+function follow(id) {
+  if (window.EventSource) {
+    events = new EventSource(`/jobs/${id}/events`);
+    events.addEventListener("status", (e) => {
+      const j = JSON.parse(e.data);
+      if (j.jobID !== state.selected) return;
+      showStatus(j);
+      if (["successful", "failed", "dismissed"].includes(j.status)) { events.close(); events = null; }
+    });
+    events.onerror = () => { if (events) { events.close(); events = null; } detailTimer = setTimeout(pollDetail, 700); };
+  } else detailTimer = setTimeout(pollDetail, 700);
 }
 
 async function pollDetail() {
   const id = state.selected;
   const r = await api(`/jobs/${id}`);
   if (r.status !== 200 || id !== state.selected) return;
-  const j = r.body;
+  await showStatus(r.body);
+  if (r.body.status === "accepted" || r.body.status === "running") detailTimer = setTimeout(pollDetail, 700);
+}
+
+async function showStatus(j) {
+  const id = j.jobID;
   const secs = j.started && j.finished ? ((new Date(j.finished) - new Date(j.started)) / 1000).toFixed(2) + " s" : "";
   $("#detail-h").textContent = `Job ${j.jobID.slice(0, 8)} — ${j.processID}`;
   const head = $("#detail-head");
@@ -253,6 +277,7 @@ async function pollDetail() {
   $("#dismiss").disabled = j.status === "dismissed";
   if (j.status === "successful" && !state.results) {
     const res = await api(`/jobs/${id}/results`);
+    if (id !== state.selected) return;
     state.results = res.body;
     renderResults();
   } else if (j.status === "failed") {
@@ -261,7 +286,6 @@ async function pollDetail() {
     p.textContent = JSON.stringify(res.body, null, 2);
     p.hidden = false;
   }
-  if (j.status === "accepted" || j.status === "running") detailTimer = setTimeout(pollDetail, 700);
 }
 
 // ---- plots ----
@@ -409,7 +433,7 @@ async function init() {
   $("#json").addEventListener("change", () => { try { state.inputs = JSON.parse($("#json").value); renderFieldsValues(); } catch (_) { /* shown on submit */ } });
   $("#f-status").addEventListener("change", () => refreshJobs(true));
   $("#f-process").addEventListener("change", () => refreshJobs(true));
-  $("#dismiss").addEventListener("click", async () => { if (state.selected) { await api(`/jobs/${state.selected}`, { method: "DELETE" }); await refreshJobs(true); pollDetail(); } });
+  $("#dismiss").addEventListener("click", async () => { if (state.selected) { const r = await api(`/jobs/${state.selected}`, { method: "DELETE" }); await refreshJobs(true); if (r.status === 200) showStatus(r.body); } });
   $("#dl-json").addEventListener("click", () => state.results && download(`${state.selected}.json`, JSON.stringify(state.results, null, 2), "application/json"));
   $("#dl-csv").addEventListener("click", () => state.results && download(`${state.selected}.csv`, csv(state.results), "text/csv"));
   $("#compare").addEventListener("change", async () => {

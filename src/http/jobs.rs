@@ -300,6 +300,65 @@ pub async fn results_response(state: &AppState, job: &JobRecord) -> Result<Respo
     }
 }
 
+/// Server-sent events: the job's statusInfo now and after every change (`event: status`), until
+/// it is successful, failed or dismissed; comments keep the connection alive.
+#[utoipa::path(get, path = "/jobs/{jobId}/events", tag = "jobs",
+    params(("jobId" = String, Path, description = "The job id")),
+    responses((status = 200, description = "text/event-stream of statusInfo documents", content_type = "text/event-stream"),
+              (status = 404, body = Problem, content_type = "application/problem+json")))]
+pub async fn job_events(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, ApiError> {
+    use axum::response::sse::{Event, KeepAlive, Sse};
+    use tokio::sync::broadcast::error::RecvError;
+    let receiver = state.service.events.subscribe();
+    let job = state
+        .service
+        .store
+        .get(&id)
+        .await?
+        .ok_or_else(|| no_such_job(&id))?;
+    let event = |job: &JobRecord| {
+        Event::default()
+            .event("status")
+            .json_data(StatusInfo::from_record(job))
+            .unwrap_or_default()
+    };
+    let first = event(&job);
+    let done = job.status.is_terminal();
+    // (receiver, finished?, first event pending)
+    let stream = futures_util::stream::unfold(
+        (receiver, done, Some(first)),
+        move |(mut rx, finished, pending)| {
+            let state = state.clone();
+            let id = id.clone();
+            async move {
+                if let Some(e) = pending {
+                    return Some((Ok::<_, std::convert::Infallible>(e), (rx, finished, None)));
+                }
+                if finished {
+                    return None;
+                }
+                loop {
+                    match rx.recv().await {
+                        Ok(ev) if ev.job_id != id => continue,
+                        Ok(_) | Err(RecvError::Lagged(_)) => {
+                            let job = state.service.store.get(&id).await.ok().flatten()?;
+                            let terminal = job.status.is_terminal();
+                            return Some((Ok(event(&job)), (rx, terminal, None)));
+                        }
+                        Err(RecvError::Closed) => return None,
+                    }
+                }
+            }
+        },
+    );
+    Ok(Sse::new(stream)
+        .keep_alive(KeepAlive::default())
+        .into_response())
+}
+
 /// The inputs a job was submitted with.
 #[utoipa::path(get, path = "/jobs/{jobId}/inputs", tag = "jobs",
     params(("jobId" = String, Path, description = "The job id")),

@@ -78,6 +78,7 @@ pub fn router(state: AppState) -> Router {
         )
         .route("/jobs/{job_id}/results", get(jobs::get_results))
         .route("/jobs/{job_id}/inputs", get(jobs::get_inputs))
+        .route("/jobs/{job_id}/events", get(jobs::job_events))
         .method_not_allowed_fallback(problem::method_not_allowed)
         .route_layer(middleware::from_fn_with_state(state.clone(), require_token))
         .with_state(state);

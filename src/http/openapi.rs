@@ -38,6 +38,7 @@ impl Modify for BearerAuth {
         jobs::get_job,
         jobs::get_results,
         jobs::get_inputs,
+        jobs::job_events,
         jobs::dismiss_job,
     ),
     components(schemas(

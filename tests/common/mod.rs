@@ -86,10 +86,7 @@ impl Reply {
 
 fn decode_chunked(mut body: &[u8]) -> Vec<u8> {
     let mut out = Vec::new();
-    while let Some(line_end) = body.windows(2).position(|w| {
-        w == b"
-"
-    }) {
+    while let Some(line_end) = body.windows(2).position(|w| w == b"\r\n") {
         let size = usize::from_str_radix(
             std::str::from_utf8(&body[..line_end])
                 .unwrap()
