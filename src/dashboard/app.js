@@ -89,6 +89,27 @@ const PRESETS = [
   },
 ];
 
+// Fields every preset gets for the selected process (left empty = the solver's default).
+const PROCESS_FIELDS = {
+  pde: [
+    { pointer: "/discretisation/scheme", label: "Scheme", unit: "", kind: "select", options: ["", "moment", "simple"] },
+    { pointer: "/discretisation/grid/x/cells", label: "Displacement cells", unit: "–", range: "3 … 4001 (default 101 white, 61 AR(1))", step: 1 },
+    { pointer: "/discretisation/grid/v/cells", label: "Velocity cells", unit: "–", range: "3 … 4001", step: 1 },
+    { pointer: "/options/solver", label: "Stationary solver", unit: "", kind: "select", options: ["", "auto", "gmres", "aggregation", "power"] },
+    { pointer: "/options/tolerance", label: "Tolerance (L1 change)", unit: "–", range: "0 < tol ≤ 1 (default 1e-8 moment, 1e-10 simple)" },
+  ],
+  "monte-carlo": [
+    { pointer: "/discretisation/duration_s", label: "Duration", unit: "s", range: "> 0 (default 1800)" },
+    { pointer: "/discretisation/transient_s", label: "Transient discarded", unit: "s", range: "≥ 0 (default 60)" },
+    { pointer: "/discretisation/realisations", label: "Realisations", unit: "–", range: "1 … 10000 (default 1)", step: 1 },
+    { pointer: "/discretisation/seed", label: "Seed", unit: "–", range: "integer ≥ 0 (default 1)", step: 1 },
+  ],
+  analytic: [
+    { pointer: "/options/grid_points", label: "PDF points", unit: "–", range: "2 … 20001 (default 201)", step: 1 },
+    { pointer: "/options/std_range", label: "Grid half-width", unit: "σ", range: "0 < r ≤ 40 (default 5)" },
+  ],
+};
+
 const state = { preset: null, inputs: {}, loadCases: [], selected: null, etags: {}, jobs: [], results: null, compare: null };
 
 function renderPresets() {
@@ -109,30 +130,35 @@ function choosePreset(p) {
   renderFields();
 }
 
+function currentFields() {
+  const extra = (PROCESS_FIELDS[$("#process").value] || []).filter((f) => !state.preset.fields.some((g) => g.pointer === f.pointer));
+  return [...state.preset.fields, ...extra];
+}
+
 function renderFields() {
   const box = $("#fields");
   box.textContent = "";
-  for (const f of state.preset.fields) {
+  for (const f of currentFields()) {
     const id = "in" + f.pointer.replaceAll("/", "-");
     const hintId = id + "-hint";
     const errId = id + "-err";
     let input;
     if (f.kind === "select") {
       input = el("select", { id, "aria-describedby": `${hintId} ${errId}` });
-      for (const o of f.options) input.append(el("option", { value: o }, o));
+      for (const o of f.options) input.append(el("option", { value: o }, o === "" ? "(default)" : o));
       input.value = getAt(state.inputs, f.pointer) ?? f.options[0];
     } else if (f.kind === "loadcase") {
       input = el("select", { id, "aria-describedby": `${hintId} ${errId}` });
       for (const lc of state.loadCases) input.append(el("option", { value: lc.v_ref_m_per_s }, `LC${lc.load_case}: V = ${lc.v_ref_m_per_s} m/s, σ_v = ${lc.sigma_v_m_per_s} m/s`));
       input.value = String(getAt(state.inputs, f.pointer));
     } else {
-      input = el("input", { id, type: "number", step: f.step ?? "any", inputmode: "decimal", "aria-describedby": `${hintId} ${errId}` });
-      input.value = getAt(state.inputs, f.pointer);
+      input = el("input", { id, type: "number", step: f.step ?? "any", inputmode: "decimal", placeholder: "default", "aria-describedby": `${hintId} ${errId}` });
+      input.value = getAt(state.inputs, f.pointer) ?? "";
     }
     input.dataset.pointer = f.pointer;
     input.addEventListener("change", () => {
       const raw = input.value;
-      const value = f.kind === "select" ? raw : raw === "" ? undefined : Number(raw);
+      const value = raw === "" ? undefined : f.kind === "select" ? raw : Number(raw);
       setAt(state.inputs, f.pointer, value);
       syncJson();
     });
@@ -430,6 +456,7 @@ async function init() {
   for (const p of procs.body.processes) $("#f-process").append(el("option", { value: p.id }, p.id));
   choosePreset(PRESETS[0]);
   $("#form").addEventListener("submit", submit);
+  $("#process").addEventListener("change", renderFields);
   $("#json").addEventListener("change", () => { try { state.inputs = JSON.parse($("#json").value); renderFieldsValues(); } catch (_) { /* shown on submit */ } });
   $("#f-status").addEventListener("change", () => refreshJobs(true));
   $("#f-process").addEventListener("change", () => refreshJobs(true));
