@@ -83,7 +83,8 @@ fn wants_html(headers: &HeaderMap, f: Option<&str>) -> Result<bool, ApiError> {
 
 /// Landing page (JSON) or dashboard (HTML).
 #[utoipa::path(get, path = "/", tag = "landing", params(FormatQuery),
-    responses((status = 200, description = "JSON landing page, or the dashboard as HTML", body = LandingPage)))]
+    responses((status = 200, description = "JSON landing page, or the dashboard as HTML", body = LandingPage),
+              (status = 400, description = "`f` is neither json nor html", body = Problem, content_type = "application/problem+json")))]
 pub async fn landing(
     headers: HeaderMap,
     Query(q): Query<FormatQuery>,
