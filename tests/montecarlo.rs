@@ -285,3 +285,48 @@ fn monte_carlo_limits_and_validation() {
         }
     }
 }
+
+struct Recorder {
+    reports: std::sync::Mutex<Vec<(f64, String)>>,
+    cancel_after: usize,
+}
+
+impl stochtower::processes::Progress for Recorder {
+    fn report(&self, fraction: f64, message: &str) {
+        self.reports
+            .lock()
+            .unwrap()
+            .push((fraction, message.to_string()));
+    }
+    fn is_cancelled(&self) -> bool {
+        self.reports.lock().unwrap().len() > self.cancel_after
+    }
+}
+
+#[test]
+fn a_long_realisation_reports_progress_and_stops_on_cancellation() {
+    let inputs = json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
+        "discretisation": {"duration_s": 50000, "time_step_s": 0.01}});
+    let watch = Recorder {
+        reports: Default::default(),
+        cancel_after: usize::MAX,
+    };
+    run_to_completion("monte-carlo", &inputs, &watch).unwrap();
+    let reports = watch.reports.lock().unwrap();
+    assert!(
+        reports
+            .iter()
+            .any(|(f, m)| *f > 0.1 && *f < 0.9 && m.contains("step")),
+        "no progress inside the realisation: {:?}",
+        reports.iter().take(5).collect::<Vec<_>>()
+    );
+    let stop = Recorder {
+        reports: Default::default(),
+        cancel_after: 3,
+    };
+    let t0 = std::time::Instant::now();
+    let err = run_to_completion("monte-carlo", &inputs, &stop).unwrap_err();
+    assert!(matches!(err, ProcessError::Cancelled), "{err:?}");
+    assert!(stop.reports.lock().unwrap().len() < 10);
+    assert!(t0.elapsed() < std::time::Duration::from_secs(5));
+}

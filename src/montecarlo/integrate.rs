@@ -17,19 +17,20 @@ pub struct Response {
 /// `force[k]` (for AR(1) forcing pass the series already advanced, F_{k+1}). Starts at the
 /// static mean of the first force, at rest. Samples after `skip` steps are kept.
 pub fn zoh(osc: &Oscillator, time_step_s: f64, force: &[f64], skip: usize) -> Response {
-    zoh_cancellable(osc, time_step_s, force, skip, &|| false).unwrap_or_default()
+    zoh_cancellable(osc, time_step_s, force, skip, &|_| false).unwrap_or_default()
 }
 
 /// Steps between two looks at the cancellation flag.
 const CHECK_EVERY: usize = 1 << 16;
 
-/// [`zoh`] that stops (returning `None`) when `cancelled()` turns true.
+/// [`zoh`] that calls `check(steps_done)` every few thousand steps and stops (returning `None`)
+/// when it answers `true` (cancelled); the caller reports progress from it.
 pub fn zoh_cancellable(
     osc: &Oscillator,
     time_step_s: f64,
     force: &[f64],
     skip: usize,
-    cancelled: &dyn Fn() -> bool,
+    check: &dyn Fn(usize) -> bool,
 ) -> Option<Response> {
     let (a, b) = osc.zoh_map(time_step_s);
     let mut x = force.first().copied().unwrap_or(0.0) / osc.stiffness_n_per_m;
@@ -40,7 +41,7 @@ pub fn zoh_cancellable(
         velocity_m_per_s: Vec::with_capacity(kept),
     };
     for (k, f) in force.iter().enumerate() {
-        if k % CHECK_EVERY == 0 && cancelled() {
+        if k % CHECK_EVERY == 0 && check(k) {
             return None;
         }
         let x2 = a[(0, 0)] * x + a[(0, 1)] * v + b[0] * f;
@@ -101,12 +102,13 @@ impl Newmark {
     }
 
     /// Integrates from the static deflection under the first force; returns the top DOF's
-    /// displacement and velocity after `skip` steps.
+    /// displacement and velocity after `skip` steps. `check(steps_done)` as for
+    /// [`zoh_cancellable`].
     pub fn run(
         &self,
         top_force: &[f64],
         skip: usize,
-        cancelled: &dyn Fn() -> bool,
+        check: &dyn Fn(usize) -> bool,
     ) -> Option<Response> {
         let n = self.mass.len();
         let dt = self.dt;
@@ -130,7 +132,7 @@ impl Newmark {
             velocity_m_per_s: Vec::with_capacity(kept),
         };
         for (k, f) in top_force.iter().enumerate() {
-            if k % (CHECK_EVERY / 16) == 0 && cancelled() {
+            if k % (CHECK_EVERY / 16) == 0 && check(k) {
                 return None;
             }
             // p̂ = p + M(4/Δt² u + 4/Δt v + a) + C(2/Δt u + v)

@@ -525,10 +525,18 @@ impl Prepared for McRun {
                         .collect()
                 }
             };
-            let cancelled = || progress.is_cancelled();
+            let check = |k: usize| {
+                let finished = done.load(Ordering::Relaxed) as f64;
+                let fraction = (finished + k as f64 / n as f64) / total as f64;
+                progress.report(
+                    0.9 * fraction,
+                    &format!("realisation {} of {total}, step {k} of {n}", r + 1),
+                );
+                progress.is_cancelled()
+            };
             let response = match &integrator {
-                Integrator::Modal(o) => zoh_cancellable(o, dt, &forces, self.skip, &cancelled)?,
-                Integrator::Full(nm) => nm.run(&forces, self.skip, &cancelled)?,
+                Integrator::Modal(o) => zoh_cancellable(o, dt, &forces, self.skip, &check)?,
+                Integrator::Full(nm) => nm.run(&forces, self.skip, &check)?,
             };
             let k = done.fetch_add(1, Ordering::SeqCst) + 1;
             progress.report(
