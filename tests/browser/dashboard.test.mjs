@@ -13,7 +13,8 @@ import { createInterface } from "node:readline";
 import { chromium } from "playwright-core";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
-const binary = process.env.STOCHTOWER_BIN || join(root, "target", "debug", "stochtower");
+const targetDir = process.env.CARGO_TARGET_DIR || join(root, "target");
+const binary = process.env.STOCHTOWER_BIN || join(targetDir, "debug", "stochtower");
 let server, base, browser, dir;
 
 before(async () => {
@@ -73,8 +74,8 @@ test("a PDE job submitted through the form finishes and its plots render", async
   assert.match(std, /std x \[m\]0\.4441/);
   // The jobs list shows it, live.
   await page.waitForSelector("#job-table tbody .badge.successful");
-  mkdirSync(join(root, "target"), { recursive: true });
-  await page.screenshot({ path: join(root, "target", "dashboard-pde.png"), fullPage: true });
+  mkdirSync(targetDir, { recursive: true });
+  await page.screenshot({ path: join(targetDir, "dashboard-pde.png"), fullPage: true });
   assert.deepEqual(problems.filter((p) => !p.includes("422")), [], "console errors");
   await page.close();
 });
