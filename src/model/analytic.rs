@@ -5,7 +5,7 @@
 //! σ² = φ_top⁴ ∫ ωⁿ |H|² S_F⁺ dω, evaluated by adaptive Gauss–Kronrod with breakpoints at the
 //! resonance ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and at the corner of the force spectrum.
 
-use nalgebra::{DMatrix, Matrix2};
+use nalgebra::{DMatrix, Matrix2, Vector2};
 use serde::Serialize;
 
 use super::ar1::Ar1;
@@ -198,23 +198,32 @@ pub struct DiscreteMoments {
     pub correlation: f64,
 }
 
-/// The discrete-time truth for sampled forces; `None` for a continuous (Kaimal) spectrum.
-///
-/// AR(1) convention (MODEL.md §8): F' = φF + Z, and the step to the next sample uses F'.
-pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>, ModelError> {
-    let osc = load.oscillator;
-    let (a2, b2, q, a) = match load.spectrum {
-        ForceSpectrum::DiscreteWhite { std_n, time_step_s } => {
-            let (a, b) = osc.zoh_map(time_step_s);
-            let bq = b * b.transpose() * (std_n * std_n);
-            let a_dyn = DMatrix::from_fn(2, 2, |i, j| a[(i, j)]);
-            let q = DMatrix::from_fn(2, 2, |i, j| bq[(i, j)]);
-            (a, b, q, a_dyn)
+/// A force sampled every step, as the discrete-time Lyapunov equation sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampledForce {
+    /// A new independent sample every step.
+    White { variance: f64 },
+    /// F' = φF + Z, Var Z = `noise_variance`; the step to the next sample uses F'.
+    Ar1 { phi: f64, noise_variance: f64 },
+}
+
+/// Stationary covariance of the ZOH-sampled state s' = A s + B F: of (x, ẋ) for white forcing,
+/// of (x, ẋ, F) for AR(1) forcing, where x' = [[A, φB], [0, φ]] x + [B; 1] Z (MODEL.md §5, §8).
+pub fn zoh_stationary_covariance(
+    a: &Matrix2<f64>,
+    b: &Vector2<f64>,
+    force: SampledForce,
+) -> Result<DMatrix<f64>, ModelError> {
+    match force {
+        SampledForce::White { variance } => {
+            let am = DMatrix::from_fn(2, 2, |i, j| a[(i, j)]);
+            let q = DMatrix::from_fn(2, 2, |i, j| b[i] * b[j] * variance);
+            solve_discrete_lyapunov(&am, &q)
         }
-        ForceSpectrum::Ar1 { process, gain } => {
-            let (a, b) = osc.zoh_map(process.time_step_s);
-            let phi = process.phi;
-            // x = (η, η̇, F): x' = [[A, φB], [0, φ]] x + [B; 1] Z.
+        SampledForce::Ar1 {
+            phi,
+            noise_variance,
+        } => {
             let mut big = DMatrix::<f64>::zeros(3, 3);
             for i in 0..2 {
                 for j in 0..2 {
@@ -224,13 +233,43 @@ pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>
             }
             big[(2, 2)] = phi;
             let g = [b[0], b[1], 1.0];
-            let var_z = (gain * process.noise_std).powi(2);
-            let q = DMatrix::from_fn(3, 3, |i, j| g[i] * g[j] * var_z);
-            (a, b, q, big)
+            let q = DMatrix::from_fn(3, 3, |i, j| g[i] * g[j] * noise_variance);
+            solve_discrete_lyapunov(&big, &q)
+        }
+    }
+}
+
+/// The discrete-time truth for sampled forces; `None` for a continuous (Kaimal) spectrum.
+///
+/// AR(1) convention (MODEL.md §8): F' = φF + Z, and the step to the next sample uses F'.
+pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>, ModelError> {
+    let osc = load.oscillator;
+    let (a2, b2, force) = match load.spectrum {
+        ForceSpectrum::DiscreteWhite { std_n, time_step_s } => {
+            let (a, b) = osc.zoh_map(time_step_s);
+            (
+                a,
+                b,
+                SampledForce::White {
+                    variance: std_n * std_n,
+                },
+            )
+        }
+        ForceSpectrum::Ar1 { process, gain } => {
+            let (a, b) = osc.zoh_map(process.time_step_s);
+            let noise_variance = (gain * process.noise_std).powi(2);
+            (
+                a,
+                b,
+                SampledForce::Ar1 {
+                    phi: process.phi,
+                    noise_variance,
+                },
+            )
         }
         ForceSpectrum::Kaimal { .. } => return Ok(None),
     };
-    let p = solve_discrete_lyapunov(&a, &q)?;
+    let p = zoh_stationary_covariance(&a2, &b2, force)?;
     // Mean: (I − A) s̄ = B μ, which gives η̄ = μ/k and zero velocity.
     let mean_state = (Matrix2::identity() - a2)
         .try_inverse()

@@ -62,6 +62,24 @@ pub struct Convergence {
     pub residual_history: Vec<(usize, f64)>,
 }
 
+impl Convergence {
+    /// The record of a solve that stopped after `iterations` with `residual`.
+    fn new(iterations: usize, residual: f64, tolerance: f64, history: History) -> Self {
+        let converged = residual < tolerance;
+        Self {
+            iterations,
+            converged,
+            termination: if converged {
+                Termination::Converged
+            } else {
+                Termination::MaxIterations
+            },
+            residual,
+            residual_history: history.points,
+        }
+    }
+}
+
 /// Failures of a solve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolveError {
@@ -209,29 +227,12 @@ fn power(
             check_frame(&p, frame_fraction, config, it)?;
         }
         if converged {
-            return Ok((
-                p,
-                Convergence {
-                    iterations: it,
-                    converged: true,
-                    termination: Termination::Converged,
-                    residual,
-                    residual_history: history.points,
-                },
-            ));
+            return Ok((p, Convergence::new(it, residual, config.tolerance, history)));
         }
     }
     check_frame(&p, frame_fraction, config, config.max_iterations)?;
-    Ok((
-        p,
-        Convergence {
-            iterations: config.max_iterations,
-            converged: false,
-            termination: Termination::MaxIterations,
-            residual,
-            residual_history: history.points,
-        },
-    ))
+    let convergence = Convergence::new(config.max_iterations, residual, config.tolerance, history);
+    Ok((p, convergence))
 }
 
 fn gmres(
@@ -343,21 +344,8 @@ fn gmres(
         history.record(iterations, residual, true);
         check_frame(&x, frame_fraction, config, iterations)?;
     }
-    let converged = residual < config.tolerance;
-    Ok((
-        x,
-        Convergence {
-            iterations,
-            converged,
-            termination: if converged {
-                Termination::Converged
-            } else {
-                Termination::MaxIterations
-            },
-            residual,
-            residual_history: history.points,
-        },
-    ))
+    let convergence = Convergence::new(iterations, residual, config.tolerance, history);
+    Ok((x, convergence))
 }
 
 /// A chain aggregated into blocks for [`solve_aggregated`]: row-major `blocks × blocks`
@@ -506,19 +494,6 @@ pub fn solve_aggregated(
             break;
         }
     }
-    let converged = residual < config.tolerance;
-    Ok((
-        p,
-        Convergence {
-            iterations,
-            converged,
-            termination: if converged {
-                Termination::Converged
-            } else {
-                Termination::MaxIterations
-            },
-            residual,
-            residual_history: history.points,
-        },
-    ))
+    let convergence = Convergence::new(iterations, residual, config.tolerance, history);
+    Ok((p, convergence))
 }

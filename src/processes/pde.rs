@@ -19,9 +19,9 @@ use super::inputs::{
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
+use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
 use crate::model::ar1::{fit_to_spectrum, SpectralFitConfig};
 use crate::model::drag::{DragParams, ModalDrag};
-use crate::model::lyapunov::solve_discrete_lyapunov;
 use crate::model::oscillator::Oscillator;
 use crate::model::ModelError;
 use crate::pde::grid::{Axis, Distribution};
@@ -532,29 +532,22 @@ fn stationary_moments(
     var_force: f64,
     ar1: Option<(f64, f64)>,
 ) -> Result<(Vec<f64>, DMatrix<f64>), ModelError> {
-    match ar1 {
-        None => {
-            let am = DMatrix::from_fn(2, 2, |i, j| a[(i, j)]);
-            let q = DMatrix::from_fn(2, 2, |i, j| b[i] * b[j] * var_force);
-            Ok((vec![mean_force / k, 0.0], solve_discrete_lyapunov(&am, &q)?))
-        }
-        Some((phi, noise_var)) => {
-            let mut big = DMatrix::<f64>::zeros(3, 3);
-            for i in 0..2 {
-                for j in 0..2 {
-                    big[(i, j)] = a[(i, j)];
-                }
-                big[(i, 2)] = phi * b[i];
-            }
-            big[(2, 2)] = phi;
-            let g = [b[0], b[1], 1.0];
-            let q = DMatrix::from_fn(3, 3, |i, j| g[i] * g[j] * noise_var);
-            Ok((
-                vec![mean_force / k, 0.0, mean_force],
-                solve_discrete_lyapunov(&big, &q)?,
-            ))
-        }
-    }
+    let (mean, force) = match ar1 {
+        None => (
+            vec![mean_force / k, 0.0],
+            SampledForce::White {
+                variance: var_force,
+            },
+        ),
+        Some((phi, noise_variance)) => (
+            vec![mean_force / k, 0.0, mean_force],
+            SampledForce::Ar1 {
+                phi,
+                noise_variance,
+            },
+        ),
+    };
+    Ok((mean, zoh_stationary_covariance(a, b, force)?))
 }
 
 fn axis_or(input: Option<&AxisInput>, mean: f64, half_width: f64, cells: u64) -> Axis {
