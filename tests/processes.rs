@@ -197,22 +197,28 @@ fn ar1_fit_golden_and_thrust_parameters() {
 
 #[test]
 fn ar1_fit_of_a_series_by_yule_walker() {
-    // x_t = 0.5 x_{t−1} + z_t with a ±1 square-wave innovation: exact autocovariances known.
-    let mut x = 0.0;
-    let values: Vec<f64> = (0..20_000)
-        .map(|i| {
-            let z = if (i * 7919) % 13 < 6 { 1.0 } else { -1.0 };
-            x = 0.5 * x + z;
-            x
-        })
-        .collect();
+    // A true AR(1) series, φ = 0.5, σ = 2, mean 7: φ̂ has standard error √((1 − φ²)/n) ≈ 0.0043.
+    let values = stochtower::montecarlo::synthesis::ar1(
+        &mut stochtower::montecarlo::stream(21, 0),
+        40_000,
+        7.0,
+        0.5,
+        2.0,
+    );
     let r = run(
         "ar1-fit",
         json!({"load": {"series": {"values": values, "time_step_s": 0.1}}}),
     );
     assert_eq!(r["method"], "yule-walker");
     assert_eq!(r["time_step_s"], json!(0.1));
-    assert!(f(&r["phi"]) > 0.3 && f(&r["phi"]) < 0.7, "{}", r["phi"]);
+    assert!((f(&r["phi"]) - 0.5).abs() < 0.02, "{}", r["phi"]);
+    assert!(rel(f(&r["noise_std"]), 2.0) < 0.02, "{}", r["noise_std"]);
+    assert!((f(&r["mean"]) - 7.0).abs() < 0.05, "{}", r["mean"]);
+    assert!(
+        rel(f(&r["variance"]), 4.0 / 0.75) < 0.05,
+        "{}",
+        r["variance"]
+    );
 }
 
 #[test]

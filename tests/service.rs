@@ -502,23 +502,52 @@ async fn jobs_left_running_by_a_dead_process_rerun_at_startup() {
     s.stop().await;
 }
 
-/// A running job whose worker stops renewing its lease is taken back and run again.
+/// A running job whose worker stops renewing its lease is taken back by the reaper and run
+/// again. The service has one worker, kept busy, so only the hung worker can claim the job first.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_lapsed_lease_is_requeued_while_serving() {
     let dir = TempDir::new("lease");
-    let s = server(test_config(&dir.database())).await;
+    let mut config = test_config(&dir.database());
+    config.workers = 1;
+    let s = server(config).await;
+    let busy = execute(s.addr, "pde", &endless_pde(), Some("respond-async"))
+        .await
+        .json()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    wait_running(s.addr, &busy).await;
     let other = Store::open(&dir.database(), 2).await.unwrap();
     other
         .insert("stolen", "modal", &cases()[0].1["inputs"].to_string())
         .await
         .unwrap();
-    // Race the service's workers for it; if they win, the job simply completes normally.
-    let _ = other
+    let claimed = other
         .claim("hung-worker", Duration::from_millis(300))
         .await
+        .unwrap()
         .unwrap();
+    assert_eq!(claimed.id, "stolen");
+    // The reaper (every heartbeat, 200 ms here) puts it back once the 300 ms lease lapses.
+    let t0 = std::time::Instant::now();
+    loop {
+        let job = other.get("stolen").await.unwrap().unwrap();
+        if job.status.as_str() == "accepted" {
+            assert!(job.message.unwrap_or_default().contains("lease"));
+            break;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "the lapsed lease was never reclaimed"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    // The hung worker's late result is refused: the job is no longer its own.
+    assert!(!other.complete("stolen", "hung-worker", "{}").await.unwrap());
+    send(s.addr, "DELETE", &format!("/jobs/{busy}"), &[], None).await;
     let done = wait_terminal(s.addr, "stolen", Duration::from_secs(30)).await;
     assert_eq!(done["status"], "successful");
+    assert_eq!(done["attempts"], 2);
     other.close().await;
     s.stop().await;
 }
