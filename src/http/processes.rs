@@ -300,10 +300,20 @@ pub async fn execute(
     let limits = Limits {
         memory_budget_bytes: state.service.config.memory_budget_bytes,
     };
-    // Validation is cheap (no solving); nothing is stored for a rejected request.
-    let prepared = process.prepare(&inputs, &limits)?;
-    let quick = prepared.is_quick();
-    drop(prepared);
+    // Validation solves nothing but may analyse the structure and put the load's law on its
+    // grid (milliseconds): off the async runtime. Nothing is stored for a rejected request.
+    let checked = inputs.clone();
+    let quick = tokio::task::spawn_blocking(move || {
+        process.prepare(&checked, &limits).map(|p| p.is_quick())
+    })
+    .await
+    .map_err(|e| {
+        tracing::error!(error = %e, "validation task");
+        ApiError::from(
+            Problem::new("internal", "Internal error", 500)
+                .with_detail("validating the inputs failed unexpectedly"),
+        )
+    })??;
     let pref = preference(&headers);
     let wait = match pref {
         Preference::Async => None,

@@ -5,6 +5,7 @@
 pub mod analytic;
 pub mod ar1;
 pub mod drag;
+pub mod law;
 pub mod lyapunov;
 pub mod modal;
 pub mod optimize;
@@ -13,6 +14,7 @@ pub mod presets;
 pub mod quadrature;
 pub mod spectra;
 pub mod stiffness;
+pub mod tabulated;
 pub mod thrust;
 pub mod tower;
 

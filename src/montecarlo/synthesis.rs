@@ -6,6 +6,7 @@ use rand::{Rng, RngExt};
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::model::spectra::Kaimal;
+use crate::model::tabulated::TabulatedPdf;
 
 /// `n` samples of N(mean, std²).
 pub fn white_noise(rng: &mut impl Rng, n: usize, mean: f64, std: f64) -> Vec<f64> {
@@ -65,4 +66,9 @@ pub fn kaimal_series(
     c2r.process(&mut spectrum_bins, &mut out)
         .expect("inverse FFT of a Hermitian spectrum");
     out
+}
+
+/// `n` independent draws of a tabulated force law by inversion of its exact CDF.
+pub fn tabulated(rng: &mut impl Rng, n: usize, law: &TabulatedPdf) -> Vec<f64> {
+    (0..n).map(|_| law.quantile(rng.random::<f64>())).collect()
 }

@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::model::law::{Gaussian, Law};
+
 /// One axis of the state space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Axis {
@@ -54,6 +56,33 @@ pub fn clamp_index(position: f64, n: usize) -> usize {
     }
 }
 
+/// A law put on an axis: the cells' distribution and how much of the law they hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Discretised {
+    pub distribution: Distribution,
+    /// Probability of the law beyond the outer cells' edges [min − h/2, max + h/2].
+    pub lost: f64,
+}
+
+impl Discretised {
+    fn normalised(axis: Axis, mut probabilities: Vec<f64>, law: &dyn Law) -> Option<Self> {
+        let total: f64 = probabilities.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            return None;
+        }
+        probabilities.iter_mut().for_each(|p| *p /= total);
+        let h = axis.spacing();
+        let lost = law.cdf(axis.min - 0.5 * h) + law.survival(axis.max + 0.5 * h);
+        Some(Self {
+            distribution: Distribution {
+                axis,
+                probabilities,
+            },
+            lost: lost.clamp(0.0, 1.0),
+        })
+    }
+}
+
 /// A discrete distribution on an evenly spaced axis (force or noise cells).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Distribution {
@@ -77,6 +106,61 @@ impl Distribution {
             axis,
             probabilities,
         })
+    }
+
+    /// A law spread over the cells so that the mean and variance of the cell values are the
+    /// law's own (up to what falls beyond the outer cells' edges): the probability in each cell
+    /// [c − h/2, c + h/2] goes to the three nearest centres with the weights of quadratic
+    /// Lagrange interpolation, transposed (the remap of the moment scheme), whose integrals
+    /// against the law are its partial moments. Cells can carry small negative values next to a
+    /// jump of the density; the total is the probability held, normalised to 1.
+    pub fn moment_preserving(axis: Axis, law: &dyn Law) -> Option<Discretised> {
+        let n = axis.cells;
+        if n < 3 {
+            return None;
+        }
+        let h = axis.spacing();
+        let mut probabilities = vec![0.0; n];
+        for i in 0..n {
+            let c = axis.centre(i);
+            let [m0, m1, m2] = law.partial_moments(c - 0.5 * h, c + 0.5 * h, c);
+            if m0 == 0.0 {
+                continue;
+            }
+            let (m1, m2) = (m1 / h, m2 / (h * h));
+            // Nodes at offsets d from cell i, shifted inwards at the ends.
+            let first = i.clamp(1, n - 2) - 1;
+            let d: [f64; 3] = std::array::from_fn(|k| (first + k) as f64 - i as f64);
+            for j in 0..3 {
+                let (k, l) = ((j + 1) % 3, (j + 2) % 3);
+                let denom = (d[j] - d[k]) * (d[j] - d[l]);
+                // L_j(t) = (t² − (d_k + d_l) t + d_k d_l) / denom, integrated against the law.
+                probabilities[first + j] += (m2 - (d[k] + d[l]) * m1 + d[k] * d[l] * m0) / denom;
+            }
+        }
+        Discretised::normalised(axis, probabilities, law)
+    }
+
+    /// Each cell holds the law's probability over [c − h/2, c + h/2] (the simple scheme's
+    /// nearest-cell view of a force).
+    pub fn cell_integrals(axis: Axis, law: &dyn Law) -> Option<Discretised> {
+        let h = axis.spacing();
+        let probabilities = (0..axis.cells)
+            .map(|i| {
+                let c = axis.centre(i);
+                law.partial_moments(c - 0.5 * h, c + 0.5 * h, c)[0].max(0.0)
+            })
+            .collect();
+        Discretised::normalised(axis, probabilities, law)
+    }
+
+    /// Cell probabilities proportional to the density at the centres (the thesis' way for a
+    /// Gaussian, kept for the simple scheme's reproducibility).
+    pub fn centre_samples(axis: Axis, law: &Gaussian) -> Option<Discretised> {
+        let probabilities = (0..axis.cells)
+            .map(|i| (-0.5 * ((axis.centre(i) - law.mean) / law.std).powi(2)).exp())
+            .collect();
+        Discretised::normalised(axis, probabilities, law)
     }
 
     pub fn mean(&self) -> f64 {

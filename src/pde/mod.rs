@@ -4,13 +4,14 @@
 //! its fixed point is the stationary response PDF. Two schemes:
 //! - [`simple`]: the thesis' simple cell mapping (modified/implicit Euler, nearest centre),
 //!   kept for reproducibility;
-//! - [`moment`]: the exact zero-order-hold map with a conservative quadratic remap that keeps
-//!   the first and second moments of every mapped point mass, so the scheme's mean and
+//! - [`moment`]: the exact zero-order-hold map with a conservative six-point remap that keeps
+//!   the first five moments of every mapped point mass, so the scheme's mean and
 //!   covariance follow the discrete Lyapunov recursion exactly on any grid.
 //!
 //! [`solver`] finds the fixed point (power iteration or restarted GMRES), reporting progress
 //! and honouring cancellation every iteration.
 
+pub mod engine;
 pub mod grid;
 pub mod moment;
 pub mod simple;
@@ -27,11 +28,78 @@ pub trait Transition: Sync {
     fn bytes(&self) -> usize;
 }
 
-/// Quadratic moment-preserving weights for a point at offset `t` ∈ [−½, ½] from its nearest
-/// node, on the nodes −1, 0, +1: they keep Σw = 1, Σw·d = t, Σw·d² = t² (the transpose of
-/// quadratic Lagrange interpolation; the outer weights are slightly negative on one side).
+/// Moment-preserving weights of a point mass at continuous grid position `position` on the six
+/// nodes ⌊position⌋ − 2 … ⌊position⌋ + 3: the transpose of six-point Lagrange interpolation.
+/// They keep Σw·dᵏ = tᵏ for k = 0 … 5, so every remap preserves the mass, mean, variance and
+/// the third to fifth moments of each point mass, and they vary continuously with the position.
+/// Measured on the SDOF and tower cases (MODEL.md §8), against the exact Gaussian stationary
+/// density: the three-point quadratic remap (moments 0–2, discontinuous at half-cells) left an
+/// odd–even oscillation of 1.7 % of the peak; four-point Catmull–Rom (moments 0–2, C¹) removed
+/// it but its fourth-moment error accumulates over the ~500 remaps of a lightly damped tower's
+/// relaxation time (2.5 % of the peak and −3e-3 negative probability on a 41² grid); six points
+/// leave 0.2 % and −6e-8 there. The outer weights are slightly negative. Returns the first node
+/// and the weights.
+/// Number of nodes a remapped point mass spreads over, per axis.
+pub const REMAP_NODES: usize = 6;
+
 #[inline]
-pub fn quadratic_weights(t: f64) -> [f64; 3] {
-    let t2 = t * t;
-    [0.5 * (t2 - t), 1.0 - t2, 0.5 * (t2 + t)]
+pub fn remap_weights(position: f64) -> (i64, [f64; REMAP_NODES]) {
+    let f = position.floor();
+    let t = position - f;
+    // Lagrange basis on the nodes −2 … 3 at t.
+    let d = [t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0];
+    let denom = [-120.0, 24.0, -12.0, 12.0, -24.0, 120.0];
+    let mut w = [0.0; REMAP_NODES];
+    for k in 0..REMAP_NODES {
+        let mut prod = 1.0;
+        for (j, dj) in d.iter().enumerate() {
+            if j != k {
+                prod *= dj;
+            }
+        }
+        w[k] = prod / denom[k];
+    }
+    (f as i64 - 2, w)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn remap_weights_keep_five_moments_and_are_continuous() {
+        // The weight a given node receives, as a function of the position.
+        let weight = |node: i64, position: f64| {
+            let (first, w) = super::remap_weights(position);
+            let d = node - first;
+            if (0..super::REMAP_NODES as i64).contains(&d) {
+                w[d as usize]
+            } else {
+                0.0
+            }
+        };
+        for k in 0..=2000 {
+            let position = -3.0 + 0.003 * k as f64;
+            let (first, w) = super::remap_weights(position);
+            for k in 0..=5 {
+                // Moments about the point itself: Σw (node − position)^k = δ_k0.
+                let m: f64 = w
+                    .iter()
+                    .enumerate()
+                    .map(|(d, wd)| wd * ((first + d as i64) as f64 - position).powi(k))
+                    .sum();
+                let want = if k == 0 { 1.0 } else { 0.0 };
+                assert!((m - want).abs() < 1e-11, "k {k} at {position}: {m}");
+            }
+            // Continuous: across a step of 1e-6 (over integers too) no node's weight jumps.
+            for node in first - 1..=first + super::REMAP_NODES as i64 {
+                let jump = (weight(node, position + 1e-6) - weight(node, position)).abs();
+                assert!(jump < 1e-5, "node {node} at {position}: {jump}");
+            }
+        }
+        for integer in [-2.0, 0.0, 1.0, 7.0] {
+            for node in -6..=12 {
+                let jump = (weight(node, integer - 1e-9) - weight(node, integer)).abs();
+                assert!(jump < 1e-7, "node {node} at {integer}: {jump}");
+            }
+        }
+    }
 }

@@ -1,10 +1,13 @@
 //! The moment-preserving scheme (default): the exact zero-order-hold map of the linear
-//! oscillator, s' = A s + B F, with each mapped point mass spread over the 3 × 3 nearest cells
-//! by quadratic weights that keep its mean and second moments (see [`quadratic_weights`]).
+//! oscillator, s' = A s + B F, with each mapped point mass spread over the 6 × 6 nearest cells
+//! by weights that keep its first five moments and vary continuously with its position (see
+//! [`remap_weights`]).
 //!
-//! Because every stage preserves first and second moments exactly, the scheme's stationary
-//! mean and covariance equal the discrete Lyapunov solution for the discretised force, on any
-//! grid; the grid only limits how finely the shape of the PDF is resolved. Each step is applied
+//! Because every stage preserves first and second moments exactly, and the force or noise cells
+//! keep their law's mean and variance ([`Distribution::moment_preserving`]), the scheme's
+//! stationary mean and covariance equal the exact discrete Lyapunov solution under the force law
+//! itself, on any grid (up to what the grid's frame clamps); the remap also keeps moments 3–5,
+//! so the shape does not drift over the many remaps of a lightly damped system's relaxation. Each step is applied
 //! in two factors: the deterministic push s → A s, then the force as a fixed 2-D kernel (white
 //! noise), or for AR(1) forcing the F-axis transfer F' = φF + Z followed by one push per F'
 //! slice.
@@ -13,14 +16,7 @@ use nalgebra::{Matrix2, Vector2};
 use rayon::prelude::*;
 
 use super::grid::{Axis, Distribution};
-use super::{quadratic_weights, Transition};
-
-/// Nearest node and quadratic weights of a continuous grid position.
-#[inline]
-fn split(position: f64) -> (i64, [f64; 3]) {
-    let node = position.round();
-    (node as i64, quadratic_weights(position - node))
-}
+use super::{remap_weights as split, Transition, REMAP_NODES};
 
 #[inline]
 fn clamp(i: i64, n: usize) -> usize {
@@ -32,11 +28,19 @@ fn clamp(i: i64, n: usize) -> usize {
 fn deposit(plane: &mut [f64], nx: usize, nv: usize, gi: f64, gj: f64, mass: f64) {
     let (i0, wi) = split(gi);
     let (j0, wj) = split(gj);
+    let inside_v = j0 >= 0 && j0 + REMAP_NODES as i64 <= nv as i64;
     for (a, wa) in wi.iter().enumerate() {
-        let row = clamp(i0 + a as i64 - 1, nx) * nv;
+        let row = clamp(i0 + a as i64, nx) * nv;
         let m = mass * wa;
-        for (b, wb) in wj.iter().enumerate() {
-            plane[row + clamp(j0 + b as i64 - 1, nv)] += m * wb;
+        if inside_v {
+            let dst = &mut plane[row + j0 as usize..row + j0 as usize + REMAP_NODES];
+            for (d, wb) in dst.iter_mut().zip(&wj) {
+                *d += m * wb;
+            }
+        } else {
+            for (b, wb) in wj.iter().enumerate() {
+                plane[row + clamp(j0 + b as i64, nv)] += m * wb;
+            }
         }
     }
 }
@@ -88,19 +92,19 @@ impl MomentWhite {
         // density then sits where the result does and the edge clamp touches only true tails.
         let mean = force.mean();
         let pushed = pushed_positions(&a, b * mean, &x, &v);
-        // Each force value shifts the state by B·(F − μ): its own quadratic spread there.
+        // Each force value shifts the state by B·(F − μ): its own moment-preserving spread there.
         let shifts: Vec<(f64, f64, f64)> = force
             .probabilities
             .iter()
             .enumerate()
-            .filter(|(_, p)| **p > 0.0)
+            .filter(|(_, p)| **p != 0.0)
             .map(|(l, p)| {
                 let f = force.axis.centre(l) - mean;
                 (b[0] * f / x.spacing(), b[1] * f / v.spacing(), *p)
             })
             .collect();
-        let lo = |s: f64| s.round() as i64 - 1;
-        let hi = |s: f64| s.round() as i64 + 1;
+        let lo = |s: f64| s.floor() as i64 - 2;
+        let hi = |s: f64| s.floor() as i64 + 3;
         let a_min = shifts.iter().map(|s| lo(s.0)).min().unwrap_or(0);
         let a_max = shifts.iter().map(|s| hi(s.0)).max().unwrap_or(0);
         let b_min = shifts.iter().map(|s| lo(s.1)).min().unwrap_or(0);
@@ -112,8 +116,8 @@ impl MomentWhite {
             let (j0, wj) = split(sv);
             for (da, wa) in wi.iter().enumerate() {
                 for (db, wb) in wj.iter().enumerate() {
-                    let ka = (i0 + da as i64 - 1 - a_min) as usize;
-                    let kb = (j0 + db as i64 - 1 - b_min) as usize;
+                    let ka = (i0 + da as i64 - a_min) as usize;
+                    let kb = (j0 + db as i64 - b_min) as usize;
                     kernel[ka * k_v + kb] += p * wa * wb;
                 }
             }
@@ -213,7 +217,7 @@ impl MomentAr1 {
                 }
                 let (f0, w) = split(f.position(phi * f.centre(fi) + noise.axis.centre(m)));
                 for (d, wd) in w.iter().enumerate() {
-                    dense[clamp(f0 + d as i64 - 1, n) * n + fi] += pz * wd;
+                    dense[clamp(f0 + d as i64, n) * n + fi] += pz * wd;
                 }
             }
         }

@@ -97,6 +97,8 @@ pub enum SolveError {
 
 /// Receives progress and says whether to stop.
 pub trait Observer {
+    /// A stage of the work before or after the iteration (fraction of the whole, 0–1).
+    fn stage(&self, _fraction: f64, _message: &str) {}
     /// Called after every operator application with the current residual estimate.
     fn iteration(&self, iteration: usize, residual: f64);
     fn cancelled(&self) -> bool;

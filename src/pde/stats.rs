@@ -87,3 +87,54 @@ pub fn moments(centres: &[f64], p: &[f64]) -> (f64, f64) {
         / total;
     (mean, var.max(0.0).sqrt())
 }
+
+/// Skewness and excess kurtosis of probabilities `p` at `centres`.
+pub fn shape(centres: &[f64], p: &[f64]) -> (f64, f64) {
+    let (mean, std) = moments(centres, p);
+    let total: f64 = p.iter().sum();
+    let central = |k: i32| {
+        centres
+            .iter()
+            .zip(p)
+            .map(|(c, q)| (c - mean).powi(k) * q)
+            .sum::<f64>()
+            / total
+    };
+    if std > 0.0 {
+        (central(3) / std.powi(3), central(4) / std.powi(4) - 3.0)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The value below which a fraction `q` of the probability lies, each cell's probability
+/// spread evenly over [c − h/2, c + h/2] (negative cells count as empty).
+pub fn quantile(axis: &Axis, p: &[f64], q: f64) -> f64 {
+    let h = axis.spacing();
+    let total: f64 = p.iter().map(|v| v.max(0.0)).sum();
+    let target = q.clamp(0.0, 1.0) * total;
+    let mut below = 0.0;
+    for (i, v) in p.iter().enumerate() {
+        let v = v.max(0.0);
+        if v > 0.0 && below + v >= target {
+            return axis.centre(i) - 0.5 * h + h * ((target - below) / v).clamp(0.0, 1.0);
+        }
+        below += v;
+    }
+    axis.max + 0.5 * h
+}
+
+/// Probability above `level` under the same convention as [`quantile`].
+pub fn exceedance(axis: &Axis, p: &[f64], level: f64) -> f64 {
+    let h = axis.spacing();
+    let total: f64 = p.iter().map(|v| v.max(0.0)).sum();
+    let above: f64 = p
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let lo = axis.centre(i) - 0.5 * h;
+            v.max(0.0) * ((lo + h - level) / h).clamp(0.0, 1.0)
+        })
+        .sum();
+    above / total
+}

@@ -19,6 +19,7 @@ use crate::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
 use crate::model::stiffness::{
     beam_flexibility, flexibility_from_rows, stiffness_from_flexibility,
 };
+use crate::model::tabulated::TabulatedPdf;
 use crate::model::thrust::ThrustRegime;
 use crate::model::tower::{LumpedTower, TowerParams};
 use crate::model::ModelError;
@@ -554,8 +555,9 @@ pub struct SeriesInput {
     pub time_step_s: Option<f64>,
 }
 
-/// A force PDF tabulated by the user (white forcing in the PDE): densities at increasing
-/// forces, interpolated linearly onto the force cells.
+/// A force PDF tabulated by the user (white forcing: a new independent force every time step):
+/// densities at increasing forces, linear between them and zero outside; the PDE's force cells
+/// hold its exact cell integrals, Monte Carlo draws from it by inverting its exact CDF.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ForcePdfInput {
@@ -700,6 +702,57 @@ pub fn resolve_wind(wind: &WindInput, default_hub_height_m: f64, checks: &mut Ch
 pub fn check_white_noise(w: &WhiteNoiseInput, checks: &mut Checks) {
     checks.finite_value("/inputs/load/white_noise/mean_n", w.mean_n);
     checks.positive("/inputs/load/white_noise/std_n", w.std_n);
+}
+
+/// Largest number of points of a tabulated `force_pdf`.
+pub const MAX_FORCE_PDF_POINTS: usize = 100_000;
+
+/// Checks a `force_pdf` load and returns its law (`None` after recording the problem).
+pub fn resolve_force_pdf(t: &ForcePdfInput, checks: &mut Checks) -> Option<TabulatedPdf> {
+    let q = "/inputs/load/force_pdf";
+    if t.force_n.len() != t.density.len() || t.force_n.len() < 2 {
+        checks.error(
+            format!("{q}/density"),
+            "needs as many values as force_n, at least 2",
+        );
+        return None;
+    }
+    if t.force_n.len() > MAX_FORCE_PDF_POINTS {
+        checks.error(
+            format!("{q}/force_n"),
+            format!("exceeds the limit of {MAX_FORCE_PDF_POINTS} points"),
+        );
+        return None;
+    }
+    let mut ok = true;
+    if let Some(i) = t.force_n.iter().position(|v| !v.is_finite()) {
+        checks.error(format!("{q}/force_n/{i}"), "must be a finite number");
+        ok = false;
+    } else if let Some(i) = t.force_n.windows(2).position(|w| w[1] <= w[0]) {
+        checks.error(format!("{q}/force_n/{}", i + 1), "forces must increase");
+        ok = false;
+    }
+    if let Some(i) = t.density.iter().position(|v| !v.is_finite() || *v < 0.0) {
+        checks.error(
+            format!("{q}/density/{i}"),
+            "must be a finite, non-negative number",
+        );
+        ok = false;
+    } else if t.density.iter().all(|v| *v == 0.0) {
+        checks.error(format!("{q}/density"), "is zero everywhere");
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    let law = TabulatedPdf::new(&t.force_n, &t.density);
+    if law.is_none() {
+        checks.error(
+            format!("{q}/density"),
+            "does not integrate to a finite, positive mass",
+        );
+    }
+    law
 }
 
 /// Checks an `ar1` load and returns the innovations' standard deviation.

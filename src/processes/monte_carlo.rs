@@ -10,9 +10,9 @@ use utoipa::ToSchema;
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    check_ar1, check_white_noise, hub_height_of, resolve_drag, resolve_structure,
-    resolve_time_step, resolve_wind, resolved, DiscretisationInput, Forcing, LoadInput,
-    ResolvedStructure, StiffnessRoute, StructureInput, WindLoad,
+    check_ar1, check_white_noise, hub_height_of, resolve_drag, resolve_force_pdf,
+    resolve_structure, resolve_time_step, resolve_wind, resolved, DiscretisationInput, Forcing,
+    LoadInput, ResolvedStructure, StiffnessRoute, StructureInput, WindLoad,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
@@ -22,6 +22,7 @@ use crate::model::ar1::{fit_to_spectrum, Ar1, SpectralFitConfig};
 use crate::model::drag::{DragParams, ModalDrag};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
+use crate::model::tabulated::TabulatedPdf;
 use crate::montecarlo::estimators::{self, Moments};
 use crate::montecarlo::integrate::{zoh_cancellable, Newmark, Response};
 use crate::montecarlo::{stream, synthesis};
@@ -37,7 +38,8 @@ pub const MAX_REALISATIONS: u64 = 10_000;
 #[serde(deny_unknown_fields)]
 pub struct MonteCarloInputs {
     pub structure: StructureInput,
-    /// `white_noise`, `ar1`, `wind` (`forcing` `kaimal` default, `white`, `ar1`) or `tower_drag`.
+    /// `white_noise`, `ar1`, `wind` (`forcing` `kaimal` default, `white`, `ar1`), `tower_drag` or
+    /// `force_pdf` (white, tabulated).
     pub load: LoadInput,
     #[serde(default)]
     pub discretisation: MonteCarloDiscretisation,
@@ -180,6 +182,7 @@ enum McForce {
     },
     Wind(WindLoad),
     Drag(DragParams),
+    Tabulated(TabulatedPdf),
 }
 
 struct McRun {
@@ -258,10 +261,11 @@ impl Process for MonteCarloProcess {
                 structure.as_ref(),
                 &mut checks,
             ))),
+            LoadInput::ForcePdf(t) => resolve_force_pdf(t, &mut checks).map(McForce::Tabulated),
             other => {
                 checks.error(
                     format!("{p}/{}", other.kind()),
-                    "monte-carlo takes white_noise, ar1, wind or tower_drag",
+                    "monte-carlo takes white_noise, ar1, wind, tower_drag or force_pdf",
                 );
                 None
             }
@@ -431,6 +435,14 @@ impl Prepared for McRun {
                     }
                 }
             }
+            McForce::Tabulated(law) => (
+                None,
+                Some(ForceSpectrum::DiscreteWhite {
+                    std_n: law.variance().sqrt(),
+                    time_step_s: dt,
+                }),
+                law.mean(),
+            ),
             McForce::Drag(params) => {
                 let (lumped, shape) = match &self.structure {
                     ResolvedStructure::Tower { model, mode } => {
@@ -517,6 +529,7 @@ impl Prepared for McRun {
                     };
                     v.iter().map(|x| mean + gain * x).collect()
                 }
+                McForce::Tabulated(law) => synthesis::tabulated(&mut rng, n, law),
                 McForce::Drag(params) => {
                     let md = drag.expect("drag projected above");
                     synthesis::white_noise(&mut rng, n, 0.0, params.sigma_v_m_per_s)

@@ -4,7 +4,6 @@
 
 use std::time::Instant;
 
-use nalgebra::{DMatrix, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use utoipa::ToSchema;
@@ -12,29 +11,26 @@ use utoipa::ToSchema;
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::inputs::{
-    check_ar1, check_white_noise, resolve_drag, resolve_structure, resolve_time_step, resolve_wind,
-    resolved, DiscretisationInput, Forcing, LoadInput, ResolvedStructure, StiffnessRoute,
-    StructureInput,
+    check_ar1, check_white_noise, resolve_drag, resolve_force_pdf, resolve_structure,
+    resolve_time_step, resolve_wind, resolved, DiscretisationInput, Forcing, LoadInput,
+    ResolvedStructure, StiffnessRoute, StructureInput,
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
-use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
 use crate::model::ar1::{fit_to_spectrum, SpectralFitConfig};
 use crate::model::drag::{DragParams, ModalDrag};
+use crate::model::law::Gaussian;
 use crate::model::oscillator::Oscillator;
 use crate::model::ModelError;
-use crate::pde::grid::{Axis, Distribution};
-use crate::pde::moment::{MomentAr1, MomentWhite};
-use crate::pde::simple::{Dynamics, SimpleAr1, SimpleWhite};
-use crate::pde::solver::{
-    solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
+use crate::pde::engine::{
+    default_cells, memory_estimate, plan, AxisSpec, EngineError, ForceLaw, GridSpec, Plan, Problem,
+    SolveOptions, WhiteLaw,
 };
-use crate::pde::stats::{moments, StateGrid};
-use crate::pde::Transition;
-
-/// Largest number of cells along one axis.
-pub const MAX_AXIS_CELLS: u64 = 4001;
+pub use crate::pde::engine::{CriterionChoice, Scheme, SolverChoice, WarmStart, MAX_AXIS_CELLS};
+use crate::pde::grid::Axis;
+use crate::pde::solver::Observer;
+use crate::pde::stats::{exceedance, moments, quantile, shape};
 
 /// Inputs of `pde`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -76,7 +72,11 @@ pub struct GridInput {
     pub v: Option<AxisInput>,
     /// Force, N (white forcing: the force cells; AR(1): the force state).
     pub force: Option<AxisInput>,
-    /// AR(1) innovations Z, N.
+    /// AR(1) innovations Z, N, absolute like every axis: Z ~ N((1 − φ)μ, σ_Z²), so its cells
+    /// centre on (1 − φ)μ, not on zero. Example: φ 0.7, mean 30 N, noise variance 12.75 N² →
+    /// Z ~ N(9, 3.571²), e.g. `{"min": -9, "max": 27, "cells": 73}`; the thesis' zero-centred
+    /// −12.5 … 12.5 holds 0.85 of it and is refused, with the bounds that would hold 1 − 1e-6.
+    /// Left out: (1 − φ)μ ± 5σ_Z.
     pub noise: Option<AxisInput>,
 }
 
@@ -90,54 +90,6 @@ pub struct AxisInput {
     pub cells: Option<u64>,
 }
 
-/// The mapping scheme.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum Scheme {
-    /// Exact zero-order-hold map with a quadratic moment-preserving remap.
-    #[default]
-    Moment,
-    /// The thesis' simple cell mapping (modified/implicit Euler, nearest centre).
-    Simple,
-}
-
-/// The stationary solver.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum SolverChoice {
-    /// Aggregation for the simple white scheme, GMRES otherwise.
-    #[default]
-    Auto,
-    /// Power iteration p ← P p (the thesis).
-    Power,
-    /// Restarted GMRES on (I − P + u1ᵀ) p = u.
-    Gmres,
-    /// Iterative aggregation–disaggregation (simple scheme, white forcing).
-    Aggregation,
-}
-
-/// The initial density.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum WarmStart {
-    /// The Gaussian with the exact discrete-time mean and covariance (default).
-    #[default]
-    Gaussian,
-    /// All probability in the cell of the mean (the thesis).
-    Delta,
-}
-
-/// Convergence criterion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum CriterionInput {
-    /// Σ|P p − p| (default).
-    #[default]
-    L1,
-    /// √mean (P p − p)², the thesis' RMS change.
-    Rms,
-}
-
 /// Options of `pde`.
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -145,7 +97,7 @@ pub struct PdeOptions {
     pub solver: Option<SolverChoice>,
     /// Default L1 1e-8 (moment) or 1e-10 (simple); RMS 1e-14.
     pub tolerance: Option<f64>,
-    pub criterion: Option<CriterionInput>,
+    pub criterion: Option<CriterionChoice>,
     /// Operator applications allowed (default 20 000, at most 1 000 000).
     pub max_iterations: Option<u64>,
     /// Krylov vectors per GMRES cycle (default 30).
@@ -186,6 +138,42 @@ pub struct PdeUpcrossing {
     pub rate_per_s: Vec<f64>,
 }
 
+/// Shape of the displacement marginal beyond mean and σ.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct PdeShape {
+    pub skewness: f64,
+    pub excess_kurtosis: f64,
+}
+
+/// Tail of the displacement marginal (each cell's probability spread evenly over the cell).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct PdeTail {
+    /// μ + 2σ, μ + 3σ, μ + 4σ.
+    pub levels_m: Vec<f64>,
+    pub exceedance_probability: Vec<f64>,
+    pub quantile_0_001_m: f64,
+    pub quantile_0_999_m: f64,
+}
+
+/// An input law on its grid axis.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct InputLawDocument {
+    /// `force` (white forcing) or `noise` (AR(1) innovations).
+    pub axis: String,
+    pub min_n: f64,
+    pub max_n: f64,
+    pub cells: usize,
+    /// Probability of the law within the outer cells' edges (min − h/2 … max + h/2); above
+    /// 1e-6 left out the result warns, above 1e-3 the grid is refused.
+    pub probability_on_grid: f64,
+    pub mean_n: f64,
+    pub std_n: f64,
+    /// Mean and σ of the cell values.
+    pub grid_mean_n: f64,
+    pub grid_std_n: f64,
+    pub discretisation: String,
+}
+
 /// Results document of `pde`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct PdeResults {
@@ -193,6 +181,8 @@ pub struct PdeResults {
     pub displacement: Displacement,
     pub velocity: Velocity,
     pub joint_pdf: JointPdf,
+    pub shape: PdeShape,
+    pub tail: PdeTail,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force: Option<ForceMarginal>,
     pub upcrossing: PdeUpcrossing,
@@ -201,64 +191,32 @@ pub struct PdeResults {
     pub out_of_domain_probability: f64,
     /// Sum of negative cell probabilities (the moment scheme's remap weights can be negative).
     pub negative_probability: f64,
-    /// Exact discrete-time moments of the same linear system (Gaussian reference).
+    /// Exact discrete-time moments of the same linear system under the force law itself.
     pub analytic: Value,
+    /// How the white force law (or, for AR(1), the innovations' law) sits on its axis.
+    pub input_law: InputLawDocument,
     pub warnings: Vec<String>,
     #[schema(value_type = Object)]
     pub settings: Value,
 }
 
-/// The force, resolved except for the oscillator.
-#[derive(Debug, Clone)]
-enum ForceModel {
-    Gaussian {
-        mean_n: f64,
-        std_n: f64,
-    },
-    Drag(DragParams),
-    Tabulated {
-        force_n: Vec<f64>,
-        density: Vec<f64>,
-    },
-    Ar1Given {
-        mean_n: f64,
-        phi: f64,
-        noise_std_n: f64,
-    },
-    Wind {
-        wind: super::inputs::WindLoad,
-        ar1: bool,
-    },
-}
-
-impl ForceModel {
-    /// Whether the load acts at the tower top (participation φ_top) rather than being modal.
-    fn at_top(&self) -> bool {
-        !matches!(self, Self::Drag(_))
-    }
-}
-
-struct PdeRun {
-    structure: ResolvedStructure,
-    force: ForceModel,
-    scheme: Scheme,
-    time_step_s: f64,
-    grid: GridInput,
-    options: PdeOptions,
-    state_cells: usize,
-}
-
 pub struct PdeProcess;
 
-fn axis_cells(a: Option<&AxisInput>, default: u64) -> u64 {
-    a.and_then(|a| a.cells).unwrap_or(default)
+impl AxisInput {
+    fn spec(a: Option<&AxisInput>) -> AxisSpec {
+        a.map_or_else(AxisSpec::default, |a| AxisSpec {
+            min: a.min,
+            max: a.max,
+            cells: a.cells.map(|c| c as usize),
+        })
+    }
 }
 
 fn check_axis(name: &str, a: Option<&AxisInput>, checks: &mut Checks) {
     let Some(a) = a else { return };
     let p = format!("/inputs/discretisation/grid/{name}");
     if let Some(c) = a.cells {
-        checks.count(&format!("{p}/cells"), c, 3, MAX_AXIS_CELLS);
+        checks.count(&format!("{p}/cells"), c, 3, MAX_AXIS_CELLS as u64);
     }
     for (k, v) in [("min", a.min), ("max", a.max)] {
         if let Some(v) = v {
@@ -275,12 +233,49 @@ fn check_axis(name: &str, a: Option<&AxisInput>, checks: &mut Checks) {
     }
 }
 
-/// Default cell counts: (x, v, force or F, noise).
-fn default_cells(ar1: bool) -> (u64, u64, u64, u64) {
-    if ar1 {
-        (61, 61, 41, 31)
-    } else {
-        (101, 101, 101, 0)
+/// The load as the PDE takes it, before the structure is analysed.
+#[derive(Debug, Clone)]
+enum LoadModel {
+    White(WhiteLaw),
+    Ar1 {
+        mean_n: f64,
+        phi: f64,
+        noise_std_n: f64,
+    },
+    Wind {
+        wind: super::inputs::WindLoad,
+        ar1: bool,
+    },
+    Drag(DragParams),
+}
+
+/// Maps an engine error to the problem a user sees.
+fn engine_error(e: EngineError) -> ProcessError {
+    let grid = "/inputs/discretisation/grid";
+    match e {
+        EngineError::Cancelled => ProcessError::Cancelled,
+        EngineError::LawOffGrid { axis, .. } | EngineError::BoundsCross { axis, .. } => {
+            ProcessError::field(format!("{grid}/{axis}"), e.to_string())
+        }
+        EngineError::OutOfDomain(detail) => ProcessError::DomainTooSmall(detail),
+        EngineError::Diverged { iteration } => ProcessError::Solver(ModelError::NoConvergence {
+            iterations: iteration,
+            residual: f64::NAN,
+        }),
+        EngineError::Model(m) => ProcessError::Solver(m),
+    }
+}
+
+fn over_budget(state: u128, bytes: u128, budget: u64) -> ProcessError {
+    ProcessError::LimitExceeded {
+        pointer: "/inputs/discretisation/grid".into(),
+        message: format!(
+            "{state} state cells with this solver need {} MiB, over the memory budget of {} MiB; use fewer cells or solver `power`",
+            bytes >> 20,
+            budget >> 20
+        ),
+        limit: budget as f64,
+        requested: bytes as f64,
     }
 }
 
@@ -317,17 +312,17 @@ impl Process for PdeProcess {
         let structure = resolve_structure(&raw.structure, &disc, &mut checks);
         let time_step_s = resolve_time_step(&disc, &mut checks);
         let p = "/inputs/load";
-        let force = match &raw.load {
+        let load = match &raw.load {
             LoadInput::WhiteNoise(w) => {
                 check_white_noise(w, &mut checks);
-                Some(ForceModel::Gaussian {
-                    mean_n: w.mean_n,
-                    std_n: w.std_n,
-                })
+                Some(LoadModel::White(WhiteLaw::Gaussian(Gaussian {
+                    mean: w.mean_n,
+                    std: w.std_n,
+                })))
             }
             LoadInput::Ar1(a) => {
                 let noise_std_n = check_ar1(a, &mut checks);
-                Some(ForceModel::Ar1Given {
+                Some(LoadModel::Ar1 {
                     mean_n: a.mean_n,
                     phi: a.phi,
                     noise_std_n,
@@ -350,41 +345,15 @@ impl Process for PdeProcess {
                         false
                     }
                 };
-                Some(ForceModel::Wind { wind, ar1 })
+                Some(LoadModel::Wind { wind, ar1 })
             }
-            LoadInput::TowerDrag(t) => Some(ForceModel::Drag(resolve_drag(
+            LoadInput::TowerDrag(t) => Some(LoadModel::Drag(resolve_drag(
                 t,
                 structure.as_ref(),
                 &mut checks,
             ))),
             LoadInput::ForcePdf(t) => {
-                let q = format!("{p}/force_pdf");
-                if t.force_n.len() != t.density.len() || t.force_n.len() < 2 {
-                    checks.error(
-                        format!("{q}/density"),
-                        "needs as many values as force_n, at least 2",
-                    );
-                } else if t.force_n.len() > 100_000 {
-                    checks.error(format!("{q}/force_n"), "exceeds the limit of 100000 points");
-                } else {
-                    if let Some(i) = t.force_n.iter().position(|v| !v.is_finite()) {
-                        checks.error(format!("{q}/force_n/{i}"), "must be a finite number");
-                    } else if let Some(i) = t.force_n.windows(2).position(|w| w[1] <= w[0]) {
-                        checks.error(format!("{q}/force_n/{}", i + 1), "forces must increase");
-                    }
-                    if let Some(i) = t.density.iter().position(|v| !v.is_finite() || *v < 0.0) {
-                        checks.error(
-                            format!("{q}/density/{i}"),
-                            "must be a finite, non-negative number",
-                        );
-                    } else if t.density.iter().all(|v| *v == 0.0) {
-                        checks.error(format!("{q}/density"), "is zero everywhere");
-                    }
-                }
-                Some(ForceModel::Tabulated {
-                    force_n: t.force_n.clone(),
-                    density: t.density.clone(),
-                })
+                resolve_force_pdf(t, &mut checks).map(|l| LoadModel::White(WhiteLaw::Tabulated(l)))
             }
             other => {
                 checks.error(
@@ -394,12 +363,12 @@ impl Process for PdeProcess {
                 None
             }
         };
-        let grid = d.grid.clone().unwrap_or_default();
+        let grid_in = d.grid.clone().unwrap_or_default();
         for (name, axis) in [
-            ("x", grid.x.as_ref()),
-            ("v", grid.v.as_ref()),
-            ("force", grid.force.as_ref()),
-            ("noise", grid.noise.as_ref()),
+            ("x", grid_in.x.as_ref()),
+            ("v", grid_in.v.as_ref()),
+            ("force", grid_in.force.as_ref()),
+            ("noise", grid_in.noise.as_ref()),
         ] {
             check_axis(name, axis, &mut checks);
         }
@@ -415,10 +384,10 @@ impl Process for PdeProcess {
         }
         let scheme = d.scheme.unwrap_or_default();
         let ar1 = matches!(
-            force,
-            Some(ForceModel::Ar1Given { .. }) | Some(ForceModel::Wind { ar1: true, .. })
+            load,
+            Some(LoadModel::Ar1 { .. }) | Some(LoadModel::Wind { ar1: true, .. })
         );
-        if !ar1 && grid.noise.is_some() {
+        if !ar1 && grid_in.noise.is_some() {
             checks.error(
                 "/inputs/discretisation/grid/noise",
                 "noise cells apply to AR(1) forcing only",
@@ -431,43 +400,28 @@ impl Process for PdeProcess {
             );
         }
         checks.finish()?;
-        let (dx, dv, df, dz) = default_cells(ar1);
-        let (nx, nv, nf) = (
-            axis_cells(grid.x.as_ref(), dx),
-            axis_cells(grid.v.as_ref(), dv),
-            axis_cells(grid.force.as_ref(), df),
-        );
-        let nz = axis_cells(grid.noise.as_ref(), dz);
-        let state = (nx * nv * if ar1 { nf } else { 1 }) as u128;
-        let restart = o.restart.unwrap_or(30) as u128;
-        let solver = o.solver.unwrap_or_default();
-        let vectors: u128 = match solver {
-            SolverChoice::Power => 4,
-            SolverChoice::Aggregation => 6,
-            SolverChoice::Gmres => 6 + restart,
-            SolverChoice::Auto if scheme == Scheme::Simple && !ar1 => 6,
-            SolverChoice::Auto => 6 + restart,
+        let grid = GridSpec {
+            x: AxisInput::spec(grid_in.x.as_ref()),
+            v: AxisInput::spec(grid_in.v.as_ref()),
+            force: AxisInput::spec(grid_in.force.as_ref()),
+            noise: AxisInput::spec(grid_in.noise.as_ref()),
         };
-        let plane = (nx * nv) as u128;
-        let threads = rayon::current_num_threads() as u128;
-        let bytes = 8 * state * vectors
-            + 24 * plane
-            + 16 * plane * threads
-            + 8 * (nf as u128 + nz as u128) * nf as u128;
+        let options = SolveOptions {
+            solver: o.solver.unwrap_or_default(),
+            tolerance: o.tolerance,
+            criterion: o.criterion.unwrap_or_default(),
+            max_iterations: o.max_iterations.map(|m| m as usize),
+            restart: o.restart.map(|r| r as usize),
+            warm_start: o.warm_start.unwrap_or_default(),
+        };
+        // Sizes first, from the cell counts alone: nothing is analysed for a grid over budget.
+        let (state, bytes) = memory_estimate(ar1, scheme, &grid, &options);
         if bytes > u128::from(limits.memory_budget_bytes) {
-            return Err(ProcessError::LimitExceeded {
-                pointer: "/inputs/discretisation/grid".into(),
-                message: format!(
-                    "{state} state cells with this solver need {} MiB, over the memory budget of {} MiB; use fewer cells or solver `power`",
-                    bytes >> 20,
-                    limits.memory_budget_bytes >> 20
-                ),
-                limit: limits.memory_budget_bytes as f64,
-                requested: bytes as f64,
-            });
+            return Err(over_budget(state, bytes, limits.memory_budget_bytes));
         }
         if scheme == Scheme::Simple && ar1 {
-            let work = state * nz as u128;
+            let (.., dz) = default_cells(true);
+            let work = state * grid.noise.cells.unwrap_or(dz) as u128;
             if work > 2_000_000_000 {
                 return Err(ProcessError::LimitExceeded {
                     pointer: "/inputs/discretisation/grid".into(),
@@ -477,22 +431,136 @@ impl Process for PdeProcess {
                 });
             }
         }
-        Ok(Box::new(PdeRun {
-            structure: resolved(structure)?,
-            force: force.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
-            scheme,
+        let structure = resolved(structure)?;
+        let load = load.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?;
+        // The structure and the load's law, then the engine's plan: every input law is put on
+        // its axis here, so a grid that leaves out too much is refused before anything is queued.
+        let (osc, phi_top, warnings, structure_settings) = oscillator_of(&structure)?;
+        let at_top = !matches!(load, LoadModel::Drag(_));
+        let scale = phi_top * if at_top { phi_top } else { 1.0 };
+        if scale <= 0.0 {
+            return Err(ProcessError::field(
+                "/inputs/structure/mode",
+                "the top of this mode moves against the drag load's modal force (φ_top < 0): use mode 1 or an SDOF",
+            ));
+        }
+        // The oscillator in the output coordinate u = φ_top η, driven by the load itself.
+        let oscillator = Oscillator {
+            mass_kg: osc.mass_kg / scale,
+            damping_kg_per_s: osc.damping_kg_per_s / scale,
+            stiffness_n_per_m: osc.stiffness_n_per_m / scale,
+        };
+        let (force, force_settings) = resolve_load(&load, &structure, time_step_s)?;
+        let problem = Problem {
+            oscillator,
             time_step_s,
+            force,
+            scheme,
             grid,
-            options: raw.options,
-            state_cells: state as usize,
+            options,
+        };
+        let plan = plan(problem).map_err(engine_error)?;
+        let bytes = plan.memory_bytes();
+        if bytes > u128::from(limits.memory_budget_bytes) {
+            return Err(over_budget(
+                plan.grid.len() as u128,
+                bytes,
+                limits.memory_budget_bytes,
+            ));
+        }
+        Ok(Box::new(PdeRun {
+            plan,
+            warnings,
+            structure_settings,
+            force_settings,
         }))
     }
 }
 
-/// The transition operator, typed where a solver needs more than [`Transition`].
-enum Operator {
-    SimpleWhite(SimpleWhite),
-    Any(Box<dyn Transition>),
+/// The force law of a load: AR(1) fitted to the Kaimal spectrum for wind, the drag projected
+/// on the mode.
+fn resolve_load(
+    load: &LoadModel,
+    structure: &ResolvedStructure,
+    dt: f64,
+) -> Result<(ForceLaw, Value), ProcessError> {
+    Ok(match load {
+        LoadModel::White(WhiteLaw::Gaussian(g)) => (
+            ForceLaw::White(WhiteLaw::Gaussian(*g)),
+            json!({"kind": "gaussian", "mean_n": g.mean, "std_n": g.std}),
+        ),
+        LoadModel::White(w) => {
+            let (mean, std) = match w {
+                WhiteLaw::Tabulated(t) => (t.mean(), t.variance().sqrt()),
+                _ => (f64::NAN, f64::NAN),
+            };
+            (
+                ForceLaw::White(w.clone()),
+                json!({"kind": "tabulated", "mean_n": mean, "std_n": std}),
+            )
+        }
+        LoadModel::Ar1 {
+            mean_n,
+            phi,
+            noise_std_n,
+        } => (
+            ForceLaw::Ar1 {
+                mean_n: *mean_n,
+                phi: *phi,
+                noise_std_n: *noise_std_n,
+            },
+            json!({"kind": "ar1", "mean_n": mean_n, "phi": phi, "noise_std_n": noise_std_n}),
+        ),
+        LoadModel::Wind { wind, ar1 } => {
+            let mean = wind.thrust.mean_n(wind.v_ref_m_per_s);
+            let gain = wind.thrust.gain_n_per_m_per_s(wind.v_ref_m_per_s).abs();
+            if *ar1 {
+                let fit = fit_to_spectrum(
+                    |w| wind.kaimal.psd_per_rad_per_s(w),
+                    wind.sigma_v_m_per_s.powi(2),
+                    dt,
+                    SpectralFitConfig::default(),
+                )?;
+                let noise_std_n = gain * fit.process.noise_std;
+                (
+                    ForceLaw::Ar1 {
+                        mean_n: mean,
+                        phi: fit.process.phi,
+                        noise_std_n,
+                    },
+                    json!({"kind": "thrust_ar1", "wind": wind, "mean_n": mean, "phi": fit.process.phi, "noise_std_n": noise_std_n}),
+                )
+            } else {
+                let std = gain * wind.sigma_v_m_per_s;
+                (
+                    ForceLaw::White(WhiteLaw::Gaussian(Gaussian { mean, std })),
+                    json!({"kind": "thrust_white", "wind": wind, "mean_n": mean, "std_n": std}),
+                )
+            }
+        }
+        LoadModel::Drag(params) => {
+            let ResolvedStructure::Tower { model, mode } = structure else {
+                return Err(ProcessError::field(
+                    "/inputs/structure/sdof",
+                    "drag along the tower needs a tower",
+                ));
+            };
+            let an = model.analyse()?;
+            let shape = an.mode(*mode)?.shape.clone();
+            let drag = ModalDrag::project(&an.lumped, &shape, params);
+            (
+                ForceLaw::White(WhiteLaw::Drag(drag)),
+                json!({"kind": "tower_drag", "drag": params, "a": drag.a, "b": drag.b, "c": drag.c, "r_c_n": drag.critical_force_n(), "mean_n": drag.mean_n(), "std_n": drag.std_n()}),
+            )
+        }
+    })
+}
+
+struct PdeRun {
+    plan: Plan,
+    warnings: Vec<String>,
+    structure_settings: Value,
+    force_settings: Value,
 }
 
 /// Adapts job progress to the solver's observer.
@@ -503,6 +571,9 @@ struct ProgressObserver<'a> {
 }
 
 impl Observer for ProgressObserver<'_> {
+    fn stage(&self, fraction: f64, message: &str) {
+        self.progress.report(fraction, message);
+    }
     fn iteration(&self, iteration: usize, residual: f64) {
         if self.first.get().is_nan() && residual.is_finite() && residual > 0.0 {
             self.first.set(residual);
@@ -523,57 +594,6 @@ impl Observer for ProgressObserver<'_> {
     }
 }
 
-/// Exact stationary mean and covariance of the sampled system (ZOH), state (x, v) or (x, v, F).
-fn stationary_moments(
-    a: &Matrix2<f64>,
-    b: &Vector2<f64>,
-    k: f64,
-    mean_force: f64,
-    var_force: f64,
-    ar1: Option<(f64, f64)>,
-) -> Result<(Vec<f64>, DMatrix<f64>), ModelError> {
-    let (mean, force) = match ar1 {
-        None => (
-            vec![mean_force / k, 0.0],
-            SampledForce::White {
-                variance: var_force,
-            },
-        ),
-        Some((phi, noise_variance)) => (
-            vec![mean_force / k, 0.0, mean_force],
-            SampledForce::Ar1 {
-                phi,
-                noise_variance,
-            },
-        ),
-    };
-    Ok((mean, zoh_stationary_covariance(a, b, force)?))
-}
-
-fn axis_or(input: Option<&AxisInput>, mean: f64, half_width: f64, cells: u64) -> Axis {
-    let a = input.copied().unwrap_or_default();
-    Axis::new(
-        a.min.unwrap_or(mean - half_width),
-        a.max.unwrap_or(mean + half_width),
-        a.cells.unwrap_or(cells) as usize,
-    )
-}
-
-/// Refuses an axis whose bounds cross once the missing one took its default.
-fn check_bounds(name: &str, axis: &Axis) -> Result<(), ProcessError> {
-    if axis.min < axis.max && axis.min.is_finite() && axis.max.is_finite() {
-        Ok(())
-    } else {
-        Err(ProcessError::field(
-            format!("/inputs/discretisation/grid/{name}"),
-            format!(
-                "min {} is not below max {} (a bound left out is the mean ± 5σ): give both",
-                axis.min, axis.max
-            ),
-        ))
-    }
-}
-
 fn density_document(axis: &Axis, probabilities: &[f64]) -> Vec<f64> {
     let h = axis.spacing();
     probabilities.iter().map(|p| p.max(0.0) / h).collect()
@@ -586,304 +606,17 @@ impl Prepared for PdeRun {
 
     fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
         let t0 = Instant::now();
-        progress.report(0.0, "modal model");
-        let (osc, phi_top, mut warnings, structure_settings) = oscillator_of(&self.structure)?;
-        let scale = phi_top * if self.force.at_top() { phi_top } else { 1.0 };
-        if scale <= 0.0 {
-            return Err(ProcessError::field(
-                "/inputs/structure/mode",
-                "the top of this mode moves against the drag load's modal force (φ_top < 0): use mode 1 or an SDOF",
-            ));
-        }
-        // The oscillator in the output coordinate u = φ_top η, driven by the load itself.
-        let eq = Oscillator {
-            mass_kg: osc.mass_kg / scale,
-            damping_kg_per_s: osc.damping_kg_per_s / scale,
-            stiffness_n_per_m: osc.stiffness_n_per_m / scale,
-        };
-        let dt = self.time_step_s;
-        let (a, b) = eq.zoh_map(dt);
-        progress.report(0.02, "force model");
-        let (dx_cells, dv_cells, df_cells, _) = default_cells(false);
-        let (ax_cells, av_cells, af_cells, az_cells) = default_cells(true);
-        let g = &self.grid;
-        // White force distribution or AR(1) parameters.
-        let mut ar1: Option<(f64, f64, f64)> = None; // (mean, phi, noise std)
-        let mut white: Option<Distribution> = None;
-        let mut force_settings = json!({});
-        match &self.force {
-            ForceModel::Gaussian { mean_n, std_n } => {
-                let axis = axis_or(g.force.as_ref(), *mean_n, 5.0 * std_n, df_cells);
-                white = Distribution::from_density(axis, |f| {
-                    (-0.5 * ((f - mean_n) / std_n).powi(2)).exp()
-                });
-                force_settings = json!({"kind": "gaussian", "mean_n": mean_n, "std_n": std_n});
-            }
-            ForceModel::Drag(params) => {
-                let analysis = match &self.structure {
-                    ResolvedStructure::Tower { model, mode } => {
-                        let an = model.analyse()?;
-                        let shape = an.mode(*mode)?.shape.clone();
-                        (an.lumped, shape)
-                    }
-                    ResolvedStructure::Sdof(_) => {
-                        return Err(ProcessError::field(
-                            "/inputs/structure/sdof",
-                            "drag along the tower needs a tower",
-                        ))
-                    }
-                };
-                let drag = ModalDrag::project(&analysis.0, &analysis.1, params);
-                let (lo, hi) = drag.support(6.0);
-                let a_in = g.force.unwrap_or_default();
-                let axis = Axis::new(
-                    a_in.min.unwrap_or(lo),
-                    a_in.max.unwrap_or(hi),
-                    a_in.cells.unwrap_or(201) as usize,
-                );
-                // Exact cell probabilities from the CDF; the tails fold into the end cells.
-                let h = axis.spacing();
-                let mut probabilities: Vec<f64> = (0..axis.cells)
-                    .map(|i| {
-                        let c = axis.centre(i);
-                        let upper = if i + 1 == axis.cells {
-                            1.0
-                        } else {
-                            drag.cdf(c + 0.5 * h)
-                        };
-                        let lower = if i == 0 { 0.0 } else { drag.cdf(c - 0.5 * h) };
-                        (upper - lower).max(0.0)
-                    })
-                    .collect();
-                let total: f64 = probabilities.iter().sum();
-                probabilities.iter_mut().for_each(|p| *p /= total);
-                white = Some(Distribution {
-                    axis,
-                    probabilities,
-                });
-                force_settings = json!({"kind": "tower_drag", "drag": params, "a": drag.a, "b": drag.b, "c": drag.c, "r_c_n": drag.critical_force_n(), "mean_n": drag.mean_n(), "std_n": drag.std_n()});
-            }
-            ForceModel::Tabulated { force_n, density } => {
-                let a_in = g.force.unwrap_or_default();
-                let axis = Axis::new(
-                    a_in.min.unwrap_or(force_n[0]),
-                    a_in.max.unwrap_or(force_n[force_n.len() - 1]),
-                    a_in.cells.unwrap_or(df_cells) as usize,
-                );
-                white = Distribution::from_density(axis, |f| {
-                    let k = force_n.partition_point(|x| *x <= f);
-                    if k == 0 || k >= force_n.len() {
-                        if k == force_n.len() && f == force_n[k - 1] {
-                            density[k - 1]
-                        } else {
-                            0.0
-                        }
-                    } else {
-                        let t = (f - force_n[k - 1]) / (force_n[k] - force_n[k - 1]);
-                        density[k - 1] * (1.0 - t) + density[k] * t
-                    }
-                });
-                force_settings = json!({"kind": "tabulated", "points": force_n.len()});
-            }
-            ForceModel::Ar1Given {
-                mean_n,
-                phi,
-                noise_std_n,
-            } => {
-                ar1 = Some((*mean_n, *phi, *noise_std_n));
-                force_settings = json!({"kind": "ar1", "mean_n": mean_n, "phi": phi, "noise_std_n": noise_std_n});
-            }
-            ForceModel::Wind { wind, ar1: use_ar1 } => {
-                let mean = wind.thrust.mean_n(wind.v_ref_m_per_s);
-                let gain = wind.thrust.gain_n_per_m_per_s(wind.v_ref_m_per_s).abs();
-                if *use_ar1 {
-                    progress.report(0.03, "fitting AR(1) to the Kaimal spectrum");
-                    let fit = fit_to_spectrum(
-                        |w| wind.kaimal.psd_per_rad_per_s(w),
-                        wind.sigma_v_m_per_s.powi(2),
-                        dt,
-                        SpectralFitConfig::default(),
-                    )?;
-                    ar1 = Some((mean, fit.process.phi, gain * fit.process.noise_std));
-                    force_settings = json!({"kind": "thrust_ar1", "wind": wind, "mean_n": mean, "phi": fit.process.phi, "noise_std_n": gain * fit.process.noise_std});
-                } else {
-                    let std = gain * wind.sigma_v_m_per_s;
-                    let axis = axis_or(g.force.as_ref(), mean, 5.0 * std, df_cells);
-                    white = Distribution::from_density(axis, |f| {
-                        (-0.5 * ((f - mean) / std).powi(2)).exp()
-                    });
-                    force_settings =
-                        json!({"kind": "thrust_white", "wind": wind, "mean_n": mean, "std_n": std});
-                }
-            }
-        }
-        let k = eq.stiffness_n_per_m;
-        let mut white_axis = None;
-        let (op, grid, mean, cov, noise_axis): (
-            Operator,
-            StateGrid,
-            Vec<f64>,
-            DMatrix<f64>,
-            Option<Axis>,
-        ) = if let Some((mean_f, phi, noise_std)) = ar1 {
-            let var_f = noise_std.powi(2) / (1.0 - phi * phi);
-            let (mean, cov) =
-                stationary_moments(&a, &b, k, mean_f, 0.0, Some((phi, noise_std.powi(2))))?;
-            let x = axis_or(g.x.as_ref(), mean[0], 5.0 * cov[(0, 0)].sqrt(), ax_cells);
-            let v = axis_or(g.v.as_ref(), 0.0, 5.0 * cov[(1, 1)].sqrt(), av_cells);
-            let f = axis_or(g.force.as_ref(), mean_f, 5.0 * var_f.sqrt(), af_cells);
-            let noise_mean = (1.0 - phi) * mean_f;
-            let z_axis = axis_or(g.noise.as_ref(), noise_mean, 4.5 * noise_std, az_cells);
-            for (name, axis) in [("x", &x), ("v", &v), ("force", &f), ("noise", &z_axis)] {
-                check_bounds(name, axis)?;
-            }
-            let noise = Distribution::from_density(z_axis, |z| {
-                (-0.5 * ((z - noise_mean) / noise_std).powi(2)).exp()
-            })
-            .ok_or_else(|| {
-                ProcessError::DomainTooSmall("the noise grid holds no probability".into())
-            })?;
-            progress.report(0.05, "building the transition operator");
-            let op = match self.scheme {
-                Scheme::Moment => {
-                    Operator::Any(Box::new(MomentAr1::new(a, b, x, v, f, phi, &noise)))
-                }
-                Scheme::Simple => Operator::Any(Box::new(SimpleAr1::new(
-                    Dynamics {
-                        mass_kg: eq.mass_kg,
-                        damping_kg_per_s: eq.damping_kg_per_s,
-                        stiffness_n_per_m: k,
-                        time_step_s: dt,
-                    },
-                    x,
-                    v,
-                    f,
-                    phi,
-                    &noise,
-                ))),
-            };
-            (op, StateGrid { x, v, f: Some(f) }, mean, cov, Some(z_axis))
-        } else {
-            let force = white.ok_or_else(|| {
-                ProcessError::DomainTooSmall("the force grid holds no probability".into())
-            })?;
-            white_axis = Some(force.axis);
-            let (mean, cov) = stationary_moments(&a, &b, k, force.mean(), force.variance(), None)?;
-            let x = axis_or(g.x.as_ref(), mean[0], 5.0 * cov[(0, 0)].sqrt(), dx_cells);
-            let v = axis_or(g.v.as_ref(), 0.0, 5.0 * cov[(1, 1)].sqrt(), dv_cells);
-            for (name, axis) in [("x", &x), ("v", &v), ("force", &force.axis)] {
-                check_bounds(name, axis)?;
-            }
-            progress.report(0.05, "building the transition operator");
-            let op = match self.scheme {
-                Scheme::Moment => Operator::Any(Box::new(MomentWhite::new(a, b, x, v, &force))),
-                Scheme::Simple => Operator::SimpleWhite(SimpleWhite::new(
-                    Dynamics {
-                        mass_kg: eq.mass_kg,
-                        damping_kg_per_s: eq.damping_kg_per_s,
-                        stiffness_n_per_m: k,
-                        time_step_s: dt,
-                    },
-                    x,
-                    v,
-                    &force,
-                )),
-            };
-            (op, StateGrid { x, v, f: None }, mean, cov, None)
-        };
-        debug_assert_eq!(grid.len(), self.state_cells);
-        // Warm start.
-        let warm = self.options.warm_start.unwrap_or_default();
-        let dims = mean.len();
-        let start: Vec<f64> = match warm {
-            WarmStart::Gaussian => {
-                let inv = cov.clone().try_inverse().ok_or(ModelError::Singular {
-                    what: "stationary covariance",
-                })?;
-                let mut p = Vec::with_capacity(grid.len());
-                for fi in 0..grid.slices() {
-                    for i in 0..grid.x.cells {
-                        for j in 0..grid.v.cells {
-                            let mut d =
-                                vec![grid.x.centre(i) - mean[0], grid.v.centre(j) - mean[1]];
-                            if let Some(f) = grid.f {
-                                d.push(f.centre(fi) - mean[2]);
-                            }
-                            let mut q = 0.0;
-                            for r in 0..dims {
-                                for c in 0..dims {
-                                    q += d[r] * inv[(r, c)] * d[c];
-                                }
-                            }
-                            p.push((-0.5 * q).exp());
-                        }
-                    }
-                }
-                p
-            }
-            WarmStart::Delta => {
-                let mut p = vec![0.0; grid.len()];
-                let fi = grid.f.map_or(0, |f| f.nearest(mean[2]));
-                p[fi * grid.plane()
-                    + grid.x.nearest(mean[0]) * grid.v.cells
-                    + grid.v.nearest(0.0)] = 1.0;
-                p
-            }
-        };
-        let criterion = match self.options.criterion.unwrap_or_default() {
-            CriterionInput::L1 => Criterion::L1,
-            CriterionInput::Rms => Criterion::Rms,
-        };
-        // The moment scheme's warm start already has the exact mean and covariance: its residual
-        // is in the shape only, and σ is settled to 1e-6 long before 1e-8. The simple scheme
-        // keeps the baseline's 1e-10.
-        let tolerance = self
-            .options
-            .tolerance
-            .unwrap_or(match (criterion, self.scheme) {
-                (Criterion::L1, Scheme::Moment) => 1e-8,
-                (Criterion::L1, Scheme::Simple) => 1e-10,
-                (Criterion::Rms, _) => 1e-14,
-            });
-        let restart = self.options.restart.unwrap_or(30) as usize;
-        let choice = match self.options.solver.unwrap_or_default() {
-            SolverChoice::Auto if self.scheme == Scheme::Simple && ar1.is_none() => {
-                SolverChoice::Aggregation
-            }
-            SolverChoice::Auto => SolverChoice::Gmres,
-            other => other,
-        };
-        let config = SolverConfig {
-            method: match choice {
-                SolverChoice::Power => Method::Power,
-                _ => Method::Gmres { restart },
-            },
-            criterion,
-            tolerance,
-            max_iterations: self.options.max_iterations.unwrap_or(20_000) as usize,
-            frame_limit: 1e-3,
-        };
+        let plan = &self.plan;
+        let mut warnings = self.warnings.clone();
+        warnings.extend(plan.warnings.iter().cloned());
+        let tolerance = plan.config.tolerance;
         let observer = ProgressObserver {
             progress,
             tolerance,
             first: std::cell::Cell::new(f64::NAN),
         };
-        let frame = |p: &[f64]| grid.frame_fraction(p);
-        let solved = match (&op, choice) {
-            (Operator::SimpleWhite(simple), SolverChoice::Aggregation) => {
-                solve_aggregated(simple, start, &frame, &config, 1, &observer)
-            }
-            (Operator::SimpleWhite(simple), _) => solve(simple, start, &frame, &config, &observer),
-            (Operator::Any(any), _) => solve(any.as_ref(), start, &frame, &config, &observer),
-        };
-        let (p, convergence): (Vec<f64>, Convergence) = solved.map_err(|e| match e {
-            SolveError::Cancelled => ProcessError::Cancelled,
-            SolveError::OutOfDomain { .. } => ProcessError::DomainTooSmall(e.to_string()),
-            SolveError::Diverged { iteration } => ProcessError::Solver(ModelError::NoConvergence {
-                iterations: iteration,
-                residual: f64::NAN,
-            }),
-        })?;
+        let solution = plan.solve(&observer).map_err(engine_error)?;
+        let convergence = &solution.convergence;
         if !convergence.converged {
             warnings.push(format!(
                 "not converged after {} iterations: residual {:.3e} above the tolerance {:.1e}",
@@ -891,12 +624,25 @@ impl Prepared for PdeRun {
             ));
         }
         progress.report(0.97, "assembling results");
-        let (px, pv, pf) = grid.marginals(&p);
+        let grid = plan.grid;
+        let p = &solution.p;
+        let (px, pv, pf) = grid.marginals(p);
         let xs = grid.x.centres();
         let vs = grid.v.centres();
         let (mx, sx) = moments(&xs, &px);
         let (mv, sv) = moments(&vs, &pv);
-        let joint = grid.joint(&p);
+        let (skewness, excess_kurtosis) = shape(&xs, &px);
+        let levels: Vec<f64> = [2.0, 3.0, 4.0].iter().map(|k| mx + k * sx).collect();
+        let tail = PdeTail {
+            exceedance_probability: levels
+                .iter()
+                .map(|l| exceedance(&grid.x, &px, *l))
+                .collect(),
+            levels_m: levels,
+            quantile_0_001_m: quantile(&grid.x, &px, 1e-3),
+            quantile_0_999_m: quantile(&grid.x, &px, 1.0 - 1e-3),
+        };
+        let joint = grid.joint(p);
         let cell_area = grid.x.spacing() * grid.v.spacing();
         let density: Vec<Vec<f64>> = joint
             .chunks(grid.v.cells)
@@ -913,7 +659,7 @@ impl Prepared for PdeRun {
                     / grid.x.spacing()
             })
             .collect();
-        let frame_fraction = grid.frame_fraction(&p);
+        let frame_fraction = grid.frame_fraction(p);
         let negative: f64 = p.iter().filter(|q| **q < 0.0).sum();
         let force_doc = match (grid.f, pf) {
             (Some(f), Some(pf)) => {
@@ -928,6 +674,22 @@ impl Prepared for PdeRun {
             }
             _ => None,
         };
+        let law = &plan.law_on_grid;
+        let input_law = InputLawDocument {
+            axis: if grid.f.is_some() { "noise" } else { "force" }.into(),
+            min_n: law.axis.min,
+            max_n: law.axis.max,
+            cells: law.axis.cells,
+            probability_on_grid: law.probability_on_grid,
+            mean_n: law.mean,
+            std_n: law.std,
+            grid_mean_n: law.grid_mean,
+            grid_std_n: law.grid_std,
+            discretisation: law.discretisation.into(),
+        };
+        let problem = plan.problem();
+        let eq = problem.oscillator;
+        let (mean, cov) = (&plan.exact_mean, &plan.exact_cov);
         let results = PdeResults {
             process: "pde".into(),
             displacement: Displacement {
@@ -951,6 +713,11 @@ impl Prepared for PdeRun {
                 v_m_per_s: vs,
                 density,
             },
+            shape: PdeShape {
+                skewness,
+                excess_kurtosis,
+            },
+            tail,
             force: force_doc,
             upcrossing: PdeUpcrossing {
                 levels_m: xs,
@@ -960,38 +727,36 @@ impl Prepared for PdeRun {
                 iterations: convergence.iterations,
                 converged: convergence.converged,
                 residual: convergence.residual,
-                residual_history: convergence.residual_history,
+                residual_history: convergence.residual_history.clone(),
                 termination: format!("{:?}", convergence.termination).to_lowercase(),
-                solver: match choice {
-                    SolverChoice::Aggregation => "aggregation".into(),
-                    SolverChoice::Power => "power".into(),
-                    _ => format!("gmres({restart})"),
-                },
-                criterion: format!("{criterion:?}").to_lowercase(),
+                solver: solution.solver.clone(),
+                criterion: format!("{:?}", plan.config.criterion).to_lowercase(),
                 tolerance,
                 seconds: t0.elapsed().as_secs_f64(),
             },
             out_of_domain_probability: frame_fraction / (1.0 + frame_fraction),
             negative_probability: negative,
             analytic: json!({
-                "method": "discrete Lyapunov equation of the same sampled linear system (exact for Gaussian forcing)",
+                "method": "exact discrete-time (zero-order-hold) mean and σ of the same linear system under the force law itself (discrete Lyapunov equation); the PDF is Gaussian only for Gaussian forcing",
                 "mean_m": mean[0],
                 "std_m": cov[(0, 0)].sqrt(),
                 "std_m_per_s": cov[(1, 1)].sqrt(),
             }),
+            input_law,
             warnings,
             settings: json!({
-                "structure": structure_settings,
-                "scheme": self.scheme,
-                "time_step_s": dt,
-                "force": force_settings,
+                "structure": self.structure_settings,
+                "scheme": problem.scheme,
+                "time_step_s": problem.time_step_s,
+                "force": self.force_settings,
                 "grid": {
-                    "x": grid.x, "v": grid.v, "force": grid.f.or(white_axis), "noise": noise_axis,
+                    "x": grid.x, "v": grid.v, "force": grid.f.unwrap_or(law.axis),
+                    "noise": grid.f.map(|_| law.axis),
                     "state_cells": grid.len(),
                 },
                 "oscillator_in_output_coordinate": { "mass_kg": eq.mass_kg, "damping_kg_per_s": eq.damping_kg_per_s, "stiffness_n_per_m": eq.stiffness_n_per_m },
-                "solver": config,
-                "warm_start": warm,
+                "solver": plan.config,
+                "warm_start": problem.options.warm_start,
             }),
         };
         progress.report(1.0, "done");

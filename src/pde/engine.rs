@@ -1,0 +1,698 @@
+//! The PDE engine: from a linear oscillator, a force law and (partial) grids to the stationary
+//! density. It owns every numerical decision — default grids, how each input law is put on its
+//! axis and how much of it the axis must hold, the scheme's operator, the warm start, the
+//! solver and its stopping rule — so that the `pde` process only translates inputs and
+//! documents.
+//!
+//! Two steps: [`plan`] resolves the grids, discretises the laws (refusing an axis that leaves
+//! out more than [`LOST_REFUSE`] of its law) and estimates the memory, all before anything
+//! large is allocated; [`Plan::solve`] builds the operator and finds the fixed point.
+
+use nalgebra::{DMatrix, Matrix2, Vector2};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::grid::{Axis, Discretised, Distribution};
+use super::moment::{MomentAr1, MomentWhite};
+use super::simple::{Dynamics, SimpleAr1, SimpleWhite};
+use super::solver::{
+    solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
+};
+use super::stats::StateGrid;
+use super::Transition;
+use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
+use crate::model::drag::ModalDrag;
+use crate::model::law::{Gaussian, Law};
+use crate::model::oscillator::Oscillator;
+use crate::model::tabulated::TabulatedPdf;
+use crate::model::ModelError;
+
+/// Above this probability left off an input law's axis, the result carries a warning.
+pub const LOST_WARN: f64 = 1e-6;
+/// Above this probability left off an input law's axis, the grid is refused.
+pub const LOST_REFUSE: f64 = 1e-3;
+/// The frame (edge cells of the state grid) may hold at most this fraction of the interior.
+pub const FRAME_LIMIT: f64 = 1e-3;
+/// Largest number of cells along one axis.
+pub const MAX_AXIS_CELLS: usize = 4001;
+
+/// The mapping scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// Exact zero-order-hold map with a six-point moment-preserving remap.
+    #[default]
+    Moment,
+    /// The thesis' simple cell mapping (modified/implicit Euler, nearest centre).
+    Simple,
+}
+
+/// The stationary solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverChoice {
+    /// Aggregation for the simple white scheme, GMRES otherwise.
+    #[default]
+    Auto,
+    /// Power iteration p ← P p (the thesis).
+    Power,
+    /// Restarted GMRES on (I − P + u1ᵀ) p = u.
+    Gmres,
+    /// Iterative aggregation–disaggregation (simple scheme, white forcing).
+    Aggregation,
+}
+
+/// The initial density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum WarmStart {
+    /// The Gaussian with the exact discrete-time mean and covariance (default).
+    #[default]
+    Gaussian,
+    /// All probability in the cell of the mean (the thesis).
+    Delta,
+}
+
+/// Convergence criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum CriterionChoice {
+    /// Σ|P p − p| (default).
+    #[default]
+    L1,
+    /// √mean (P p − p)², the thesis' RMS change.
+    Rms,
+}
+
+/// A white force law: a new independent force every time step.
+#[derive(Debug, Clone)]
+pub enum WhiteLaw {
+    Gaussian(Gaussian),
+    Tabulated(TabulatedPdf),
+    Drag(ModalDrag),
+}
+
+impl WhiteLaw {
+    fn law(&self) -> &dyn Law {
+        match self {
+            Self::Gaussian(g) => g,
+            Self::Tabulated(t) => t,
+            Self::Drag(d) => d,
+        }
+    }
+
+    /// Default force axis: μ ± 5σ for a Gaussian, the support of a table, ±6σ_v of the drag's
+    /// turbulence (from r_c on its bounded side).
+    fn default_axis(&self) -> (f64, f64, usize) {
+        match self {
+            Self::Gaussian(g) => (g.mean - 5.0 * g.std, g.mean + 5.0 * g.std, 101),
+            Self::Tabulated(t) => {
+                let (lo, hi) = t.support();
+                (lo, hi, 101)
+            }
+            Self::Drag(d) => {
+                let (lo, hi) = d.support(6.0);
+                (lo, hi, 201)
+            }
+        }
+    }
+}
+
+/// The force of the oscillator.
+#[derive(Debug, Clone)]
+pub enum ForceLaw {
+    White(WhiteLaw),
+    /// F' = φF + Z, Z ~ N((1 − φ)μ, σ_Z²): stationary mean μ.
+    Ar1 {
+        mean_n: f64,
+        phi: f64,
+        noise_std_n: f64,
+    },
+}
+
+impl ForceLaw {
+    pub fn is_ar1(&self) -> bool {
+        matches!(self, Self::Ar1 { .. })
+    }
+}
+
+/// One axis as requested; what is left out is chosen by the engine.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AxisSpec {
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub cells: Option<usize>,
+}
+
+/// The requested grids: state (x, v, and F for AR(1)), force cells (white) or noise cells.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GridSpec {
+    pub x: AxisSpec,
+    pub v: AxisSpec,
+    pub force: AxisSpec,
+    pub noise: AxisSpec,
+}
+
+/// How the fixed point is found.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SolveOptions {
+    pub solver: SolverChoice,
+    pub tolerance: Option<f64>,
+    pub criterion: CriterionChoice,
+    pub max_iterations: Option<usize>,
+    pub restart: Option<usize>,
+    pub warm_start: WarmStart,
+}
+
+/// A stationary PDE problem in the output coordinate.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    pub oscillator: Oscillator,
+    pub time_step_s: f64,
+    pub force: ForceLaw,
+    pub scheme: Scheme,
+    pub grid: GridSpec,
+    pub options: SolveOptions,
+}
+
+/// Why the engine refused or stopped.
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum EngineError {
+    #[error("cancelled")]
+    Cancelled,
+    /// An input law's axis leaves out too much of it.
+    #[error("the {axis} axis {min} … {max} N holds {held:.6} of its law ({lost:.3e} left out, limit {limit:e}); {} … {} N would hold 1 − 1e-6", sig(*suggest_min), sig(*suggest_max))]
+    LawOffGrid {
+        axis: &'static str,
+        min: f64,
+        max: f64,
+        held: f64,
+        lost: f64,
+        limit: f64,
+        suggest_min: f64,
+        suggest_max: f64,
+    },
+    /// An axis whose bounds cross once the missing one took its default.
+    #[error("the {axis} axis: min {min} is not below max {max} (a bound left out takes its default): give both")]
+    BoundsCross {
+        axis: &'static str,
+        min: f64,
+        max: f64,
+    },
+    #[error("{0}")]
+    OutOfDomain(String),
+    #[error("the iteration diverged (non-finite values) at iteration {iteration}")]
+    Diverged { iteration: usize },
+    #[error(transparent)]
+    Model(#[from] ModelError),
+}
+
+impl EngineError {
+    /// The grid axis the error is about, if any.
+    pub fn axis(&self) -> Option<&'static str> {
+        match self {
+            Self::LawOffGrid { axis, .. } | Self::BoundsCross { axis, .. } => Some(axis),
+            _ => None,
+        }
+    }
+}
+
+/// An input law as the grid holds it.
+#[derive(Debug, Clone, Serialize)]
+pub struct LawOnGrid {
+    pub axis: Axis,
+    /// Probability of the law inside the cells' outer edges.
+    pub probability_on_grid: f64,
+    pub mean: f64,
+    pub std: f64,
+    /// Mean and σ of the cell values (the law's own, for the moment scheme, up to what the grid
+    /// leaves out).
+    pub grid_mean: f64,
+    pub grid_std: f64,
+    pub discretisation: &'static str,
+}
+
+/// `x` to six significant digits, without an exponent for everyday magnitudes.
+fn sig(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if !(-4..=9).contains(&magnitude) {
+        return format!("{x:.5e}");
+    }
+    format!("{:.*}", (5 - magnitude).max(0) as usize, x)
+}
+
+/// Default cell counts: (x, v, force or F, noise).
+pub fn default_cells(ar1: bool) -> (usize, usize, usize, usize) {
+    if ar1 {
+        (61, 61, 41, 31)
+    } else {
+        (101, 101, 101, 0)
+    }
+}
+
+/// State cells and bytes a problem of this shape needs, from the requested cell counts alone
+/// (before any law is resolved): the check that runs first.
+pub fn memory_estimate(
+    ar1: bool,
+    scheme: Scheme,
+    grid: &GridSpec,
+    options: &SolveOptions,
+) -> (u128, u128) {
+    let (dx, dv, df, dz) = default_cells(ar1);
+    let nx = grid.x.cells.unwrap_or(dx) as u128;
+    let nv = grid.v.cells.unwrap_or(dv) as u128;
+    let nf = grid.force.cells.unwrap_or(df) as u128;
+    let nz = grid.noise.cells.unwrap_or(dz) as u128;
+    let state = nx * nv * if ar1 { nf } else { 1 };
+    let restart = options.restart.unwrap_or(30) as u128;
+    let vectors: u128 = match resolve_choice(options.solver, scheme, ar1) {
+        SolverChoice::Power => 4,
+        SolverChoice::Aggregation => 6,
+        _ => 6 + restart,
+    };
+    let plane = nx * nv;
+    let threads = rayon::current_num_threads() as u128;
+    let bytes = 8 * state * vectors + 24 * plane + 16 * plane * threads + 8 * (nf + nz) * nf;
+    (state, bytes)
+}
+
+fn resolve_choice(choice: SolverChoice, scheme: Scheme, ar1: bool) -> SolverChoice {
+    match choice {
+        SolverChoice::Auto if scheme == Scheme::Simple && !ar1 => SolverChoice::Aggregation,
+        SolverChoice::Auto => SolverChoice::Gmres,
+        other => other,
+    }
+}
+
+fn axis_of(spec: &AxisSpec, lo: f64, hi: f64, cells: usize) -> Axis {
+    Axis::new(
+        spec.min.unwrap_or(lo),
+        spec.max.unwrap_or(hi),
+        spec.cells.unwrap_or(cells),
+    )
+}
+
+fn check_bounds(name: &'static str, axis: &Axis) -> Result<(), EngineError> {
+    if axis.min < axis.max && axis.min.is_finite() && axis.max.is_finite() {
+        Ok(())
+    } else {
+        Err(EngineError::BoundsCross {
+            axis: name,
+            min: axis.min,
+            max: axis.max,
+        })
+    }
+}
+
+/// Puts `law` on `axis` the scheme's way and applies the guard.
+fn discretise(
+    name: &'static str,
+    axis: Axis,
+    law: &dyn Law,
+    gaussian: Option<&Gaussian>,
+    scheme: Scheme,
+    warnings: &mut Vec<String>,
+) -> Result<(Distribution, LawOnGrid), EngineError> {
+    check_bounds(name, &axis)?;
+    let (d, how): (Option<Discretised>, &'static str) = match (scheme, gaussian) {
+        (Scheme::Moment, _) => (
+            Distribution::moment_preserving(axis, law),
+            "moment-preserving (quadratic weights: the cell values keep the law's mean and variance)",
+        ),
+        (Scheme::Simple, Some(g)) => (
+            Distribution::centre_samples(axis, g),
+            "density at the cell centres, normalised (the thesis)",
+        ),
+        (Scheme::Simple, None) => (
+            Distribution::cell_integrals(axis, law),
+            "probability of each cell [c − h/2, c + h/2]",
+        ),
+    };
+    let held = d.as_ref().map_or(0.0, |d| 1.0 - d.lost);
+    let lost = 1.0 - held;
+    let suggest = || {
+        (
+            law.quantile(0.5 * LOST_WARN),
+            law.quantile(1.0 - 0.5 * LOST_WARN),
+        )
+    };
+    let refuse = d.is_none() || lost > LOST_REFUSE;
+    if refuse {
+        let (suggest_min, suggest_max) = suggest();
+        return Err(EngineError::LawOffGrid {
+            axis: name,
+            min: axis.min,
+            max: axis.max,
+            held,
+            lost,
+            limit: LOST_REFUSE,
+            suggest_min,
+            suggest_max,
+        });
+    }
+    let d = d.expect("checked above");
+    if lost > LOST_WARN {
+        let (lo, hi) = suggest();
+        warnings.push(format!(
+            "the {name} axis {} … {} N leaves out {lost:.2e} of its law (above {LOST_WARN:e}); {} … {} N would hold 1 − 1e-6",
+            axis.min, axis.max, sig(lo), sig(hi)
+        ));
+    }
+    let info = LawOnGrid {
+        axis,
+        probability_on_grid: held,
+        mean: law.mean(),
+        std: law.variance().sqrt(),
+        grid_mean: d.distribution.mean(),
+        grid_std: d.distribution.variance().sqrt(),
+        discretisation: how,
+    };
+    Ok((d.distribution, info))
+}
+
+/// Exact stationary mean and covariance of the sampled system (ZOH), state (x, v) or (x, v, F).
+fn stationary_moments(
+    a: &Matrix2<f64>,
+    b: &Vector2<f64>,
+    k: f64,
+    force: &ForceLaw,
+) -> Result<(Vec<f64>, DMatrix<f64>), ModelError> {
+    let (mean, sampled) = match force {
+        ForceLaw::White(w) => {
+            let law = w.law();
+            (
+                vec![law.mean() / k, 0.0],
+                SampledForce::White {
+                    variance: law.variance(),
+                },
+            )
+        }
+        ForceLaw::Ar1 {
+            mean_n,
+            phi,
+            noise_std_n,
+        } => (
+            vec![mean_n / k, 0.0, *mean_n],
+            SampledForce::Ar1 {
+                phi: *phi,
+                noise_variance: noise_std_n * noise_std_n,
+            },
+        ),
+    };
+    Ok((mean, zoh_stationary_covariance(a, b, sampled)?))
+}
+
+/// A resolved problem: grids, discretised laws, exact moments, settings; nothing large yet.
+pub struct Plan {
+    problem: Problem,
+    a: Matrix2<f64>,
+    b: Vector2<f64>,
+    pub grid: StateGrid,
+    /// White: the force cells.
+    force: Option<Distribution>,
+    /// AR(1): the noise cells and φ.
+    noise: Option<(Distribution, f64)>,
+    /// How the force (white) or noise (AR(1)) law sits on its axis.
+    pub law_on_grid: LawOnGrid,
+    /// Exact discrete-time stationary mean and covariance (x, v[, F]) under the law itself.
+    pub exact_mean: Vec<f64>,
+    pub exact_cov: DMatrix<f64>,
+    pub config: SolverConfig,
+    pub choice: SolverChoice,
+    pub warnings: Vec<String>,
+}
+
+/// Resolves `problem`: default grids from the exact moments, the laws on their axes (refused
+/// when an axis leaves out more than [`LOST_REFUSE`]).
+pub fn plan(problem: Problem) -> Result<Plan, EngineError> {
+    let osc = problem.oscillator;
+    let dt = problem.time_step_s;
+    let (a, b) = osc.zoh_map(dt);
+    let k = osc.stiffness_n_per_m;
+    let g = problem.grid;
+    let mut warnings = Vec::new();
+    let (mean, cov) = stationary_moments(&a, &b, k, &problem.force)?;
+    let ar1 = problem.force.is_ar1();
+    let (dx, dv, df, dz) = default_cells(ar1);
+    let x = axis_of(
+        &g.x,
+        mean[0] - 5.0 * cov[(0, 0)].sqrt(),
+        mean[0] + 5.0 * cov[(0, 0)].sqrt(),
+        dx,
+    );
+    let v = axis_of(
+        &g.v,
+        -5.0 * cov[(1, 1)].sqrt(),
+        5.0 * cov[(1, 1)].sqrt(),
+        dv,
+    );
+    check_bounds("x", &x)?;
+    check_bounds("v", &v)?;
+    let (grid, force, noise, law_on_grid) = match &problem.force {
+        ForceLaw::White(w) => {
+            let (lo, hi, cells) = w.default_axis();
+            let axis = axis_of(&g.force, lo, hi, cells.max(df));
+            let gaussian = match w {
+                WhiteLaw::Gaussian(g) => Some(g),
+                _ => None,
+            };
+            let (d, info) = discretise(
+                "force",
+                axis,
+                w.law(),
+                gaussian,
+                problem.scheme,
+                &mut warnings,
+            )?;
+            (StateGrid { x, v, f: None }, Some(d), None, info)
+        }
+        ForceLaw::Ar1 {
+            mean_n,
+            phi,
+            noise_std_n,
+        } => {
+            let sf = cov[(2, 2)].sqrt();
+            let f = axis_of(&g.force, mean_n - 5.0 * sf, mean_n + 5.0 * sf, df);
+            check_bounds("force", &f)?;
+            let law = Gaussian {
+                mean: (1.0 - phi) * mean_n,
+                std: *noise_std_n,
+            };
+            let z = axis_of(
+                &g.noise,
+                law.mean - 5.0 * law.std,
+                law.mean + 5.0 * law.std,
+                dz,
+            );
+            let (d, info) =
+                discretise("noise", z, &law, Some(&law), problem.scheme, &mut warnings)?;
+            (StateGrid { x, v, f: Some(f) }, None, Some((d, *phi)), info)
+        }
+    };
+    let o = problem.options;
+    let criterion = match o.criterion {
+        CriterionChoice::L1 => Criterion::L1,
+        CriterionChoice::Rms => Criterion::Rms,
+    };
+    // The moment scheme's Gaussian warm start already has the exact mean and covariance: its
+    // residual is in the shape only. The simple scheme keeps the baseline's 1e-10.
+    let tolerance = o.tolerance.unwrap_or(match (criterion, problem.scheme) {
+        (Criterion::L1, Scheme::Moment) => 1e-8,
+        (Criterion::L1, Scheme::Simple) => 1e-10,
+        (Criterion::Rms, _) => 1e-14,
+    });
+    let restart = o.restart.unwrap_or(30);
+    let choice = resolve_choice(o.solver, problem.scheme, ar1);
+    let config = SolverConfig {
+        method: match choice {
+            SolverChoice::Power => Method::Power,
+            _ => Method::Gmres { restart },
+        },
+        criterion,
+        tolerance,
+        max_iterations: o.max_iterations.unwrap_or(20_000),
+        frame_limit: FRAME_LIMIT,
+    };
+    Ok(Plan {
+        problem,
+        a,
+        b,
+        grid,
+        force,
+        noise,
+        law_on_grid,
+        exact_mean: mean,
+        exact_cov: cov,
+        config,
+        choice,
+        warnings,
+    })
+}
+
+/// The transition operator, typed where a solver needs more than [`Transition`].
+enum Operator {
+    SimpleWhite(SimpleWhite),
+    Any(Box<dyn Transition>),
+}
+
+/// The stationary density and how it was found.
+pub struct Solution {
+    pub p: Vec<f64>,
+    pub convergence: Convergence,
+    /// e.g. `gmres(30)`.
+    pub solver: String,
+}
+
+impl Plan {
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    /// Bytes the solve will hold (the operator and the solver's vectors).
+    pub fn memory_bytes(&self) -> u128 {
+        memory_estimate(
+            self.problem.force.is_ar1(),
+            self.problem.scheme,
+            &GridSpec {
+                x: AxisSpec {
+                    cells: Some(self.grid.x.cells),
+                    ..Default::default()
+                },
+                v: AxisSpec {
+                    cells: Some(self.grid.v.cells),
+                    ..Default::default()
+                },
+                force: AxisSpec {
+                    cells: Some(self.grid.f.map_or(self.law_on_grid.axis.cells, |f| f.cells)),
+                    ..Default::default()
+                },
+                noise: AxisSpec {
+                    cells: Some(self.law_on_grid.axis.cells),
+                    ..Default::default()
+                },
+            },
+            &self.problem.options,
+        )
+        .1
+    }
+
+    fn dynamics(&self) -> Dynamics {
+        let o = self.problem.oscillator;
+        Dynamics {
+            mass_kg: o.mass_kg,
+            damping_kg_per_s: o.damping_kg_per_s,
+            stiffness_n_per_m: o.stiffness_n_per_m,
+            time_step_s: self.problem.time_step_s,
+        }
+    }
+
+    fn operator(&self) -> Operator {
+        let StateGrid { x, v, f } = self.grid;
+        match (&self.force, &self.noise, f) {
+            (Some(force), _, _) => match self.problem.scheme {
+                Scheme::Moment => {
+                    Operator::Any(Box::new(MomentWhite::new(self.a, self.b, x, v, force)))
+                }
+                Scheme::Simple => {
+                    Operator::SimpleWhite(SimpleWhite::new(self.dynamics(), x, v, force))
+                }
+            },
+            (None, Some((noise, phi)), Some(f)) => match self.problem.scheme {
+                Scheme::Moment => Operator::Any(Box::new(MomentAr1::new(
+                    self.a, self.b, x, v, f, *phi, noise,
+                ))),
+                Scheme::Simple => Operator::Any(Box::new(SimpleAr1::new(
+                    self.dynamics(),
+                    x,
+                    v,
+                    f,
+                    *phi,
+                    noise,
+                ))),
+            },
+            _ => unreachable!("a plan has a force or a noise distribution"),
+        }
+    }
+
+    /// The start density of the iteration.
+    fn start(&self) -> Result<Vec<f64>, EngineError> {
+        let grid = &self.grid;
+        let mean = &self.exact_mean;
+        Ok(match self.problem.options.warm_start {
+            WarmStart::Gaussian => {
+                let inv = self
+                    .exact_cov
+                    .clone()
+                    .try_inverse()
+                    .ok_or(ModelError::Singular {
+                        what: "stationary covariance",
+                    })?;
+                let dims = mean.len();
+                let mut p = Vec::with_capacity(grid.len());
+                let mut d = vec![0.0; dims];
+                for fi in 0..grid.slices() {
+                    for i in 0..grid.x.cells {
+                        for j in 0..grid.v.cells {
+                            d[0] = grid.x.centre(i) - mean[0];
+                            d[1] = grid.v.centre(j) - mean[1];
+                            if let Some(f) = grid.f {
+                                d[2] = f.centre(fi) - mean[2];
+                            }
+                            let mut q = 0.0;
+                            for r in 0..dims {
+                                for c in 0..dims {
+                                    q += d[r] * inv[(r, c)] * d[c];
+                                }
+                            }
+                            p.push((-0.5 * q).exp());
+                        }
+                    }
+                }
+                p
+            }
+            WarmStart::Delta => {
+                let mut p = vec![0.0; grid.len()];
+                let fi = grid.f.map_or(0, |f| f.nearest(mean[2]));
+                p[fi * grid.plane()
+                    + grid.x.nearest(mean[0]) * grid.v.cells
+                    + grid.v.nearest(0.0)] = 1.0;
+                p
+            }
+        })
+    }
+
+    /// Builds the operator and finds the stationary density.
+    pub fn solve(&self, observer: &dyn Observer) -> Result<Solution, EngineError> {
+        observer.stage(0.05, "building the transition operator");
+        let op = self.operator();
+        let start = self.start()?;
+        let grid = self.grid;
+        let frame = |p: &[f64]| grid.frame_fraction(p);
+        let config = &self.config;
+        let solved = match (&op, self.choice) {
+            (Operator::SimpleWhite(simple), SolverChoice::Aggregation) => {
+                solve_aggregated(simple, start, &frame, config, 1, observer)
+            }
+            (Operator::SimpleWhite(simple), _) => solve(simple, start, &frame, config, observer),
+            (Operator::Any(any), _) => solve(any.as_ref(), start, &frame, config, observer),
+        };
+        let (p, convergence) = solved.map_err(|e| match e {
+            SolveError::Cancelled => EngineError::Cancelled,
+            SolveError::OutOfDomain { .. } => EngineError::OutOfDomain(e.to_string()),
+            SolveError::Diverged { iteration } => EngineError::Diverged { iteration },
+        })?;
+        let solver = match (self.choice, self.config.method) {
+            (SolverChoice::Aggregation, _) => "aggregation".into(),
+            (_, Method::Power) => "power".into(),
+            (_, Method::Gmres { restart }) => format!("gmres({restart})"),
+        };
+        Ok(Solution {
+            p,
+            convergence,
+            solver,
+        })
+    }
+}
