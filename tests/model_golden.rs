@@ -138,13 +138,35 @@ fn flexibility_route_shapes_match_table_5_within_1e_4() {
 }
 
 #[test]
-fn beam_route_frequencies_within_0_1_percent_of_table_6() {
+fn beam_route_frequencies_and_modal_masses_match_table_6() {
     let (_, modal) = beam_route(40);
     for (mode, f) in modal.modes.iter().zip([0.3361, 3.0723, 9.1793]) {
         assert!(
             rel(mode.frequency_hz, f) < 1e-3,
             "{} vs {f}",
             mode.frequency_hz
+        );
+    }
+    // Modal mass and stiffness of the beam route against table 6 (measured: M̃ 7e-6, 7e-5,
+    // 1.8e-3; K̃ 1.2e-4, 2.0e-4, 2.0e-3): a test of φᵀMφ and φᵀKφ that can fail, beside the
+    // orthogonality test below, which restates their definition.
+    for (mode, (m, k)) in modal.modes.iter().zip([
+        (405574.9, 1809033.4),
+        (142243.3, 53005758.2),
+        (128105.5, 426131788.5),
+    ]) {
+        let tol = if mode.mode == 3 { 3e-3 } else { 5e-4 };
+        assert!(
+            rel(mode.modal_mass_kg, m) < tol,
+            "M̃{}: {}",
+            mode.mode,
+            mode.modal_mass_kg
+        );
+        assert!(
+            rel(mode.modal_stiffness_n_per_m, k) < tol,
+            "K̃{}: {}",
+            mode.mode,
+            mode.modal_stiffness_n_per_m
         );
     }
     assert!(modal.discarded_eigenvalues.is_empty());
@@ -378,6 +400,9 @@ fn sigma_scales_linearly_with_c_fluct() {
     }
 }
 
+/// Restates Rice's Gaussian formula (MODEL.md §10) for the tower; it stands beside the tests
+/// that can fail for the same rate: the white-noise SDOF's ν₀ = f_n below, and the Monte Carlo
+/// counted up-crossings against this formula (tests/montecarlo.rs).
 #[test]
 fn rice_formula_at_the_mean_is_sigma_ratio() {
     let m = response_moments(&tower_mode1_load(4.0, 1.204), QuadratureConfig::default()).unwrap();

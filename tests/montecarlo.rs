@@ -1,5 +1,8 @@
 //! Monte Carlo: synthesis, integration and estimators against exact values, and the process
-//! against the analytic and PDE routes.
+//! against the analytic and PDE routes and against a reference built from the thesis' own
+//! tables. Every tolerance is a small multiple (about 4×) of the estimate's sampling error,
+//! stated beside it: from theory where it is simple, else the standard deviation of the same
+//! estimate over 8 seeds, measured once with the release build.
 
 use serde_json::{json, Value};
 use stochtower::model::spectra::Kaimal;
@@ -32,16 +35,19 @@ fn kaimal_synthesis_has_the_target_variance_and_spectrum() {
     let n = 1 << 20; // 14.6 h
     let v = synthesis::kaimal_series(&mut stream(7, 0), &lc8(), dt, n);
     let m = estimators::moments(&v);
+    // Random phases, fixed amplitudes √(2 S(ω_k) Δω): over its full period the record's variance
+    // is exactly Σ S(ω_k) Δω, whatever the phases (orthogonal Fourier modes).
+    let d_omega = 2.0 * std::f64::consts::PI / (n as f64 * dt);
+    let lines: f64 = (1..n / 2)
+        .map(|k| lc8().psd_per_rad_per_s(k as f64 * d_omega) * d_omega)
+        .sum();
     assert!(
-        rel(m.std * m.std, 2.464f64.powi(2)) < 0.02,
-        "variance {}",
+        rel(m.std * m.std, lines) < 1e-9,
+        "{} vs {lines}",
         m.std * m.std
     );
-    assert!(
-        m.mean.abs() < 1e-9,
-        "a random-phase sum has no mean: {}",
-        m.mean
-    );
+    // And the lines hold σ_v² but the part below Δω and above Nyquist (0.5 % here).
+    assert!(rel(lines, 2.464f64.powi(2)) < 0.01, "variance {lines}");
     // Welch periodogram against the spectrum, averaged over bands of 0.2–2 and 2–20 rad/s.
     let (omega, psd) = estimators::welch_psd(&v, dt, 1 << 13);
     for (lo, hi) in [(0.2, 2.0), (2.0, 20.0)] {
@@ -62,9 +68,12 @@ fn ar1_series_variance_and_lag_one_correlation() {
     let x = synthesis::ar1(&mut stream(3, 0), 4_000_000, 0.0, phi, sigma);
     let var = sigma * sigma / (1.0 - phi * phi);
     let c = estimators::autocovariance(&x, 1);
-    // φ close to 1: the effective sample size is n(1 − φ)/(1 + φ) ≈ 6 800, so allow 5 %.
+    // φ close to 1: Var(ŝ²)/σ⁴ ≈ (2/n)(1 + φ²)/(1 − φ²), a standard error of 1.2 %; allow 5 %.
     assert!(rel(c[0], var) < 0.05, "{} vs {var}", c[0]);
-    assert!((c[1] / c[0] - phi).abs() < 2e-3, "{}", c[1] / c[0]);
+    // The lag-1 estimate's standard error is √((1 − φ²)/n) = 4.1e-5: allow 4 of them (φ = 0.995
+    // is 1.6e-3 away).
+    let se = ((1.0 - phi * phi) / 4e6f64).sqrt();
+    assert!((c[1] / c[0] - phi).abs() < 4.0 * se, "{}", c[1] / c[0]);
     let white = synthesis::ar1(&mut stream(3, 1), 1_000_000, 5.0, 0.7, 12.75f64.sqrt());
     let m = estimators::moments(&white);
     assert!((m.mean - 5.0).abs() < 0.05);
@@ -113,28 +122,45 @@ fn sdof() -> Value {
 }
 
 #[test]
-fn sdof_white_noise_within_3_percent_of_the_discrete_truth() {
+fn sdof_white_noise_matches_the_discrete_truth_within_its_sampling_error() {
     let r = run(
         "monte-carlo",
         json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
-        "discretisation": {"duration_s": 20000, "transient_s": 60, "realisations": 2, "seed": 5}}),
+        "discretisation": {"duration_s": 249900, "transient_s": 60, "realisations": 4, "seed": 5}}),
     );
-    assert!(rel(f(&r["displacement"]["std_m"]), 0.44411) < 0.03);
-    assert!(rel(f(&r["velocity"]["std_m_per_s"]), 1.97227f64.sqrt()) < 0.03);
-    assert!((f(&r["displacement"]["mean_m"]) - 3.0).abs() < 0.01);
-    assert_eq!(r["samples"], 800_000);
-    // Gaussian response: small skewness and excess kurtosis; Rice at the mean ≈ f_n.
-    assert!(
-        f(&r["shape"]["skewness"]).abs() < 0.05 && f(&r["shape"]["excess_kurtosis"]).abs() < 0.1
-    );
+    assert_eq!(r["samples"], 19_992_000);
+    // Exact ZOH σ_u = 0.444107 (MODEL.md §5: σ_u² = 0.19723, σ_u̇² = 1.97227). Sampling error of
+    // σ̂ for 2·10⁷ samples: Var(ŝ²)/σ⁴ ≈ (2/n)Σρ_k² ≈ 1/(nζω₀Δt), 0.13 % (over 8 seeds: 0.14 %);
+    // of the mean σ_F/(k√n) = 1.1e-4 m. Allow 4 of each.
+    let std = f(&r["displacement"]["std_m"]);
+    assert!(rel(std, 0.444107) < 0.0056, "{std}");
+    assert!(rel(f(&r["velocity"]["std_m_per_s"]), 1.97227f64.sqrt()) < 0.0056);
+    assert!((f(&r["displacement"]["mean_m"]) - 3.0).abs() < 4.5e-4);
+    // Gaussian response: skewness and excess kurtosis within 4 standard errors of 0
+    // (√(6/n_eff), √(24/n_eff) with n_eff the effective sample size).
+    let n_eff = f(&r["shape"]["effective_samples"]);
+    assert!(f(&r["shape"]["skewness"]).abs() < 4.0 * (6.0 / n_eff).sqrt());
+    assert!(f(&r["shape"]["excess_kurtosis"]).abs() < 4.0 * (24.0 / n_eff).sqrt());
+    // Counted up-crossings of the mean (the middle of 41 levels over μ ± 5σ) against Rice's
+    // formula σ_u̇/(2πσ_u) with the exact moments: 0.5 % (the sampled record misses crossings
+    // within a step, (ω₀Δt)²/24 ≈ 1e-3; about 5·10⁵ crossings counted).
+    let levels = r["upcrossing"]["levels_m"].as_array().unwrap();
+    assert!((f(&levels[20]) - f(&r["displacement"]["mean_m"])).abs() < 1e-9);
+    let rice = 1.97227f64.sqrt() / (2.0 * std::f64::consts::PI * 0.444107);
+    let counted = f(&r["upcrossing"]["rate_per_s"][20]);
+    assert!(rel(counted, rice) < 5e-3, "{counted} vs {rice}");
+    // The Gaussian tail P(X > μ + 3σ) = 1.3499e-3 lies in the 95 % Wilson interval.
     let tail = &r["tail"];
-    let p3 = f(&tail["exceedance_probability"][1]);
-    assert!(f(&tail["ci_low"][1]) <= p3 && p3 <= f(&tail["ci_high"][1]));
-    assert!((p3 - 1.35e-3).abs() < 1e-3, "P(X > μ + 3σ) = {p3}");
+    let (lo, hi) = (f(&tail["ci_low"][1]), f(&tail["ci_high"][1]));
+    assert!(lo <= 1.3499e-3 && 1.3499e-3 <= hi, "[{lo}, {hi}]");
+    assert!(
+        hi - lo < 2e-4,
+        "an interval this wide says nothing: [{lo}, {hi}]"
+    );
 }
 
 #[test]
-fn tower_mode_1_load_case_10_within_5_percent_over_10_hours() {
+fn tower_mode_1_load_case_10_matches_the_spectral_answer_within_its_sampling_error() {
     let r = run(
         "monte-carlo",
         json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
@@ -142,30 +168,90 @@ fn tower_mode_1_load_case_10_within_5_percent_over_10_hours() {
         "discretisation": {"duration_s": 36000, "seed": 2}}),
     );
     let analytic = f(&r["analytic"]["spectral"]["std_m"]);
-    assert!(rel(analytic, 0.111622) < 1e-4);
+    assert!(rel(analytic, 0.111622) < 1e-5);
+    // Fixed amplitudes and random phases make σ̂ nearly deterministic: over 8 seeds its standard
+    // deviation is 7.7e-5 m (0.07 %), the mean's 4.8e-5 m. Holding the force over each 0.05 s
+    // step lowers σ by about (ω₁Δt)²/24 = 4e-4 relative (4.5e-5 m). Allow 4 deviations plus that.
+    let std = f(&r["displacement"]["std_m"]);
     assert!(
-        rel(f(&r["displacement"]["std_m"]), analytic) < 0.05,
-        "{}",
-        r["displacement"]["std_m"]
+        (std - analytic).abs() < 4.0 * 7.7e-5 + 4.5e-5,
+        "{std} vs {analytic}"
     );
-    assert!(rel(f(&r["displacement"]["mean_m"]), 0.2389) < 0.01);
+    let mean = f(&r["displacement"]["mean_m"]);
+    assert!(
+        (mean - f(&r["analytic"]["spectral"]["mean_m"])).abs() < 2e-4,
+        "{mean}"
+    );
+}
+
+/// σ² = ∫ |Σ_j φ_j,top²/(K̃_j − M̃_j ω² + i C̃_j ω)|² (c_fluct V^β)² S_v(ω) dω over the thesis'
+/// table 6 modes and table 5 top values, by composite Simpson on a grid fine at the resonances;
+/// independent of the code under test.
+fn three_mode_reference_std_m(v: f64) -> f64 {
+    let m = [405574.9, 142243.3, 128105.5];
+    let k = [1809033.4, 53005758.2, 426131788.5];
+    let c = [17131.2, 54917.1, 147769.8];
+    let phi = [1.0, -0.168547, -0.091946];
+    let sigma_v = 0.14 * (0.75 * v + 5.6);
+    let length = 8.1 * 0.7 * 60.0;
+    let gain = 1.682e6 * v.powf(-1.35);
+    let integrand = |w: f64| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for j in 0..3 {
+            // φ²/(a + ib) = φ²(a − ib)/(a² + b²)
+            let (a, b) = (k[j] - m[j] * w * w, c[j] * w);
+            let d = a * a + b * b;
+            re += phi[j] * phi[j] * a / d;
+            im -= phi[j] * phi[j] * b / d;
+        }
+        let f_hz = w / (2.0 * std::f64::consts::PI);
+        let s_v = 4.0 * sigma_v * sigma_v * (length / v)
+            / (1.0 + 6.0 * f_hz * length / v).powf(5.0 / 3.0)
+            / (2.0 * std::f64::consts::PI);
+        (re * re + im * im) * gain * gain * s_v
+    };
+    let edges = [0.0, 1.5, 2.0, 2.2, 2.6, 15.0, 25.0, 50.0, 70.0, 125.66];
+    let mut total = 0.0;
+    for pair in edges.windows(2) {
+        let n = 20_000;
+        let h = (pair[1] - pair[0]) / n as f64;
+        let mut s = integrand(pair[0]) + integrand(pair[1]);
+        for i in 1..n {
+            s += if i % 2 == 1 { 4.0 } else { 2.0 } * integrand(pair[0] + i as f64 * h);
+        }
+        total += s * h / 3.0;
+    }
+    total.sqrt()
 }
 
 #[test]
-fn the_full_tower_by_newmark_agrees_with_mode_1() {
+fn the_full_tower_by_newmark_matches_a_three_mode_reference_from_the_thesis_tables() {
+    let reference = three_mode_reference_std_m(20.0);
+    // The same integral in Python (200 000 panels per piece): 0.1116260 m; mode 1 alone 0.1116074.
+    assert!(rel(reference, 0.1116260) < 1e-6, "{reference}");
     let r = run(
         "monte-carlo",
         json!({"structure": {"tower": "nrel5mw-thesis"},
         "load": {"wind": {"v_ref_m_per_s": 20}},
-        "discretisation": {"duration_s": 7200, "time_step_s": 0.025, "integration": "mdof-newmark", "seed": 4}}),
+        "discretisation": {"duration_s": 72000, "time_step_s": 0.025, "integration": "mdof-newmark", "seed": 4}}),
     );
-    // Mode 1 carries the response; higher modes and sampling error stay within 5 %.
+    // Over 8 seeds σ̂ scatters by 4.2e-5 m and the mean by 2.0e-5 m (72 000 s, fixed amplitudes).
+    // Model differences: the beam FE route is 0.01 % stiffer-flexible than table 11 at the top
+    // (5.5340e-7 vs 5.5334e-7 m/N: +2.6e-5 m on the mean), the 0.025 s hold lowers σ by 1e-4
+    // relative. Allow 4 scatters plus those.
+    let std = f(&r["displacement"]["std_m"]);
     assert!(
-        rel(f(&r["displacement"]["std_m"]), 0.111622) < 0.05,
-        "{}",
-        r["displacement"]["std_m"]
+        (std - reference).abs() < 4.0 * 4.2e-5 + 2.5e-5,
+        "{std} vs {reference}"
     );
-    assert!(rel(f(&r["displacement"]["mean_m"]), 0.2389) < 0.02);
+    // Mean: the static top deflection under the mean thrust 5.515e6·20^−0.85 N with the thesis'
+    // top flexibility 5.5334e-7 m/N (table 11): 0.239145 m.
+    let mean_reference = 5.515e6 * 20f64.powf(-0.85) * 5.5334e-7;
+    let mean = f(&r["displacement"]["mean_m"]);
+    assert!(
+        (mean - mean_reference).abs() < 4.0 * 2.0e-5 + 2.6e-5,
+        "{mean} vs {mean_reference}"
+    );
 }
 
 #[test]
@@ -189,17 +275,18 @@ fn the_same_seed_gives_identical_results_on_any_thread_count() {
     assert_ne!(a["displacement"]["std_m"], c["displacement"]["std_m"]);
 }
 
-/// The non-Gaussian case of the PDE issue: tower drag, load case 2, white forcing.
+/// Tower drag, load case 2, white forcing: PDE against 2·10⁷ Monte Carlo samples.
 #[test]
-fn tower_drag_pde_and_monte_carlo_agree_on_mean_sigma_and_the_upper_tail() {
+fn tower_drag_pde_and_monte_carlo_agree_on_mean_sigma_and_the_tails() {
     let structure = json!({"tower": "nrel5mw-thesis", "mode": 1});
     let load = json!({"tower_drag": {"v_ref_m_per_s": 4, "sigma_v_m_per_s": 1.204}});
     let pde = run("pde", json!({"structure": structure, "load": load}));
     let mc = run(
         "monte-carlo",
         json!({"structure": structure, "load": load,
-        "discretisation": {"duration_s": 100000, "transient_s": 200, "seed": 9}}),
+        "discretisation": {"duration_s": 249700, "transient_s": 200, "realisations": 4, "seed": 9}}),
     );
+    assert_eq!(mc["samples"], 19_976_000);
     let (pm, ps) = (
         f(&pde["displacement"]["mean_m"]),
         f(&pde["displacement"]["std_m"]),
@@ -208,35 +295,26 @@ fn tower_drag_pde_and_monte_carlo_agree_on_mean_sigma_and_the_upper_tail() {
         f(&mc["displacement"]["mean_m"]),
         f(&mc["displacement"]["std_m"]),
     );
-    assert!(rel(mm, pm) < 0.01, "mean {mm} vs {pm}");
-    assert!(rel(ms, ps) < 0.05, "std {ms} vs {ps}");
-    // Upper 10⁻³ quantile of the PDE's marginal.
-    let xs: Vec<f64> = pde["displacement"]["pdf"]["x_m"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(f)
-        .collect();
-    let dens: Vec<f64> = pde["displacement"]["pdf"]["density"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(f)
-        .collect();
-    let h = xs[1] - xs[0];
-    let mut cdf = 0.0;
-    let mut q = xs[xs.len() - 1];
-    for (x, d) in xs.iter().zip(&dens) {
-        cdf += d * h;
-        if cdf >= 1.0 - 1e-3 {
-            q = *x;
-            break;
-        }
-    }
-    let mq = f(&mc["tail"]["quantile_0_999_m"]);
+    // Sampling errors for 2·10⁷ samples, over 8 seeds: mean 2.5e-8 m (theory σ_F/(K̃√n) =
+    // 2.9e-8), σ 6.1e-7 m (0.29 %; theory 0.34 %), upper 10⁻³ quantile 5.8e-6 m (0.028 σ),
+    // lower 4.6e-6 m. Allow 4 of each.
+    assert!((mm - pm).abs() < 1.2e-7, "mean {mm} vs {pm}");
+    assert!((ms - ps).abs() < 4.0 * 6.1e-7, "std {ms} vs {ps}");
+    let (pq_hi, pq_lo) = (
+        f(&pde["tail"]["quantile_0_999_m"]),
+        f(&pde["tail"]["quantile_0_001_m"]),
+    );
+    let (mq_hi, mq_lo) = (
+        f(&mc["tail"]["quantile_0_999_m"]),
+        f(&mc["tail"]["quantile_0_001_m"]),
+    );
     assert!(
-        ((mq - q) / ps).abs() < 0.15,
-        "q0.999: MC {mq} vs PDE {q} (σ {ps})"
+        (mq_hi - pq_hi).abs() < 4.0 * 5.8e-6,
+        "q0.999: MC {mq_hi} vs PDE {pq_hi}"
+    );
+    assert!(
+        (mq_lo - pq_lo).abs() < 4.0 * 4.6e-6,
+        "q0.001: MC {mq_lo} vs PDE {pq_lo}"
     );
 }
 

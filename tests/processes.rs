@@ -102,6 +102,22 @@ fn analytic_sdof_white_noise_moments_pdfs_and_discrete_truth() {
     assert!(rel(f(&d["std_m"]).powi(2), 0.19764) < 2e-5);
     assert!(rel(f(&r["velocity"]["std_m_per_s"]).powi(2), 1.97008) < 5e-6);
     assert!(rel(f(&r["discrete_time"]["std_m"]), 0.44411) < 1e-5);
+    // The density is N(3, 0.19764) (MODEL.md §5) point by point, within 1e-4 of its peak: a
+    // check that fails for a wrong σ or formula, beside the normalisation that follows.
+    let sigma = 0.19764f64.sqrt();
+    let peak = 1.0 / (sigma * (2.0 * std::f64::consts::PI).sqrt());
+    for (x, p) in d["pdf"]["x_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(d["pdf"]["density"].as_array().unwrap())
+    {
+        let z = (f(x) - 3.0) / sigma;
+        assert!(
+            (f(p) - peak * (-0.5 * z * z).exp()).abs() < 1e-4 * peak,
+            "at {x}"
+        );
+    }
     // ±5σ holds 1 − 5.7e-7 of a Gaussian; 201 points integrate it to 1e-4.
     let mass = trapezoid(
         d["pdf"]["x_m"].as_array().unwrap(),
@@ -473,4 +489,135 @@ fn every_schema_is_self_contained() {
         .as_array()
         .unwrap()
         .contains(&json!("load")));
+}
+
+/// Every size limit, at its value (accepted: validation only, nothing is solved) and one unit
+/// beyond (refused by pointer, with the limit in the message).
+#[test]
+fn every_limit_is_accepted_at_its_value_and_refused_just_beyond() {
+    let sdof = json!({"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05});
+    let white = json!({"white_noise": {"mean_n": 30, "std_n": 5}});
+    let series = |n: usize| json!({"load": {"series": {"values": (0..n).map(|i| (i % 7) as f64).collect::<Vec<_>>()}}});
+    let force_pdf = |n: usize| {
+        json!({"structure": {"sdof": sdof}, "load": {"force_pdf": {
+            "force_n": (0..n).map(|i| i as f64).collect::<Vec<_>>(), "density": vec![1.0; n]}}})
+    };
+    // (process, inputs at the limit, inputs one beyond, pointer, limit as printed)
+    let cases: Vec<(&str, Value, Value, &str, &str)> = vec![
+        (
+            "analytic",
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"grid_points": 20_001}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"grid_points": 20_002}}),
+            "/inputs/options/grid_points",
+            "20001",
+        ),
+        (
+            "analytic",
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"joint_grid_points": 1_001}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"joint_grid_points": 1_002}}),
+            "/inputs/options/joint_grid_points",
+            "1001",
+        ),
+        (
+            "monte-carlo",
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"joint_grid_points": 1_001}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"joint_grid_points": 1_002}}),
+            "/inputs/options/joint_grid_points",
+            "1001",
+        ),
+        (
+            "modal",
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"dofs": 200}}),
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"dofs": 201}}),
+            "/inputs/discretisation/dofs",
+            "200",
+        ),
+        (
+            "modal",
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"dofs": 200, "elements": 800}}),
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"dofs": 1, "elements": 801}}),
+            "/inputs/discretisation/elements",
+            "800",
+        ),
+        (
+            "analytic",
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 10}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 10.000001}}),
+            "/inputs/discretisation/time_step_s",
+            "10",
+        ),
+        (
+            "analytic",
+            json!({"structure": {"sdof": sdof}, "load": {"wind": {"v_ref_m_per_s": 100}}}),
+            json!({"structure": {"sdof": sdof}, "load": {"wind": {"v_ref_m_per_s": 100.00001}}}),
+            "/inputs/load/wind/v_ref_m_per_s",
+            "100",
+        ),
+        (
+            "ar1-fit",
+            series(1_000_000),
+            series(1_000_001),
+            "/inputs/load/series/values",
+            "1000000",
+        ),
+        (
+            "pde",
+            force_pdf(100_000),
+            force_pdf(100_001),
+            "/inputs/load/force_pdf/force_n",
+            "100000",
+        ),
+        (
+            "monte-carlo",
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"duration_s": 1, "transient_s": 0, "realisations": 10_000}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"duration_s": 1, "transient_s": 0, "realisations": 10_001}}),
+            "/inputs/discretisation/realisations",
+            "10000",
+        ),
+        // 2·10⁷ steps in all: (duration + transient)/Δt with a binary-exact Δt.
+        (
+            "monte-carlo",
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 0.0625, "duration_s": 1_249_940, "transient_s": 60}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 0.0625, "duration_s": 1_249_940.0625, "transient_s": 60}}),
+            "/inputs/discretisation/duration_s",
+            "2e7",
+        ),
+        (
+            "pde",
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"max_iterations": 1_000_000, "restart": 200}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"max_iterations": 1_000_001}}),
+            "/inputs/options/max_iterations",
+            "1000000",
+        ),
+        (
+            "pde",
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"restart": 200}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "options": {"restart": 201}}),
+            "/inputs/options/restart",
+            "200",
+        ),
+    ];
+    for (process, at, beyond, pointer, limit) in cases {
+        let p = processes::find(process).unwrap();
+        if let Err(e) = p.prepare(&at, &Default::default()) {
+            panic!(
+                "{process} {pointer}: refused at the limit: {:?}",
+                e.to_problem()
+            );
+        }
+        let problem = match p.prepare(&beyond, &Default::default()) {
+            Ok(_) => panic!("{process} {pointer}: accepted beyond the limit"),
+            Err(e) => e.to_problem(),
+        };
+        let named = problem
+            .errors
+            .iter()
+            .find(|e| e.pointer == pointer)
+            .unwrap_or_else(|| panic!("{process}: {pointer} not named: {problem:?}"));
+        assert!(
+            named.message.contains(limit),
+            "{process} {pointer}: the message does not name the limit {limit}: {}",
+            named.message
+        );
+    }
 }
