@@ -4,7 +4,9 @@
 //! then drives it over keep-alive HTTP/1.1 connections from this process:
 //! 1. async submissions (`modal`, `Prefer: respond-async`) per second;
 //! 2. status GETs per second with p50/p99 latency;
-//! 3. status p99 while two long jobs keep both cores busy.
+//! 3. status p99 while two long jobs keep both cores busy;
+//! 4. dismissal latency: from the `DELETE` answer of a running PDE job to its solver's stop
+//!    (the worker count of `/healthz` back to zero), for power iteration and GMRES.
 //!
 //! Every loop is bounded in count and time and targets loopback only.
 
@@ -69,6 +71,13 @@ impl Conn {
         self.stream.read_exact(&mut body).await.unwrap();
         (status, body)
     }
+}
+
+/// Solver runs on this node, from `/healthz`.
+async fn running(conn: &mut Conn) -> u64 {
+    let (_, b) = conn.request("GET", "/healthz", "", &[]).await;
+    let h: serde_json::Value = serde_json::from_slice(&b).unwrap();
+    h["running_jobs_here"].as_u64().unwrap_or(0)
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -241,6 +250,54 @@ async fn main() {
     for id in long_ids {
         conn.request("DELETE", &format!("/jobs/{id}"), "", &[])
             .await;
+    }
+    // 4. Dismissal latency, one running job at a time.
+    let t_idle = Instant::now();
+    while running(&mut conn).await > 0 && t_idle.elapsed() < Duration::from_secs(30) {
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    for solver in ["power", "gmres"] {
+        let body = format!(
+            r#"{{"inputs": {{"structure": {{"sdof": {{"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}}},
+                 "load": {{"ar1": {{"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}}}},
+                 "options": {{"solver": "{solver}", "tolerance": 1e-300, "max_iterations": 1000000}}}}}}"#
+        );
+        let mut latencies = Vec::new();
+        for _ in 0..5 {
+            let (_, b) = conn
+                .request("POST", &long_path, &json, body.as_bytes())
+                .await;
+            let d: serde_json::Value = serde_json::from_slice(&b).unwrap();
+            let id = d["jobID"].as_str().unwrap().to_string();
+            // Until it iterates.
+            let t_start = Instant::now();
+            loop {
+                let (_, b) = conn.request("GET", &format!("/jobs/{id}"), "", &[]).await;
+                let s: serde_json::Value = serde_json::from_slice(&b).unwrap();
+                if s["message"]
+                    .as_str()
+                    .is_some_and(|m| m.starts_with("iteration"))
+                    || t_start.elapsed() > Duration::from_secs(30)
+                {
+                    break;
+                }
+                tokio::time::sleep(Duration::from_millis(20)).await;
+            }
+            tokio::time::sleep(Duration::from_millis(300)).await;
+            conn.request("DELETE", &format!("/jobs/{id}"), "", &[])
+                .await;
+            let t0 = Instant::now();
+            while running(&mut conn).await > 0 && t0.elapsed() < Duration::from_secs(30) {
+                tokio::time::sleep(Duration::from_millis(2)).await;
+            }
+            latencies.push(t0.elapsed().as_secs_f64() * 1e3);
+        }
+        latencies.sort_by(f64::total_cmp);
+        println!(
+            "| dismissal of a running PDE job ({solver}, 61 × 61 × 41 cells) until its solver stops | p50 {:.0} ms, max {:.0} ms over 5 |",
+            percentile(&latencies, 0.5),
+            latencies[latencies.len() - 1]
+        );
     }
     let _ = Command::new("kill").arg(child.id().to_string()).status();
     let _ = child.wait();

@@ -95,3 +95,133 @@ fn environment_variables_configure_serve_and_sigterm_stops_it_cleanly() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("/nonexistent.toml"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Spawns `stochtower serve` with `args` and `env`, returns the child and its address.
+fn spawn_serve(args: &[&str], env: &[(&str, &std::path::Path)]) -> (std::process::Child, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_stochtower"));
+    cmd.arg("serve").args(args).env("RUST_LOG", "warn");
+    for key in [
+        "STOCHTOWER_BIND",
+        "STOCHTOWER_DATABASE",
+        "STOCHTOWER_WORKERS",
+    ] {
+        cmd.env_remove(key);
+    }
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let addr = line
+        .trim()
+        .rsplit("//")
+        .next()
+        .unwrap_or_else(|| panic!("no address in {line:?}"))
+        .to_string();
+    (child, addr)
+}
+
+/// One blocking HTTP/1.1 exchange; returns (status, body).
+fn http(addr: &str, method: &str, path: &str, body: Option<&str>) -> (u16, String) {
+    use std::io::{Read, Write};
+    let mut stream = std::net::TcpStream::connect(addr).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(30)))
+        .unwrap();
+    let body = body.unwrap_or("");
+    write!(
+        stream,
+        "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\nContent-Type: application/json\r\nPrefer: respond-async\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    let mut raw = String::new();
+    stream.read_to_string(&mut raw).unwrap();
+    let status = raw.split(' ').nth(1).unwrap().parse().unwrap();
+    let body = raw.split("\r\n\r\n").nth(1).unwrap_or("").to_string();
+    (status, body)
+}
+
+fn stop(mut child: std::process::Child) {
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    child.wait().unwrap();
+}
+
+/// A valid `--config FILE` is loaded (a key only the file sets takes effect), and each layer
+/// overrides the one before: file ← environment ← flags.
+#[test]
+fn config_file_environment_and_flags_apply_in_that_order() {
+    let dir = std::env::temp_dir().join(format!("stochtower-layers-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (file_db, env_db, flag_db) = (dir.join("file.db"), dir.join("env.db"), dir.join("flag.db"));
+    let config = dir.join("stochtower.toml");
+    std::fs::write(
+        &config,
+        format!(
+            "bind = \"127.0.0.1:0\"\nworkers = 3\nmax_queued_jobs = 0\ndatabase = \"{}\"\n",
+            file_db.display()
+        ),
+    )
+    .unwrap();
+    let config = config.to_str().unwrap().to_string();
+    let modal = r#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}}}"#;
+
+    // The file alone: its database, its worker count, its queue limit (0: every submission 503).
+    let (child, addr) = spawn_serve(&["--config", &config], &[]);
+    let (_, health) = http(&addr, "GET", "/healthz", None);
+    assert!(health.contains("\"workers\":3"), "{health}");
+    let (status, _) = http(&addr, "POST", "/processes/modal/execution", Some(modal));
+    assert_eq!(status, 503, "max_queued_jobs = 0 from the file");
+    stop(child);
+    assert!(file_db.exists());
+
+    // The environment over the file.
+    let two = std::path::Path::new("2");
+    let (child, addr) = spawn_serve(
+        &["--config", &config],
+        &[
+            ("STOCHTOWER_DATABASE", &env_db),
+            ("STOCHTOWER_WORKERS", two),
+        ],
+    );
+    let (_, health) = http(&addr, "GET", "/healthz", None);
+    assert!(health.contains("\"workers\":2"), "{health}");
+    stop(child);
+    assert!(env_db.exists());
+
+    // Flags over both.
+    let (child, addr) = spawn_serve(
+        &[
+            "--config",
+            &config,
+            "--database",
+            flag_db.to_str().unwrap(),
+            "--workers",
+            "1",
+        ],
+        &[
+            ("STOCHTOWER_DATABASE", &env_db),
+            ("STOCHTOWER_WORKERS", two),
+        ],
+    );
+    let (_, health) = http(&addr, "GET", "/healthz", None);
+    assert!(health.contains("\"workers\":1"), "{health}");
+    let (status, _) = http(&addr, "POST", "/processes/modal/execution", Some(modal));
+    assert_eq!(
+        status, 503,
+        "keys the flags do not set still come from the file"
+    );
+    stop(child);
+    assert!(flag_db.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -95,8 +95,9 @@ impl Store {
     ) -> Result<JobRecord, StoreError> {
         let now = now_ms();
         sqlx::query(
-            "INSERT INTO jobs (id, process_id, inputs, status, progress, message, created_ms, updated_ms)
-             VALUES (?, ?, ?, 'accepted', 0, 'queued', ?, ?)",
+            "INSERT INTO jobs (id, process_id, inputs, status, progress, message, created_ms, updated_ms, seq)
+             VALUES (?, ?, ?, 'accepted', 0, 'queued', ?, ?,
+                     (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs))",
         )
         .bind(id)
         .bind(process_id)
@@ -154,7 +155,7 @@ impl Store {
             concat!(
                 "SELECT ",
                 job_columns!(),
-                " FROM jobs {} ORDER BY created_ms DESC, id DESC LIMIT ? OFFSET ?"
+                " FROM jobs {} ORDER BY created_ms DESC, seq DESC LIMIT ? OFFSET ?"
             ),
             where_clause
         );
@@ -203,7 +204,7 @@ impl Store {
                  attempts = attempts + 1, started_ms = ?, updated_ms = ?, progress = 0,
                  message = 'running'
              WHERE id = (SELECT id FROM jobs WHERE status = 'accepted'
-                         ORDER BY created_ms, id LIMIT 1)
+                         ORDER BY created_ms, seq LIMIT 1)
              RETURNING id, process_id, inputs, attempts",
         )
         .bind(worker)

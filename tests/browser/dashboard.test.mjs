@@ -43,8 +43,10 @@ after(async () => {
 test("a PDE job submitted through the form finishes and its plots render", async () => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const problems = [];
-  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
-  page.on("pageerror", (e) => problems.push(String(e)));
+  page.on("console", (m) => {
+    if (m.type() === "error") problems.push({ text: m.text(), url: m.location()?.url || "" });
+  });
+  page.on("pageerror", (e) => problems.push({ text: String(e), url: "" }));
   await page.goto(base + "/", { waitUntil: "networkidle" });
   assert.equal(await page.title(), "stochtower");
   await page.getByRole("button", { name: "SDOF, white noise (thesis §2.1.3)" }).click();
@@ -76,7 +78,11 @@ test("a PDE job submitted through the form finishes and its plots render", async
   await page.waitForSelector("#job-table tbody .badge.successful");
   mkdirSync(targetDir, { recursive: true });
   await page.screenshot({ path: join(targetDir, "dashboard-pde.png"), fullPage: true });
-  assert.deepEqual(problems.filter((p) => !p.includes("422")), [], "console errors");
+  // Exactly one console error is expected: the browser's own report of the invalid submission's
+  // 422 from the execution endpoint. Anything else fails the test.
+  const expected = (p) => p.text.includes("status of 422") && p.url.endsWith("/processes/pde/execution");
+  assert.equal(problems.filter(expected).length, 1, `the expected 422 report: ${JSON.stringify(problems)}`);
+  assert.deepEqual(problems.filter((p) => !expected(p)), [], "console errors");
   await page.close();
 });
 

@@ -107,8 +107,30 @@ fn decode_chunked(mut body: &[u8]) -> Vec<u8> {
     out
 }
 
-/// One request with `Connection: close`.
+/// Longest a test waits for one whole response (an event stream included) before failing.
+pub const RESPONSE_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// One request with `Connection: close`; fails the test if the whole response has not arrived
+/// within [`RESPONSE_TIMEOUT`] (a stuck stream must not hang the suite).
 pub async fn send(
+    addr: std::net::SocketAddr,
+    method: &str,
+    path: &str,
+    headers: &[(&str, &str)],
+    body: Option<&[u8]>,
+) -> Reply {
+    match tokio::time::timeout(
+        RESPONSE_TIMEOUT,
+        send_unbounded(addr, method, path, headers, body),
+    )
+    .await
+    {
+        Ok(reply) => reply,
+        Err(_) => panic!("{method} {path}: no complete response within {RESPONSE_TIMEOUT:?}"),
+    }
+}
+
+async fn send_unbounded(
     addr: std::net::SocketAddr,
     method: &str,
     path: &str,
