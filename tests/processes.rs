@@ -578,7 +578,7 @@ fn every_limit_is_accepted_at_its_value_and_refused_just_beyond() {
         (
             "monte-carlo",
             json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 0.0625, "duration_s": 1_249_940, "transient_s": 60}}),
-            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 0.0625, "duration_s": 1_249_940.0625, "transient_s": 60}}),
+            json!({"structure": {"sdof": sdof}, "load": white, "discretisation": {"time_step_s": 0.0625, "duration_s": 1_249_940.062_5, "transient_s": 60}}),
             "/inputs/discretisation/duration_s",
             "2e7",
         ),
