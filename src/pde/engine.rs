@@ -18,6 +18,7 @@ use super::simple::{Dynamics, SimpleAr1, SimpleWhite};
 use super::solver::{
     solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
 };
+use super::multilevel::{self, hierarchy, LevelReport, MultilevelConfig};
 use super::stats::StateGrid;
 use super::Transition;
 use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
@@ -51,9 +52,12 @@ pub enum Scheme {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolverChoice {
-    /// Aggregation for the simple white scheme, GMRES otherwise.
+    /// Aggregation for the simple scheme with white forcing, multilevel otherwise.
     #[default]
     Auto,
+    /// Nested iteration over coarser grids, each level stopped when its remaining change is a
+    /// small fraction of its discretisation error (see `pde::multilevel`).
+    Multilevel,
     /// Power iteration p ← P p (the thesis).
     Power,
     /// Restarted GMRES on (I − P + u1ᵀ) p = u.
@@ -271,6 +275,8 @@ pub fn memory_estimate(
     let vectors: u128 = match resolve_choice(options.solver, scheme, ar1) {
         SolverChoice::Power => 4,
         SolverChoice::Aggregation => 6,
+        // p, q, the other start candidate, the coarser level's solution (≤ 1/4) and slack.
+        SolverChoice::Multilevel => 5,
         _ => 6 + restart,
     };
     let plane = nx * nv;
@@ -282,7 +288,7 @@ pub fn memory_estimate(
 fn resolve_choice(choice: SolverChoice, scheme: Scheme, ar1: bool) -> SolverChoice {
     match choice {
         SolverChoice::Auto if scheme == Scheme::Simple && !ar1 => SolverChoice::Aggregation,
-        SolverChoice::Auto => SolverChoice::Gmres,
+        SolverChoice::Auto => SolverChoice::Multilevel,
         other => other,
     }
 }
@@ -421,9 +427,15 @@ pub struct Plan {
     pub exact_mean: Vec<f64>,
     pub exact_cov: DMatrix<f64>,
     pub config: SolverConfig,
+    pub multilevel: MultilevelConfig,
     pub choice: SolverChoice,
     pub warnings: Vec<String>,
 }
+
+/// Fewest cells per state axis on a coarser level.
+pub const MIN_LEVEL_CELLS: usize = 21;
+/// Most grids in the multilevel hierarchy (the fine one included).
+pub const MAX_LEVELS: usize = 3;
 
 /// Resolves `problem`: default grids from the exact moments, the laws on their axes (refused
 /// when an axis leaves out more than [`LOST_REFUSE`]).
@@ -527,6 +539,13 @@ pub fn plan(problem: Problem) -> Result<Plan, EngineError> {
         exact_mean: mean,
         exact_cov: cov,
         config,
+        multilevel: MultilevelConfig {
+            fraction: 0.25,
+            floor: o.tolerance.unwrap_or(1e-7),
+            ceiling: 1e-5_f64.max(o.tolerance.unwrap_or(0.0)),
+            max_iterations: o.max_iterations.unwrap_or(20_000),
+            frame_limit: FRAME_LIMIT,
+        },
         choice,
         warnings,
     })
@@ -544,6 +563,8 @@ pub struct Solution {
     pub convergence: Convergence,
     /// e.g. `gmres(30)`.
     pub solver: String,
+    /// The multilevel solver's levels, coarsest first (empty for the other solvers).
+    pub levels: Vec<LevelReport>,
 }
 
 impl Plan {
@@ -590,7 +611,11 @@ impl Plan {
     }
 
     fn operator(&self) -> Operator {
-        let StateGrid { x, v, f } = self.grid;
+        self.operator_on(&self.grid)
+    }
+
+    fn operator_on(&self, grid: &StateGrid) -> Operator {
+        let StateGrid { x, v, f } = *grid;
         match (&self.force, &self.noise, f) {
             (Some(force), _, _) => match self.problem.scheme {
                 Scheme::Moment => {
@@ -602,7 +627,14 @@ impl Plan {
             },
             (None, Some((noise, phi)), Some(f)) => match self.problem.scheme {
                 Scheme::Moment => Operator::Any(Box::new(MomentAr1::new(
-                    self.a, self.b, x, v, f, *phi, noise,
+                    self.a,
+                    self.b,
+                    x,
+                    v,
+                    f,
+                    *phi,
+                    noise,
+                    self.exact_mean[2],
                 ))),
                 Scheme::Simple => Operator::Any(Box::new(SimpleAr1::new(
                     self.dynamics(),
@@ -619,7 +651,10 @@ impl Plan {
 
     /// The start density of the iteration.
     fn start(&self) -> Result<Vec<f64>, EngineError> {
-        let grid = &self.grid;
+        self.start_on(&self.grid)
+    }
+
+    fn start_on(&self, grid: &StateGrid) -> Result<Vec<f64>, EngineError> {
         let mean = &self.exact_mean;
         Ok(match self.problem.options.warm_start {
             WarmStart::Gaussian => {
@@ -666,12 +701,16 @@ impl Plan {
 
     /// Builds the operator and finds the stationary density.
     pub fn solve(&self, observer: &dyn Observer) -> Result<Solution, EngineError> {
+        let grid = self.grid;
+        if self.choice == SolverChoice::Multilevel {
+            return self.solve_multilevel(observer);
+        }
         observer.stage(0.05, "building the transition operator");
         let op = self.operator();
         let start = self.start()?;
-        let grid = self.grid;
         let frame = |p: &[f64]| grid.frame_fraction(p);
         let config = &self.config;
+
         let solved = match (&op, self.choice) {
             (Operator::SimpleWhite(simple), SolverChoice::Aggregation) => {
                 solve_aggregated(simple, start, &frame, config, 1, observer)
@@ -686,6 +725,7 @@ impl Plan {
         })?;
         let solver = match (self.choice, self.config.method) {
             (SolverChoice::Aggregation, _) => "aggregation".into(),
+            (SolverChoice::Multilevel, _) => "multilevel".into(),
             (_, Method::Power) => "power".into(),
             (_, Method::Gmres { restart }) => format!("gmres({restart})"),
         };
@@ -693,6 +733,34 @@ impl Plan {
             p,
             convergence,
             solver,
+            levels: Vec::new(),
+        })
+    }
+
+    fn solve_multilevel(&self, observer: &dyn Observer) -> Result<Solution, EngineError> {
+        let levels = hierarchy(self.grid, MIN_LEVEL_CELLS, MAX_LEVELS);
+        // The inverse covariance of the warm start is checked once, here.
+        self.start_on(&levels[0])?;
+        let build = |g: &StateGrid| -> Box<dyn Transition> {
+            match self.operator_on(g) {
+                Operator::SimpleWhite(s) => Box::new(s),
+                Operator::Any(a) => a,
+            }
+        };
+        let warm = |g: &StateGrid| self.start_on(g).unwrap_or_else(|_| vec![1.0; g.len()]);
+        let (p, convergence, levels) =
+            multilevel::solve(&levels, &build, &warm, &self.multilevel, observer).map_err(
+                |e| match e {
+                    SolveError::Cancelled => EngineError::Cancelled,
+                    SolveError::OutOfDomain { .. } => EngineError::OutOfDomain(e.to_string()),
+                    SolveError::Diverged { iteration } => EngineError::Diverged { iteration },
+                },
+            )?;
+        Ok(Solution {
+            p,
+            convergence,
+            solver: format!("multilevel({} levels, power)", levels.len()),
+            levels,
         })
     }
 }

@@ -14,6 +14,7 @@
 pub mod engine;
 pub mod grid;
 pub mod moment;
+pub mod multilevel;
 pub mod simple;
 pub mod solver;
 pub mod stats;
@@ -44,22 +45,46 @@ pub const REMAP_NODES: usize = 6;
 
 #[inline]
 pub fn remap_weights(position: f64) -> (i64, [f64; REMAP_NODES]) {
-    let f = position.floor();
-    let t = position - f;
-    // Lagrange basis on the nodes −2 … 3 at t.
+    // ⌊position⌋ without a libm call (baseline x86-64 has no rounding instruction).
+    let truncated = position as i64;
+    let floor = if (truncated as f64) > position {
+        truncated - 1
+    } else {
+        truncated
+    };
+    let t = position - floor as f64;
+    // Lagrange basis on the nodes −2 … 3 at t: w_k = Π_{j≠k}(t − d_j) / Π_{j≠k}(d_k − d_j), by
+    // prefix and suffix products.
     let d = [t + 2.0, t + 1.0, t, t - 1.0, t - 2.0, t - 3.0];
-    let denom = [-120.0, 24.0, -12.0, 12.0, -24.0, 120.0];
-    let mut w = [0.0; REMAP_NODES];
-    for k in 0..REMAP_NODES {
-        let mut prod = 1.0;
-        for (j, dj) in d.iter().enumerate() {
-            if j != k {
-                prod *= dj;
-            }
-        }
-        w[k] = prod / denom[k];
-    }
-    (f as i64 - 2, w)
+    const INV_DENOM: [f64; REMAP_NODES] = [
+        -1.0 / 120.0,
+        1.0 / 24.0,
+        -1.0 / 12.0,
+        1.0 / 12.0,
+        -1.0 / 24.0,
+        1.0 / 120.0,
+    ];
+    let p1 = d[0];
+    let p2 = p1 * d[1];
+    let p3 = p2 * d[2];
+    let p4 = p3 * d[3];
+    let p5 = p4 * d[4];
+    let s4 = d[5];
+    let s3 = s4 * d[4];
+    let s2 = s3 * d[3];
+    let s1 = s2 * d[2];
+    let s0 = s1 * d[1];
+    (
+        floor - 2,
+        [
+            s0 * INV_DENOM[0],
+            p1 * s1 * INV_DENOM[1],
+            p2 * s2 * INV_DENOM[2],
+            p3 * s3 * INV_DENOM[3],
+            p4 * s4 * INV_DENOM[4],
+            p5 * INV_DENOM[5],
+        ],
+    )
 }
 
 #[cfg(test)]

@@ -29,6 +29,19 @@ fn deposit(plane: &mut [f64], nx: usize, nv: usize, gi: f64, gj: f64, mass: f64)
     let (i0, wi) = split(gi);
     let (j0, wj) = split(gj);
     let inside_v = j0 >= 0 && j0 + REMAP_NODES as i64 <= nv as i64;
+    if inside_v && i0 >= 0 && i0 + REMAP_NODES as i64 <= nx as i64 {
+        // Fast path, away from the frame: six rows of six.
+        let base = i0 as usize * nv + j0 as usize;
+        for (a, wa) in wi.iter().enumerate() {
+            let m = mass * wa;
+            let start = base + a * nv;
+            let dst = &mut plane[start..start + REMAP_NODES];
+            for (d, wb) in dst.iter_mut().zip(&wj) {
+                *d += m * wb;
+            }
+        }
+        return;
+    }
     for (a, wa) in wi.iter().enumerate() {
         let row = clamp(i0 + a as i64, nx) * nv;
         let m = mass * wa;
@@ -198,6 +211,9 @@ pub struct MomentAr1 {
 }
 
 impl MomentAr1 {
+    /// `mean_force` is F̄, the stationary mean of F: the push carries B F̄ and each slice's shift
+    /// B (F' − F̄), so positions stay small numbers of cells.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         a: Matrix2<f64>,
         b: Vector2<f64>,
@@ -206,8 +222,9 @@ impl MomentAr1 {
         f: Axis,
         phi: f64,
         noise: &Distribution,
+        mean_force: f64,
     ) -> Self {
-        let pushed = pushed_positions(&a, Vector2::zeros(), &x, &v);
+        let pushed = pushed_positions(&a, b * mean_force, &x, &v);
         let n = f.cells;
         let mut dense = vec![0.0; n * n];
         for fi in 0..n {
@@ -234,7 +251,7 @@ impl MomentAr1 {
             .collect();
         let shift = (0..f.cells)
             .map(|fi| {
-                let force = f.centre(fi);
+                let force = f.centre(fi) - mean_force;
                 (b[0] * force / x.spacing(), b[1] * force / v.spacing())
             })
             .collect();

@@ -119,6 +119,12 @@ pub struct ConvergenceDocument {
     pub criterion: String,
     pub tolerance: f64,
     pub seconds: f64,
+    /// The multilevel solver's grids, coarsest first: cells, iterations, seconds, start,
+    /// stopping target, predicted remaining change and the discretisation-error estimate of the
+    /// marginals (L1), and σ_x on each.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[schema(value_type = Vec<Object>)]
+    pub levels: Vec<crate::pde::multilevel::LevelReport>,
 }
 
 /// The force state's marginal (AR(1) forcing).
@@ -730,9 +736,14 @@ impl Prepared for PdeRun {
                 residual_history: convergence.residual_history.clone(),
                 termination: format!("{:?}", convergence.termination).to_lowercase(),
                 solver: solution.solver.clone(),
-                criterion: format!("{:?}", plan.config.criterion).to_lowercase(),
-                tolerance,
+                criterion: if solution.levels.is_empty() {
+                    format!("{:?}", plan.config.criterion).to_lowercase()
+                } else {
+                    "marginals".into()
+                },
+                tolerance: solution.levels.last().map_or(tolerance, |l| l.target),
                 seconds: t0.elapsed().as_secs_f64(),
+                levels: solution.levels.clone(),
             },
             out_of_domain_probability: frame_fraction / (1.0 + frame_fraction),
             negative_probability: negative,

@@ -1,0 +1,352 @@
+//! The default stationary solver: nested iteration over a hierarchy of grids with a stopping
+//! rule tied to what is reported.
+//!
+//! The grids share the fine grid's bounds with about half the cells per state axis at each
+//! coarser level. The coarsest level starts from the warm start; each finer level starts from the
+//! better (by residual) of the coarser solution interpolated onto it and the warm start. Each level
+//! iterates p ← P p (two vectors: it fits grids where a Krylov basis would not) and stops once the
+//! change still to come in the reported marginal PDFs — the last change between checks times
+//! ρ/(1 − ρ), ρ the observed contraction — is a small fraction of that level's discretisation
+//! error, estimated from the difference between its marginals and the coarser level's
+//! (second-order: |m_h − m_2h|/3). Iterating beyond that changes the answer by less than the grid
+//! already gets wrong; a tighter floor (`tolerance`) bounds it from below.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::grid::Axis;
+use super::solver::{Convergence, Observer, SolveError};
+use super::stats::StateGrid;
+use super::Transition;
+
+/// Operator applications between two looks at the marginals.
+pub const CHECK_EVERY: usize = 10;
+
+/// Settings of the multilevel solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MultilevelConfig {
+    /// Stop a level when the predicted remaining L1 change of its marginals is below
+    /// `fraction` × its discretisation-error estimate …
+    pub fraction: f64,
+    /// … but never above `ceiling` nor below `floor` (L1 of the concatenated marginals).
+    pub floor: f64,
+    pub ceiling: f64,
+    /// Operator applications allowed over all levels.
+    pub max_iterations: usize,
+    /// Fail when the frame holds more than this fraction of the interior.
+    pub frame_limit: f64,
+}
+
+/// What one level did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LevelReport {
+    /// Cells per state axis: x, v and (AR(1)) F.
+    pub cells: Vec<usize>,
+    pub iterations: usize,
+    pub seconds: f64,
+    /// `warm start` or `coarser level`.
+    pub start: String,
+    /// The stopping target for this level (L1 of the marginals).
+    pub target: f64,
+    /// Predicted change still to come when it stopped.
+    pub remaining_estimate: f64,
+    /// Discretisation-error estimate of the marginals (L1), from the coarser level.
+    pub discretisation_estimate: Option<f64>,
+    /// Displacement σ at this level.
+    pub std_m: f64,
+}
+
+/// Grids of the hierarchy, coarsest first, ending with `fine`: state axes halved while every
+/// one keeps at least `min_cells` cells, at most `max_levels` grids.
+pub fn hierarchy(fine: StateGrid, min_cells: usize, max_levels: usize) -> Vec<StateGrid> {
+    let halve = |a: Axis| Axis::new(a.min, a.max, (a.cells - 1).div_ceil(2) + 1);
+    let mut levels = vec![fine];
+    while levels.len() < max_levels {
+        let g = levels[levels.len() - 1];
+        let next = StateGrid {
+            x: halve(g.x),
+            v: halve(g.v),
+            f: g.f.map(halve),
+        };
+        let axes = [Some(next.x), Some(next.v), next.f];
+        if axes.iter().flatten().any(|a| a.cells < min_cells) {
+            break;
+        }
+        levels.push(next);
+    }
+    levels.reverse();
+    levels
+}
+
+const PAR_CHUNK: usize = 1 << 14;
+
+/// Σ p, in fixed chunks added in order (the same on any thread count).
+fn sum(p: &[f64]) -> f64 {
+    let partial: Vec<f64> = p.par_chunks(PAR_CHUNK).map(|c| c.iter().sum()).collect();
+    partial.iter().sum()
+}
+
+/// Σ |p − q|, likewise.
+fn l1(p: &[f64], q: &[f64]) -> f64 {
+    let partial: Vec<f64> = p
+        .par_chunks(PAR_CHUNK)
+        .zip(q.par_chunks(PAR_CHUNK))
+        .map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum())
+        .collect();
+    partial.iter().sum()
+}
+
+fn scale(p: &mut [f64], factor: f64) {
+    p.par_chunks_mut(PAR_CHUNK)
+        .for_each(|c| c.iter_mut().for_each(|v| *v *= factor));
+}
+
+fn normalise(p: &mut [f64]) -> Option<()> {
+    let total = sum(p);
+    if !(total.is_finite() && total != 0.0) {
+        return None;
+    }
+    scale(p, 1.0 / total);
+    Some(())
+}
+
+/// Four-point Lagrange interpolation of a density given at `from`'s centres onto `to`'s
+/// centres (same bounds): for each target index, the first source node and four weights.
+fn interpolation(from: &Axis, to: &Axis) -> Vec<(usize, [f64; 4])> {
+    let n = from.cells;
+    (0..to.cells)
+        .map(|i| {
+            let g = from.position(to.centre(i));
+            let first = (g.floor() as i64 - 1).clamp(0, n as i64 - 4) as usize;
+            let t = g - first as f64;
+            let d = [t, t - 1.0, t - 2.0, t - 3.0];
+            let w = [
+                -d[1] * d[2] * d[3] / 6.0,
+                d[0] * d[2] * d[3] / 2.0,
+                -d[0] * d[1] * d[3] / 2.0,
+                d[0] * d[1] * d[2] / 6.0,
+            ];
+            (first, w)
+        })
+        .collect()
+}
+
+/// Probabilities on `from` (cells of `from`) interpolated as a density onto `to`, along one
+/// axis of a row-major block: `outer` blocks of `n_from × inner` values.
+fn along(
+    p: &[f64],
+    outer: usize,
+    inner: usize,
+    from: &Axis,
+    to: &Axis,
+) -> Vec<f64> {
+    let table = interpolation(from, to);
+    let ratio = to.spacing() / from.spacing();
+    let (nf, nt) = (from.cells, to.cells);
+    let mut out = vec![0.0; outer * nt * inner];
+    out.par_chunks_mut(nt * inner)
+        .zip(p.par_chunks(nf * inner))
+        .for_each(|(dst, src)| {
+            for (i, (first, w)) in table.iter().enumerate() {
+                let row = &mut dst[i * inner..(i + 1) * inner];
+                for (k, wk) in w.iter().enumerate() {
+                    let s = &src[(first + k) * inner..(first + k + 1) * inner];
+                    for (d, v) in row.iter_mut().zip(s) {
+                        *d += wk * ratio * v;
+                    }
+                }
+            }
+        });
+    out
+}
+
+/// A density on `from` carried onto `to` (same bounds), axis by axis.
+pub fn prolong(from: &StateGrid, p: &[f64], to: &StateGrid) -> Vec<f64> {
+    let (fs, ts) = (from.slices(), to.slices());
+    // v: innermost.
+    let a = along(p, fs * from.x.cells, 1, &from.v, &to.v);
+    // x: blocks of n_v values.
+    let b = along(&a, fs, to.v.cells, &from.x, &to.x);
+    match (from.f, to.f) {
+        (Some(ff), Some(tf)) => along(&b, 1, to.x.cells * to.v.cells, &ff, &tf),
+        _ => {
+            debug_assert_eq!(fs, ts);
+            b
+        }
+    }
+}
+
+/// The marginals of x, v (and F), concatenated, each summing to the density's total.
+fn marginals(grid: &StateGrid, p: &[f64]) -> Vec<f64> {
+    let (px, pv, pf) = grid.marginals(p);
+    let mut all = px;
+    all.extend(pv);
+    if let Some(pf) = pf {
+        all.extend(pf);
+    }
+    all
+}
+
+/// Marginals of `from` interpolated onto `to`'s axes, concatenated like [`marginals`].
+fn marginals_onto(from: &StateGrid, m: &[f64], to: &StateGrid) -> Vec<f64> {
+    let (nx, nv) = (from.x.cells, from.v.cells);
+    let mut out = along(&m[..nx], 1, 1, &from.x, &to.x);
+    out.extend(along(&m[nx..nx + nv], 1, 1, &from.v, &to.v));
+    if let (Some(ff), Some(tf)) = (from.f, to.f) {
+        out.extend(along(&m[nx + nv..], 1, 1, &ff, &tf));
+    }
+    out
+}
+
+/// Solves level by level. `build` makes the operator of a grid, `warm` its warm start.
+pub fn solve(
+    levels: &[StateGrid],
+    build: &dyn Fn(&StateGrid) -> Box<dyn Transition>,
+    warm: &dyn Fn(&StateGrid) -> Vec<f64>,
+    config: &MultilevelConfig,
+    observer: &dyn Observer,
+) -> Result<(Vec<f64>, Convergence, Vec<LevelReport>), SolveError> {
+    let mut reports = Vec::with_capacity(levels.len());
+    let mut total = 0usize;
+    let mut history = Vec::new();
+    let mut previous: Option<(StateGrid, Vec<f64>, Vec<f64>)> = None;
+    let mut residual = f64::NAN;
+    let mut all_settled = true;
+    for (index, grid) in levels.iter().enumerate() {
+        let t0 = Instant::now();
+        let fine = index + 1 == levels.len();
+        observer.stage(
+            0.05 + 0.05 * index as f64 / levels.len() as f64,
+            &format!("level {} of {}: building the transition operator", index + 1, levels.len()),
+        );
+        let op = build(grid);
+        let n = op.cells();
+        let mut q = vec![0.0; n];
+        // The start: the warm start, or the coarser solution if its residual is smaller.
+        let mut p = warm(grid);
+        normalise(&mut p).ok_or(SolveError::Diverged { iteration: total })?;
+        let mut start = "warm start";
+        if let Some((coarse_grid, coarse_p, _)) = &previous {
+            let mut carried = prolong(coarse_grid, coarse_p, grid);
+            if normalise(&mut carried).is_some() {
+                op.apply(&p, &mut q);
+                normalise(&mut q);
+                let r_warm = l1(&p, &q);
+                op.apply(&carried, &mut q);
+                normalise(&mut q);
+                let r_carried = l1(&carried, &q);
+                total += 2;
+                if r_carried < r_warm {
+                    p = carried;
+                    start = "coarser level";
+                }
+            }
+        }
+        let coarse_marginals = previous
+            .as_ref()
+            .map(|(g, _, m)| marginals_onto(g, m, grid));
+        let mut last = marginals(grid, &p);
+        let mut changes: Vec<f64> = Vec::new();
+        let mut iterations = 0usize;
+        let mut target = config.ceiling;
+        let mut remaining = f64::INFINITY;
+        let mut estimate = None;
+        let mut settled = false;
+        while total < config.max_iterations {
+            op.apply(&p, &mut q);
+            normalise(&mut q).ok_or(SolveError::Diverged { iteration: total })?;
+            std::mem::swap(&mut p, &mut q);
+            iterations += 1;
+            total += 1;
+            if observer.cancelled() {
+                return Err(SolveError::Cancelled);
+            }
+            if iterations % CHECK_EVERY != 0 {
+                continue;
+            }
+            residual = l1(&p, &q);
+            let frame = grid.frame_fraction(&p);
+            if frame > config.frame_limit {
+                return Err(SolveError::OutOfDomain {
+                    frame_fraction: frame,
+                    limit: config.frame_limit,
+                    iteration: total,
+                });
+            }
+            let now = marginals(grid, &p);
+            let delta: f64 = now.iter().zip(&last).map(|(a, b)| (a - b).abs()).sum();
+            changes.push(delta);
+            last = now;
+            // Discretisation error of this level's marginals, from the coarser level's.
+            estimate = coarse_marginals.as_ref().map(|c| {
+                last.iter().zip(c).map(|(a, b)| (a - b).abs()).sum::<f64>() / 3.0
+            });
+            // Coarser levels only start the next one and estimate its discretisation error:
+            // ten times looser.
+            target = if fine {
+                estimate
+                    .map_or(config.ceiling, |d| config.fraction * d)
+                    .clamp(config.floor, config.ceiling)
+            } else {
+                (10.0 * config.ceiling).max(config.floor)
+            };
+            // Contraction per check over the last two checks.
+            let k = changes.len();
+            if k >= 3 && changes[k - 3] > 0.0 {
+                let rho = (changes[k - 1] / changes[k - 3]).sqrt().min(0.999);
+                // Twice the geometric tail: with several rates mixed, the last one seen is
+                // optimistic (measured: a true remaining change 2.4× the plain estimate).
+                remaining = 2.0 * changes[k - 1] * rho / (1.0 - rho);
+            } else {
+                remaining = f64::INFINITY;
+            }
+            if fine {
+                history.push((total, residual));
+            }
+            observer.iteration(total, remaining);
+            if remaining < target || delta == 0.0 {
+                settled = true;
+                break;
+            }
+        }
+        all_settled &= settled;
+        let (_, std_m) = super::stats::moments(&grid.x.centres(), &grid.marginals(&p).0);
+        reports.push(LevelReport {
+            cells: [Some(grid.x.cells), Some(grid.v.cells), grid.f.map(|f| f.cells)]
+                .into_iter()
+                .flatten()
+                .collect(),
+            iterations,
+            seconds: t0.elapsed().as_secs_f64(),
+            start: start.into(),
+            target,
+            remaining_estimate: remaining,
+            discretisation_estimate: estimate,
+            std_m,
+        });
+        if !settled && total >= config.max_iterations {
+            // Out of iterations: report what the finest level reached so far.
+            let marg = marginals(grid, &p);
+            previous = Some((*grid, p, marg));
+            break;
+        }
+        let marg = marginals(grid, &p);
+        previous = Some((*grid, p, marg));
+    }
+    let (grid, p, _) = previous.expect("at least one level");
+    let reached_fine = grid == levels[levels.len() - 1];
+    let p = if reached_fine {
+        p
+    } else {
+        let mut carried = prolong(&grid, &p, &levels[levels.len() - 1]);
+        normalise(&mut carried).ok_or(SolveError::Diverged { iteration: total })?;
+        carried
+    };
+    let last = reports.last().expect("a level");
+    let converged = all_settled && reached_fine;
+    let _ = last;
+    let convergence = Convergence::settled(total, residual, converged, history);
+    Ok((p, convergence, reports))
+}
