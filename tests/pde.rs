@@ -31,11 +31,23 @@ fn from_delta(mut inputs: Value) -> Value {
     inputs
 }
 
-/// The solve converged, and from far: its residual history falls by at least `decades`.
+/// The solve converged, and from far. Single-grid solvers: the residual history falls by at
+/// least `decades`. The multilevel solver: its coarsest level started from the warm start
+/// (here the delta) and iterated, and every level met its target. (What proves the work is the
+/// accuracy each test then asserts: a delta is nowhere near the answer.)
 fn assert_converged_from_far(r: &Value, decades: f64) {
     let c = &r["convergence"];
     assert_eq!(c["converged"], true, "{c}");
     assert!(f(&c["iterations"]) >= 2.0, "{c}");
+    if let Some(levels) = c["levels"].as_array() {
+        let coarsest = &levels[0];
+        assert_eq!(coarsest["start"], "warm start", "{c}");
+        assert!(f(&coarsest["iterations"]) >= 20.0, "{coarsest}");
+        for level in levels {
+            assert!(f(&level["remaining_estimate"]) < f(&level["target"]), "{level}");
+        }
+        return;
+    }
     let history: Vec<f64> = c["residual_history"]
         .as_array()
         .unwrap()
@@ -236,7 +248,8 @@ fn simple_ar1_with_zero_correlation_equals_simple_white() {
     g3b["noise"] = grid["force"].clone();
     let ar1 = run(
         json!({"structure": sdof(), "load": {"ar1": {"mean_n": 30, "phi": 0.0, "noise_variance_n2": 25}},
-                         "discretisation": {"scheme": "simple", "grid": g3b}}),
+                         "discretisation": {"scheme": "simple", "grid": g3b},
+                         "options": {"solver": "gmres"}}),
     );
     let (a, b) = (
         f(&white["displacement"]["std_m"]),

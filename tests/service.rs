@@ -66,6 +66,11 @@ fn cli_result(process: &str, body: &Value) -> Value {
 fn without_timings(mut v: Value) -> Value {
     if v["convergence"].is_object() {
         v["convergence"]["seconds"] = json!(0);
+        if let Some(levels) = v["convergence"]["levels"].as_array_mut() {
+            for level in levels {
+                level["seconds"] = json!(0);
+            }
+        }
     }
     v
 }

@@ -18,7 +18,7 @@ use super::simple::{Dynamics, SimpleAr1, SimpleWhite};
 use super::solver::{
     solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
 };
-use super::multilevel::{self, hierarchy, LevelReport, MultilevelConfig};
+use super::multilevel::{self, hierarchy, CycleConfig, LevelReport, MultilevelConfig};
 use super::stats::StateGrid;
 use super::Transition;
 use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
@@ -275,8 +275,11 @@ pub fn memory_estimate(
     let vectors: u128 = match resolve_choice(options.solver, scheme, ar1) {
         SolverChoice::Power => 4,
         SolverChoice::Aggregation => 6,
-        // p, q, the other start candidate, the coarser level's solution (≤ 1/4) and slack.
-        SolverChoice::Multilevel => 5,
+        // Per V-cycle on the finest level: p, q, the residual, the correction, its scratch and
+        // defect, the carried coarse correction (7), the coarser levels (≤ 1/8 of that each in
+        // 3-D, 1/4 in 2-D) and the coarsest level's GMRES basis: 9 in all, measured 1.09 GB at
+        // 16.4 M cells (66 bytes per cell).
+        SolverChoice::Multilevel => 9,
         _ => 6 + restart,
     };
     let plane = nx * nv;
@@ -428,6 +431,8 @@ pub struct Plan {
     pub exact_cov: DMatrix<f64>,
     pub config: SolverConfig,
     pub multilevel: MultilevelConfig,
+    /// V-cycles on the finest level (None: power steps).
+    pub cycles: Option<CycleConfig>,
     pub choice: SolverChoice,
     pub warnings: Vec<String>,
 }
@@ -545,6 +550,17 @@ pub fn plan(problem: Problem) -> Result<Plan, EngineError> {
             ceiling: 1e-5_f64.max(o.tolerance.unwrap_or(0.0)),
             max_iterations: o.max_iterations.unwrap_or(20_000),
             frame_limit: FRAME_LIMIT,
+        },
+        cycles: if std::env::var_os("STOCHTOWER_NO_CYCLES").is_some() {
+            None
+        } else {
+            Some(CycleConfig {
+                pre_smoothing: 3,
+                post_smoothing: 3,
+                coarse_restart: 40,
+                coarse_reduction: 1e-2,
+                coarse_max_applications: 400,
+            })
         },
         choice,
         warnings,
@@ -749,7 +765,7 @@ impl Plan {
         };
         let warm = |g: &StateGrid| self.start_on(g).unwrap_or_else(|_| vec![1.0; g.len()]);
         let (p, convergence, levels) =
-            multilevel::solve(&levels, &build, &warm, &self.multilevel, observer).map_err(
+            multilevel::solve(&levels, &build, &warm, &self.multilevel, self.cycles.as_ref(), observer).map_err(
                 |e| match e {
                     SolveError::Cancelled => EngineError::Cancelled,
                     SolveError::OutOfDomain { .. } => EngineError::OutOfDomain(e.to_string()),

@@ -44,9 +44,13 @@ pub struct MultilevelConfig {
 pub struct LevelReport {
     /// Cells per state axis: x, v and (AR(1)) F.
     pub cells: Vec<usize>,
+    /// Power steps, or V-cycles.
     pub iterations: usize,
+    /// Operator applications of this level and, within V-cycles, of the coarser ones weighted
+    /// by their share of this level's cells.
+    pub fine_equivalent_applications: f64,
     pub seconds: f64,
-    /// `warm start` or `coarser level`.
+    /// `warm start` or `coarser level`, then how the level iterated.
     pub start: String,
     /// The stopping target for this level (L1 of the marginals).
     pub target: f64,
@@ -178,6 +182,219 @@ pub fn prolong(from: &StateGrid, p: &[f64], to: &StateGrid) -> Vec<f64> {
     }
 }
 
+/// The transpose of [`along`] without the spacing ratio: values on `fine` summed onto
+/// `coarse` with the interpolation weights, so that the total is kept.
+fn restrict_along(r: &[f64], outer: usize, inner: usize, fine: &Axis, coarse: &Axis) -> Vec<f64> {
+    let table = interpolation(coarse, fine);
+    let (nf, nc) = (fine.cells, coarse.cells);
+    let mut out = vec![0.0; outer * nc * inner];
+    out.par_chunks_mut(nc * inner)
+        .zip(r.par_chunks(nf * inner))
+        .for_each(|(dst, src)| {
+            for (i, (first, w)) in table.iter().enumerate() {
+                let s = &src[i * inner..(i + 1) * inner];
+                for (k, wk) in w.iter().enumerate() {
+                    let d = &mut dst[(first + k) * inner..(first + k + 1) * inner];
+                    for (dv, sv) in d.iter_mut().zip(s) {
+                        *dv += wk * sv;
+                    }
+                }
+            }
+        });
+    out
+}
+
+/// A residual on `fine` carried to `coarse` (its total kept), axis by axis.
+pub fn restrict(fine: &StateGrid, r: &[f64], coarse: &StateGrid) -> Vec<f64> {
+    let fs = fine.slices();
+    let a = restrict_along(r, fs * fine.x.cells, 1, &fine.v, &coarse.v);
+    let b = restrict_along(&a, fs, coarse.v.cells, &fine.x, &coarse.x);
+    match (fine.f, coarse.f) {
+        (Some(ff), Some(cf)) => restrict_along(&b, 1, coarse.x.cells * coarse.v.cells, &ff, &cf),
+        _ => b,
+    }
+}
+
+/// e ← P e + rhs, `steps` times: Richardson on (I − P) e = rhs (`q` is scratch).
+fn smooth(op: &dyn Transition, e: &mut Vec<f64>, rhs: &[f64], steps: usize, q: &mut Vec<f64>) {
+    for _ in 0..steps {
+        op.apply(e, q);
+        q.par_chunks_mut(PAR_CHUNK)
+            .zip(rhs.par_chunks(PAR_CHUNK))
+            .for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(x, y)| *x += y));
+        std::mem::swap(e, q);
+    }
+}
+
+/// rhs − (I − P) e.
+fn defect(op: &dyn Transition, e: &[f64], rhs: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; e.len()];
+    op.apply(e, &mut out);
+    out.par_chunks_mut(PAR_CHUNK)
+        .zip(rhs.par_chunks(PAR_CHUNK).zip(e.par_chunks(PAR_CHUNK)))
+        .for_each(|(o, (r, x))| {
+            o.iter_mut()
+                .zip(r.iter().zip(x))
+                .for_each(|(ov, (rv, xv))| *ov = rv - xv + *ov)
+        });
+    out
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let partial: Vec<f64> = a
+        .par_chunks(PAR_CHUNK)
+        .zip(b.par_chunks(PAR_CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum())
+        .collect();
+    partial.iter().sum()
+}
+
+/// Restarted GMRES for (I − P) e = rhs from e = 0 (Σ rhs = 0: the Krylov space stays in the
+/// Σ = 0 subspace, where I − P is regular). Stops at `relative` reduction of the defect or after
+/// `max_applications`. Returns e and the applications used.
+fn gmres_correction(
+    op: &dyn Transition,
+    rhs: &[f64],
+    restart: usize,
+    relative: f64,
+    max_applications: usize,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<(Vec<f64>, usize), SolveError> {
+    let n = rhs.len();
+    let mut e = vec![0.0; n];
+    let norm0 = dot(rhs, rhs).sqrt();
+    if norm0 == 0.0 {
+        return Ok((e, 0));
+    }
+    let mut used = 0;
+    let mut q = vec![0.0; n];
+    while used < max_applications {
+        let r = defect(op, &e, rhs);
+        used += 1;
+        let beta = dot(&r, &r).sqrt();
+        if !beta.is_finite() {
+            return Err(SolveError::Diverged { iteration: used });
+        }
+        if beta <= relative * norm0 {
+            break;
+        }
+        let mut basis: Vec<Vec<f64>> = vec![r.iter().map(|v| v / beta).collect()];
+        let mut h = vec![vec![0.0; restart]; restart + 1];
+        let (mut cs, mut sn) = (vec![0.0; restart], vec![0.0; restart]);
+        let mut g = vec![0.0; restart + 1];
+        g[0] = beta;
+        let mut k_used = 0;
+        for k in 0..restart {
+            // w = (I − P) v_k
+            op.apply(&basis[k], &mut q);
+            used += 1;
+            let mut w: Vec<f64> = basis[k].iter().zip(&q).map(|(v, pv)| v - pv).collect();
+            for (i, vi) in basis.iter().enumerate() {
+                let hik = dot(&w, vi);
+                h[i][k] = hik;
+                w.par_chunks_mut(PAR_CHUNK)
+                    .zip(vi.par_chunks(PAR_CHUNK))
+                    .for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(x, y)| *x -= hik * y));
+            }
+            let hn = dot(&w, &w).sqrt();
+            h[k + 1][k] = hn;
+            for i in 0..k {
+                let t = cs[i] * h[i][k] + sn[i] * h[i + 1][k];
+                h[i + 1][k] = -sn[i] * h[i][k] + cs[i] * h[i + 1][k];
+                h[i][k] = t;
+            }
+            let denom = (h[k][k] * h[k][k] + h[k + 1][k] * h[k + 1][k]).sqrt();
+            if denom == 0.0 {
+                break;
+            }
+            cs[k] = h[k][k] / denom;
+            sn[k] = h[k + 1][k] / denom;
+            h[k][k] = denom;
+            h[k + 1][k] = 0.0;
+            g[k + 1] = -sn[k] * g[k];
+            g[k] *= cs[k];
+            k_used = k + 1;
+            if cancelled() {
+                return Err(SolveError::Cancelled);
+            }
+            if g[k + 1].abs() <= relative * norm0 || hn == 0.0 || used >= max_applications {
+                break;
+            }
+            w.iter_mut().for_each(|v| *v /= hn);
+            basis.push(w);
+        }
+        let mut y = vec![0.0; k_used];
+        for i in (0..k_used).rev() {
+            let s: f64 = (i + 1..k_used).map(|j| h[i][j] * y[j]).sum();
+            y[i] = (g[i] - s) / h[i][i];
+        }
+        for (yi, vi) in y.iter().zip(&basis) {
+            e.iter_mut().zip(vi).for_each(|(a, b)| *a += yi * b);
+        }
+        if (k_used < restart && g[k_used].abs() <= relative * norm0) || k_used == 0 {
+            break;
+        }
+    }
+    Ok((e, used))
+}
+
+/// Settings of a V-cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleConfig {
+    /// Richardson steps before and after each coarse correction.
+    pub pre_smoothing: usize,
+    pub post_smoothing: usize,
+    /// Krylov vectors of the coarsest level's GMRES and its defect reduction.
+    pub coarse_restart: usize,
+    pub coarse_reduction: f64,
+    pub coarse_max_applications: usize,
+}
+
+/// One V-cycle for (I − P_ℓ) e = rhs from e = 0; `work` counts operator applications weighted
+/// by each level's share of the fine level's cells.
+fn vcycle(
+    grids: &[StateGrid],
+    ops: &[Box<dyn Transition>],
+    level: usize,
+    rhs: &[f64],
+    config: &CycleConfig,
+    work: &mut f64,
+    cancelled: &dyn Fn() -> bool,
+) -> Result<Vec<f64>, SolveError> {
+    let fine_cells = ops[ops.len() - 1].cells() as f64;
+    let share = ops[level].cells() as f64 / fine_cells;
+    if level == 0 {
+        let (e, used) = gmres_correction(
+            ops[0].as_ref(),
+            rhs,
+            config.coarse_restart,
+            config.coarse_reduction,
+            config.coarse_max_applications,
+            cancelled,
+        )?;
+        *work += used as f64 * share;
+        return Ok(e);
+    }
+    let op = ops[level].as_ref();
+    let mut e = vec![0.0; rhs.len()];
+    let mut q = vec![0.0; rhs.len()];
+    smooth(op, &mut e, rhs, config.pre_smoothing, &mut q);
+    let d = defect(op, &e, rhs);
+    *work += (config.pre_smoothing + 1) as f64 * share;
+    let coarse_rhs = restrict(&grids[level], &d, &grids[level - 1]);
+    let correction = vcycle(grids, ops, level - 1, &coarse_rhs, config, work, cancelled)?;
+    let carried = prolong(&grids[level - 1], &correction, &grids[level]);
+    e.par_chunks_mut(PAR_CHUNK)
+        .zip(carried.par_chunks(PAR_CHUNK))
+        .for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(x, y)| *x += y));
+    smooth(op, &mut e, rhs, config.post_smoothing, &mut q);
+    *work += config.post_smoothing as f64 * share;
+    if cancelled() {
+        return Err(SolveError::Cancelled);
+    }
+    Ok(e)
+}
+
 /// The marginals of x, v (and F), concatenated, each summing to the density's total.
 fn marginals(grid: &StateGrid, p: &[f64]) -> Vec<f64> {
     let (px, pv, pf) = grid.marginals(p);
@@ -200,28 +417,38 @@ fn marginals_onto(from: &StateGrid, m: &[f64], to: &StateGrid) -> Vec<f64> {
     out
 }
 
-/// Solves level by level. `build` makes the operator of a grid, `warm` its warm start.
+/// Solves level by level. `build` makes the operator of a grid, `warm` its warm start. With
+/// `cycles`, every level but the coarsest is solved by V-cycles over the levels below it (coarse-grid correction
+/// of the Richardson iteration, GMRES on the coarsest grid) instead of p ← P p.
 pub fn solve(
     levels: &[StateGrid],
     build: &dyn Fn(&StateGrid) -> Box<dyn Transition>,
     warm: &dyn Fn(&StateGrid) -> Vec<f64>,
     config: &MultilevelConfig,
+    cycles: Option<&CycleConfig>,
     observer: &dyn Observer,
 ) -> Result<(Vec<f64>, Convergence, Vec<LevelReport>), SolveError> {
     let mut reports = Vec::with_capacity(levels.len());
+    let mut ops: Vec<Box<dyn Transition>> = Vec::with_capacity(levels.len());
     let mut total = 0usize;
     let mut history = Vec::new();
     let mut previous: Option<(StateGrid, Vec<f64>, Vec<f64>)> = None;
     let mut residual = f64::NAN;
     let mut all_settled = true;
+    let cancelled = || observer.cancelled();
     for (index, grid) in levels.iter().enumerate() {
         let t0 = Instant::now();
         let fine = index + 1 == levels.len();
         observer.stage(
             0.05 + 0.05 * index as f64 / levels.len() as f64,
-            &format!("level {} of {}: building the transition operator", index + 1, levels.len()),
+            &format!(
+                "level {} of {}: building the transition operator",
+                index + 1,
+                levels.len()
+            ),
         );
-        let op = build(grid);
+        ops.push(build(grid));
+        let op = ops[index].as_ref();
         let n = op.cells();
         let mut q = vec![0.0; n];
         // The start: the warm start, or the coarser solution if its residual is smaller.
@@ -247,6 +474,8 @@ pub fn solve(
         let coarse_marginals = previous
             .as_ref()
             .map(|(g, _, m)| marginals_onto(g, m, grid));
+        let cycle = cycles.filter(|_| index >= 1);
+        let check_every = if cycle.is_some() { 1 } else { CHECK_EVERY };
         let mut last = marginals(grid, &p);
         let mut changes: Vec<f64> = Vec::new();
         let mut iterations = 0usize;
@@ -254,19 +483,38 @@ pub fn solve(
         let mut remaining = f64::INFINITY;
         let mut estimate = None;
         let mut settled = false;
+        let mut work = 0.0f64;
         while total < config.max_iterations {
-            op.apply(&p, &mut q);
-            normalise(&mut q).ok_or(SolveError::Diverged { iteration: total })?;
-            std::mem::swap(&mut p, &mut q);
+            if let Some(cycle) = cycle {
+                // r = P p − p, then p += e with (I − P) e = r by one V-cycle.
+                op.apply(&p, &mut q);
+                let r: Vec<f64> = q.iter().zip(&p).map(|(a, b)| a - b).collect();
+                residual = r.iter().map(|v| v.abs()).sum();
+                let mut used = 1.0;
+                let e = vcycle(levels, &ops, index, &r, cycle, &mut used, &cancelled)?;
+                p.par_chunks_mut(PAR_CHUNK)
+                    .zip(e.par_chunks(PAR_CHUNK))
+                    .for_each(|(a, b)| a.iter_mut().zip(b).for_each(|(x, y)| *x += y));
+                normalise(&mut p).ok_or(SolveError::Diverged { iteration: total })?;
+                work += used;
+                total = total.max(1) + used.ceil() as usize;
+            } else {
+                op.apply(&p, &mut q);
+                normalise(&mut q).ok_or(SolveError::Diverged { iteration: total })?;
+                std::mem::swap(&mut p, &mut q);
+                total += 1;
+                work += 1.0;
+            }
             iterations += 1;
-            total += 1;
             if observer.cancelled() {
                 return Err(SolveError::Cancelled);
             }
-            if iterations % CHECK_EVERY != 0 {
+            if iterations % check_every != 0 {
                 continue;
             }
-            residual = l1(&p, &q);
+            if cycle.is_none() {
+                residual = l1(&p, &q);
+            }
             let frame = grid.frame_fraction(&p);
             if frame > config.frame_limit {
                 return Err(SolveError::OutOfDomain {
@@ -292,16 +540,19 @@ pub fn solve(
             } else {
                 (10.0 * config.ceiling).max(config.floor)
             };
-            // Contraction per check over the last two checks.
+            // Contraction per check (over two checks for the power steps), and twice the
+            // geometric tail: with several rates mixed, the last one seen is optimistic
+            // (measured: a true remaining change 2.4× the plain estimate).
             let k = changes.len();
-            if k >= 3 && changes[k - 3] > 0.0 {
-                let rho = (changes[k - 1] / changes[k - 3]).sqrt().min(0.999);
-                // Twice the geometric tail: with several rates mixed, the last one seen is
-                // optimistic (measured: a true remaining change 2.4× the plain estimate).
-                remaining = 2.0 * changes[k - 1] * rho / (1.0 - rho);
+            let span = if cycle.is_some() { 1 } else { 2 };
+            remaining = if k > span && changes[k - 1 - span] > 0.0 {
+                let rho = (changes[k - 1] / changes[k - 1 - span])
+                    .powf(1.0 / span as f64)
+                    .min(0.999);
+                2.0 * changes[k - 1] * rho / (1.0 - rho)
             } else {
-                remaining = f64::INFINITY;
-            }
+                f64::INFINITY
+            };
             if fine {
                 history.push((total, residual));
             }
@@ -319,21 +570,23 @@ pub fn solve(
                 .flatten()
                 .collect(),
             iterations,
+            fine_equivalent_applications: work,
             seconds: t0.elapsed().as_secs_f64(),
-            start: start.into(),
+            start: if cycle.is_some() {
+                format!("{start}, then V-cycles")
+            } else {
+                start.into()
+            },
             target,
             remaining_estimate: remaining,
             discretisation_estimate: estimate,
             std_m,
         });
-        if !settled && total >= config.max_iterations {
-            // Out of iterations: report what the finest level reached so far.
-            let marg = marginals(grid, &p);
-            previous = Some((*grid, p, marg));
-            break;
-        }
         let marg = marginals(grid, &p);
         previous = Some((*grid, p, marg));
+        if !settled && total >= config.max_iterations {
+            break;
+        }
     }
     let (grid, p, _) = previous.expect("at least one level");
     let reached_fine = grid == levels[levels.len() - 1];
@@ -344,9 +597,7 @@ pub fn solve(
         normalise(&mut carried).ok_or(SolveError::Diverged { iteration: total })?;
         carried
     };
-    let last = reports.last().expect("a level");
     let converged = all_settled && reached_fine;
-    let _ = last;
     let convergence = Convergence::settled(total, residual, converged, history);
     Ok((p, convergence, reports))
 }
