@@ -44,7 +44,10 @@ fn assert_converged_from_far(r: &Value, decades: f64) {
         assert_eq!(coarsest["start"], "warm start", "{c}");
         assert!(f(&coarsest["iterations"]) >= 20.0, "{coarsest}");
         for level in levels {
-            assert!(f(&level["remaining_estimate"]) < f(&level["target"]), "{level}");
+            assert!(
+                f(&level["remaining_estimate"]) < f(&level["target"]),
+                "{level}"
+            );
         }
         return;
     }
@@ -551,5 +554,129 @@ fn an_input_law_off_its_axis_is_refused_or_warned_about() {
             .unwrap()
             .contains("force axis 10 … 50 N leaves out 5.35e-5")),
         "{warnings:?}"
+    );
+}
+
+/// The transient from rest: a point at x = 0, v = 0 under the thesis' white noise. The state
+/// stays Gaussian; its mean and covariance follow the exact discrete-time recursion, which the
+/// moment scheme keeps step by step (measured: σ within 8e-6, the mean within 1e-9).
+#[test]
+fn a_transient_from_rest_follows_the_exact_time_dependent_moments() {
+    let r = run(
+        json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
+                       "options": {"transient": {"times_s": [0, 0.5, 1, 2, 5, 10, 30]}}}),
+    );
+    let t = &r["transient"];
+    assert_eq!(t["steps"], json!([0, 10, 20, 40, 100, 200, 600]));
+    assert_eq!(r["convergence"]["termination"], "times_reached");
+    // Independent of the engine: the undamped-free response to a step of 30 N from rest,
+    // 3 (1 − e^{−ζω₀t}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t)), at t = 1 s, for the continuous
+    // system; the ZOH mean equals it at the sample times.
+    let (zeta, w0) = (0.05f64, 10f64.sqrt());
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let step = |t: f64| {
+        3.0 * (1.0
+            - (-zeta * w0 * t).exp()
+                * ((wd * t).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * t).sin()))
+    };
+    for (k, time) in [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 30.0].iter().enumerate() {
+        let (m, e) = (f(&t["moments"]["mean_m"][k]), f(&t["exact"]["mean_m"][k]));
+        assert!((m - e).abs() < 1e-6, "t = {time}: mean {m} vs {e}");
+        assert!(
+            (e - step(*time)).abs() < 1e-9,
+            "t = {time}: exact {e} vs {}",
+            step(*time)
+        );
+        if k > 0 {
+            for (ours, exact) in [("std_m", "std_m"), ("std_m_per_s", "std_m_per_s")] {
+                let (a, b) = (f(&t["moments"][ours][k]), f(&t["exact"][exact][k]));
+                assert!(rel(a, b) < 3e-5, "t = {time}: {ours} {a} vs {b}");
+            }
+        }
+    }
+    // The density at 2 s is the Gaussian of those moments.
+    let xs = t["x_m"].clone();
+    let shape = gaussian_shape_error(
+        &xs,
+        &t["displacement_density"][3],
+        f(&t["exact"]["mean_m"][3]),
+        f(&t["exact"]["std_m"][3]),
+    );
+    assert!(shape < 2e-3, "{shape}");
+    // It approaches the stationary σ (MODEL.md §5: 0.44411).
+    assert!(rel(f(&t["moments"]["std_m"][6]), 0.44411) < 1e-4);
+}
+
+#[test]
+fn an_ar1_transient_from_a_gaussian_and_bad_transients() {
+    let r = run(
+        json!({"structure": sdof(), "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
+        "options": {"transient": {"start": {"gaussian": {"mean_m": 1, "std_m": 0.2, "std_m_per_s": 0.5}},
+                                  "times_s": [0, 1, 3, 10]}}}),
+    );
+    let t = &r["transient"];
+    for k in 0..4 {
+        let (m, e) = (f(&t["moments"]["mean_m"][k]), f(&t["exact"]["mean_m"][k]));
+        assert!((m - e).abs() < 1e-4, "{k}: {m} vs {e}");
+        let (s, se) = (f(&t["moments"]["std_m"][k]), f(&t["exact"]["std_m"][k]));
+        assert!(rel(s, se) < 2e-3, "{k}: {s} vs {se}");
+    }
+    for (options, pointer) in [
+        (
+            json!({"transient": {"times_s": [2, 1]}}),
+            "/inputs/options/transient/times_s/1",
+        ),
+        (
+            json!({"transient": {"times_s": []}}),
+            "/inputs/options/transient/times_s",
+        ),
+        (
+            json!({"transient": {"times_s": [1e9]}}),
+            "/inputs/options/transient/times_s/0",
+        ),
+        (
+            json!({"transient": {"times_s": [1], "start": {"gaussian": {"mean_m": 0, "std_m": 0, "std_m_per_s": 1}}}}),
+            "/inputs/options/transient/start/gaussian/std_m",
+        ),
+        (
+            json!({"transient": {"times_s": [1], "start": {"job": "abc"}}}),
+            "/inputs/options/transient/start/job",
+        ),
+    ] {
+        let inputs = json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}}, "options": options});
+        match run_to_completion("pde", &inputs, &Silent) {
+            Err(ProcessError::InvalidInputs(errors)) => {
+                assert!(
+                    errors.iter().any(|e| e.pointer == pointer),
+                    "{pointer}: {errors:?}"
+                )
+            }
+            other => panic!("{pointer}: {other:?}"),
+        }
+    }
+}
+
+/// The state grid's frame, like an input law's axis: a warning above 1e-6.
+#[test]
+fn a_crowded_frame_is_warned_about() {
+    // x to ±3.5σ: the edges hold about 2Q(3.5) of the mass.
+    let r = run(
+        json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
+                       "discretisation": {"grid": {"x": {"min": 1.446, "max": 4.554}}}}),
+    );
+    let warnings = r["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("edge cells")
+                && w.as_str().unwrap().contains("on the x axis")),
+        "{warnings:?}"
+    );
+    let wide =
+        run(json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}}}));
+    assert!(
+        wide["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        wide["warnings"]
     );
 }

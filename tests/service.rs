@@ -1034,3 +1034,55 @@ async fn body_size_and_depth_limits_hold_at_their_value_and_refuse_one_beyond() 
     assert_eq!(job_count(s.addr).await, 1);
     s.stop().await;
 }
+
+/// A transient may start from an earlier job's stationary PDF by id; the stored inputs carry
+/// the PDF itself. Unknown or unfinished jobs are refused by pointer, nothing stored.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_transient_starts_from_an_earlier_jobs_pdf() {
+    let dir = TempDir::new("transient-job");
+    let s = server(test_config(&dir.database())).await;
+    let sdof = json!({"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}});
+    let stationary = json!({"inputs": {"structure": sdof, "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
+        "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}}}});
+    let r = execute(s.addr, "pde", &stationary, Some("respond-sync")).await;
+    assert_eq!(r.status, 200, "{}", r.body);
+    let first = r
+        .header("location")
+        .unwrap()
+        .trim_start_matches("/jobs/")
+        .to_string();
+    // From that PDF, the load doubled: the mean moves from 3 m towards 6 m.
+    let body = json!({"inputs": {"structure": sdof, "load": {"white_noise": {"mean_n": 60, "std_n": 5}},
+        "options": {"transient": {"start": {"job": first}, "times_s": [0, 1, 20]}}}});
+    let r = execute(s.addr, "pde", &body, Some("respond-sync")).await;
+    assert_eq!(r.status, 200, "{}", r.body);
+    let t = r.json()["transient"].clone();
+    assert!(
+        (t["moments"]["mean_m"][0].as_f64().unwrap() - 3.0).abs() < 1e-3,
+        "{}",
+        t["moments"]
+    );
+    let e = t["exact"]["mean_m"][2].as_f64().unwrap();
+    assert!((t["moments"]["mean_m"][2].as_f64().unwrap() - e).abs() < 1e-3);
+    let second = r
+        .header("location")
+        .unwrap()
+        .trim_start_matches("/jobs/")
+        .to_string();
+    let stored = get(s.addr, &format!("/jobs/{second}/inputs")).await.json();
+    assert!(
+        stored["options"]["transient"]["start"]["pdf"]["density"].is_array(),
+        "{stored}"
+    );
+    let before = job_count(s.addr).await;
+    let mut missing = body.clone();
+    missing["inputs"]["options"]["transient"]["start"] = json!({"job": "no-such-job"});
+    let r = execute(s.addr, "pde", &missing, Some("respond-sync")).await;
+    assert_eq!(r.status, 422, "{}", r.body);
+    assert_eq!(
+        r.json()["errors"][0]["pointer"],
+        "/inputs/options/transient/start/job"
+    );
+    assert_eq!(job_count(s.addr).await, before);
+    s.stop().await;
+}

@@ -170,6 +170,62 @@ fn json_depth(v: &Value) -> usize {
     }
 }
 
+/// A `pde` transient may start from an earlier job's stationary PDF, named by id: the job's
+/// `joint_pdf` replaces the reference before validation, so the stored inputs are
+/// self-contained and a re-run does not depend on the other job still existing.
+async fn resolve_job_references(
+    state: &AppState,
+    process_id: &str,
+    mut inputs: Value,
+) -> Result<Value, ApiError> {
+    const POINTER: &str = "/inputs/options/transient/start/job";
+    let Some(id) = inputs
+        .pointer("/options/transient/start/job")
+        .and_then(Value::as_str)
+        .map(str::to_string)
+    else {
+        return Ok(inputs);
+    };
+    if process_id != "pde" {
+        return Ok(inputs);
+    }
+    let refuse =
+        |message: String| -> ApiError { processes::ProcessError::field(POINTER, message).into() };
+    let job = state
+        .service
+        .store
+        .get(&id)
+        .await?
+        .ok_or_else(|| refuse(format!("no job {id}")))?;
+    if job.status != JobStatus::Successful {
+        return Err(refuse(format!(
+            "job {id} is {}, not successful",
+            job.status.as_str()
+        )));
+    }
+    let document = state
+        .service
+        .store
+        .results(&id)
+        .await?
+        .ok_or_else(|| refuse(format!("job {id} has no results")))?;
+    let results: Value = serde_json::from_str(&document)
+        .map_err(|_| refuse(format!("job {id}'s results cannot be read")))?;
+    let joint = &results["joint_pdf"];
+    if !joint["density"].is_array() {
+        return Err(refuse(format!(
+            "job {id} ({}) has no joint_pdf",
+            job.process_id
+        )));
+    }
+    let pdf = serde_json::json!({"pdf": {
+        "x_m": joint["x_m"], "v_m_per_s": joint["v_m_per_s"], "density": joint["density"]}});
+    if let Some(start) = inputs.pointer_mut("/options/transient/start") {
+        *start = pdf;
+    }
+    Ok(inputs)
+}
+
 /// Reads and checks an execute request body: size, media type, JSON, depth, shape.
 async fn read_execute_body(
     state: &AppState,
@@ -300,6 +356,7 @@ pub async fn execute(
     let limits = Limits {
         memory_budget_bytes: state.service.config.memory_budget_bytes,
     };
+    let inputs = resolve_job_references(&state, &process_id, inputs).await?;
     // Validation solves nothing but may analyse the structure and put the load's law on its
     // grid (milliseconds): off the async runtime. Nothing is stored for a rejected request.
     let checked = inputs.clone();

@@ -288,3 +288,61 @@ pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>
         correlation: p[(0, 1)] / (var_u * var_v).sqrt(),
     }))
 }
+
+/// The exact mean and covariance of the ZOH-sampled state after each of `steps` (sorted) steps
+/// from a start of mean `mean0` and covariance `cov0`: (x, ẋ) for white forcing of mean
+/// `mean_force`, (x, ẋ, F) for AR(1) forcing (F' = φF + Z, Z of mean (1 − φ)·`mean_force`,
+/// the step using F', as [`zoh_stationary_covariance`]).
+pub fn transient_moments(
+    a: &Matrix2<f64>,
+    b: &Vector2<f64>,
+    force: SampledForce,
+    mean_force: f64,
+    mean0: &[f64],
+    cov0: &DMatrix<f64>,
+    steps: &[usize],
+) -> Vec<(Vec<f64>, DMatrix<f64>)> {
+    let (phi_m, g, noise_mean, noise_variance) = match force {
+        SampledForce::White { variance } => (
+            DMatrix::from_fn(2, 2, |i, j| a[(i, j)]),
+            vec![b[0], b[1]],
+            mean_force,
+            variance,
+        ),
+        SampledForce::Ar1 {
+            phi,
+            noise_variance,
+        } => {
+            let mut big = DMatrix::<f64>::zeros(3, 3);
+            for i in 0..2 {
+                for j in 0..2 {
+                    big[(i, j)] = a[(i, j)];
+                }
+                big[(i, 2)] = phi * b[i];
+            }
+            big[(2, 2)] = phi;
+            (
+                big,
+                vec![b[0], b[1], 1.0],
+                (1.0 - phi) * mean_force,
+                noise_variance,
+            )
+        }
+    };
+    let n = g.len();
+    let gv = nalgebra::DVector::from_vec(g.clone());
+    let q = DMatrix::from_fn(n, n, |i, j| g[i] * g[j] * noise_variance);
+    let mut m = nalgebra::DVector::from_column_slice(mean0);
+    let mut c = cov0.clone();
+    let mut out = Vec::with_capacity(steps.len());
+    let mut k = 0usize;
+    for &target in steps {
+        while k < target {
+            m = &phi_m * &m + &gv * noise_mean;
+            c = &phi_m * &c * phi_m.transpose() + &q;
+            k += 1;
+        }
+        out.push((m.iter().copied().collect(), c.clone()));
+    }
+    out
+}

@@ -14,14 +14,14 @@ use utoipa::ToSchema;
 
 use super::grid::{Axis, Discretised, Distribution};
 use super::moment::{MomentAr1, MomentWhite};
+use super::multilevel::{self, hierarchy, CycleConfig, LevelReport, MultilevelConfig};
 use super::simple::{Dynamics, SimpleAr1, SimpleWhite};
 use super::solver::{
     solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
 };
-use super::multilevel::{self, hierarchy, CycleConfig, LevelReport, MultilevelConfig};
 use super::stats::StateGrid;
 use super::Transition;
-use crate::model::analytic::{zoh_stationary_covariance, SampledForce};
+use crate::model::analytic::{transient_moments, zoh_stationary_covariance, SampledForce};
 use crate::model::drag::ModalDrag;
 use crate::model::law::{Gaussian, Law};
 use crate::model::oscillator::Oscillator;
@@ -168,7 +168,37 @@ pub struct SolveOptions {
     pub warm_start: WarmStart,
 }
 
-/// A stationary PDE problem in the output coordinate.
+/// Where a transient starts, in (x, v); for AR(1) forcing F starts in its stationary law,
+/// independent of (x, v) (the wind blows; the structure is released).
+#[derive(Debug, Clone, PartialEq)]
+pub enum TransientStart {
+    /// All probability at one point (at rest: v = 0), spread over the nearest cells with the
+    /// moment-preserving weights, so the start's mean is the point itself.
+    Point { x_m: f64, v_m_per_s: f64 },
+    /// Independent Gaussians in x and v.
+    Gaussian {
+        mean_m: f64,
+        std_m: f64,
+        mean_m_per_s: f64,
+        std_m_per_s: f64,
+    },
+    /// A joint density on its own grid (e.g. an earlier job's `joint_pdf`), interpolated.
+    Pdf {
+        x_m: Vec<f64>,
+        v_m_per_s: Vec<f64>,
+        density: Vec<Vec<f64>>,
+    },
+}
+
+/// A transient: evolve the density from `start` and report it after each of `steps`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransientSpec {
+    pub start: TransientStart,
+    /// Increasing step counts (times / Δt, rounded).
+    pub steps: Vec<usize>,
+}
+
+/// A PDE problem in the output coordinate: stationary, or a transient.
 #[derive(Debug, Clone)]
 pub struct Problem {
     pub oscillator: Oscillator,
@@ -177,6 +207,17 @@ pub struct Problem {
     pub scheme: Scheme,
     pub grid: GridSpec,
     pub options: SolveOptions,
+    pub transient: Option<TransientSpec>,
+}
+
+/// The density at one time of a transient.
+#[derive(Debug, Clone)]
+pub struct Snapshot {
+    pub step: usize,
+    pub p: Vec<f64>,
+    /// Exact mean and covariance of the same linear system at that step.
+    pub exact_mean: Vec<f64>,
+    pub exact_cov: DMatrix<f64>,
 }
 
 /// Why the engine refused or stopped.
@@ -414,6 +455,85 @@ fn stationary_moments(
     Ok((mean, zoh_stationary_covariance(a, b, sampled)?))
 }
 
+fn sampled(force: &ForceLaw) -> SampledForce {
+    match force {
+        ForceLaw::White(w) => SampledForce::White {
+            variance: w.law().variance(),
+        },
+        ForceLaw::Ar1 {
+            phi, noise_std_n, ..
+        } => SampledForce::Ar1 {
+            phi: *phi,
+            noise_variance: noise_std_n * noise_std_n,
+        },
+    }
+}
+
+fn mean_force(force: &ForceLaw) -> f64 {
+    match force {
+        ForceLaw::White(w) => w.law().mean(),
+        ForceLaw::Ar1 { mean_n, .. } => *mean_n,
+    }
+}
+
+/// Mean and covariance of a transient's start ((x, v), with F stationary for AR(1)).
+fn start_moments(
+    start: &TransientStart,
+    force: &ForceLaw,
+    stationary_mean: &[f64],
+    stationary_cov: &DMatrix<f64>,
+) -> (Vec<f64>, DMatrix<f64>) {
+    let (m, c) = match start {
+        TransientStart::Point { x_m, v_m_per_s } => ([*x_m, *v_m_per_s], [[0.0, 0.0], [0.0, 0.0]]),
+        TransientStart::Gaussian {
+            mean_m,
+            std_m,
+            mean_m_per_s,
+            std_m_per_s,
+        } => (
+            [*mean_m, *mean_m_per_s],
+            [[std_m * std_m, 0.0], [0.0, std_m_per_s * std_m_per_s]],
+        ),
+        TransientStart::Pdf {
+            x_m,
+            v_m_per_s,
+            density,
+        } => {
+            let (mut w, mut mx, mut mv) = (0.0, 0.0, 0.0);
+            for (i, row) in density.iter().enumerate() {
+                for (j, d) in row.iter().enumerate() {
+                    w += d;
+                    mx += d * x_m[i];
+                    mv += d * v_m_per_s[j];
+                }
+            }
+            let (mx, mv) = (mx / w, mv / w);
+            let (mut cxx, mut cxv, mut cvv) = (0.0, 0.0, 0.0);
+            for (i, row) in density.iter().enumerate() {
+                for (j, d) in row.iter().enumerate() {
+                    let (dx, dv) = (x_m[i] - mx, v_m_per_s[j] - mv);
+                    cxx += d * dx * dx;
+                    cxv += d * dx * dv;
+                    cvv += d * dv * dv;
+                }
+            }
+            ([mx, mv], [[cxx / w, cxv / w], [cxv / w, cvv / w]])
+        }
+    };
+    if force.is_ar1() {
+        let mut cov = DMatrix::zeros(3, 3);
+        for i in 0..2 {
+            for j in 0..2 {
+                cov[(i, j)] = c[i][j];
+            }
+        }
+        cov[(2, 2)] = stationary_cov[(2, 2)];
+        (vec![m[0], m[1], stationary_mean[2]], cov)
+    } else {
+        (m.to_vec(), DMatrix::from_fn(2, 2, |i, j| c[i][j]))
+    }
+}
+
 /// A resolved problem: grids, discretised laws, exact moments, settings; nothing large yet.
 pub struct Plan {
     problem: Problem,
@@ -430,6 +550,8 @@ pub struct Plan {
     pub exact_mean: Vec<f64>,
     pub exact_cov: DMatrix<f64>,
     pub config: SolverConfig,
+    /// A transient's exact mean and covariance at each requested step.
+    pub transient_exact: Vec<(Vec<f64>, DMatrix<f64>)>,
     pub multilevel: MultilevelConfig,
     /// V-cycles on the finest level (None: power steps).
     pub cycles: Option<CycleConfig>,
@@ -454,18 +576,50 @@ pub fn plan(problem: Problem) -> Result<Plan, EngineError> {
     let (mean, cov) = stationary_moments(&a, &b, k, &problem.force)?;
     let ar1 = problem.force.is_ar1();
     let (dx, dv, df, dz) = default_cells(ar1);
-    let x = axis_of(
-        &g.x,
+    // Default bounds: ±5σ about the stationary mean, widened for a transient to hold its start
+    // and the exact mean ± 5σ at every step of its path.
+    let (mut x_lo, mut x_hi) = (
         mean[0] - 5.0 * cov[(0, 0)].sqrt(),
         mean[0] + 5.0 * cov[(0, 0)].sqrt(),
-        dx,
     );
-    let v = axis_of(
-        &g.v,
-        -5.0 * cov[(1, 1)].sqrt(),
-        5.0 * cov[(1, 1)].sqrt(),
-        dv,
-    );
+    let (mut v_lo, mut v_hi) = (-5.0 * cov[(1, 1)].sqrt(), 5.0 * cov[(1, 1)].sqrt());
+    let mut transient_exact = Vec::new();
+    if let Some(t) = &problem.transient {
+        let (m0, c0) = start_moments(&t.start, &problem.force, &mean, &cov);
+        let last = t.steps.last().copied().unwrap_or(0);
+        let every: Vec<usize> = (0..=last).collect();
+        let path = transient_moments(
+            &a,
+            &b,
+            sampled(&problem.force),
+            mean_force(&problem.force),
+            &m0,
+            &c0,
+            &every,
+        );
+        for (m, c) in &path {
+            let (sx, sv) = (c[(0, 0)].max(0.0).sqrt(), c[(1, 1)].max(0.0).sqrt());
+            x_lo = x_lo.min(m[0] - 5.0 * sx);
+            x_hi = x_hi.max(m[0] + 5.0 * sx);
+            v_lo = v_lo.min(m[1] - 5.0 * sv);
+            v_hi = v_hi.max(m[1] + 5.0 * sv);
+        }
+        if let TransientStart::Pdf { x_m, v_m_per_s, .. } = &t.start {
+            x_lo = x_lo.min(x_m[0]);
+            x_hi = x_hi.max(x_m[x_m.len() - 1]);
+            v_lo = v_lo.min(v_m_per_s[0]);
+            v_hi = v_hi.max(v_m_per_s[v_m_per_s.len() - 1]);
+        }
+        // A point start: a few cells of margin around it.
+        let (mx, mv) = (0.02 * (x_hi - x_lo), 0.02 * (v_hi - v_lo));
+        x_lo -= mx;
+        x_hi += mx;
+        v_lo -= mv;
+        v_hi += mv;
+        transient_exact = t.steps.iter().map(|s| path[*s].clone()).collect();
+    }
+    let x = axis_of(&g.x, x_lo, x_hi, dx);
+    let v = axis_of(&g.v, v_lo, v_hi, dv);
     check_bounds("x", &x)?;
     check_bounds("v", &v)?;
     let (grid, force, noise, law_on_grid) = match &problem.force {
@@ -544,6 +698,7 @@ pub fn plan(problem: Problem) -> Result<Plan, EngineError> {
         exact_mean: mean,
         exact_cov: cov,
         config,
+        transient_exact,
         multilevel: MultilevelConfig {
             fraction: 0.25,
             floor: o.tolerance.unwrap_or(1e-7),
@@ -753,6 +908,136 @@ impl Plan {
         })
     }
 
+    /// The start density of a transient on the grid.
+    fn transient_start(&self, start: &TransientStart) -> Result<Vec<f64>, EngineError> {
+        let grid = &self.grid;
+        let (nx, nv) = (grid.x.cells, grid.v.cells);
+        let mut plane = vec![0.0; nx * nv];
+        match start {
+            TransientStart::Point { x_m, v_m_per_s } => {
+                let (i0, wi) = super::remap_weights(grid.x.position(*x_m));
+                let (j0, wj) = super::remap_weights(grid.v.position(*v_m_per_s));
+                for (a, wa) in wi.iter().enumerate() {
+                    let i = (i0 + a as i64).clamp(0, nx as i64 - 1) as usize;
+                    for (b, wb) in wj.iter().enumerate() {
+                        let j = (j0 + b as i64).clamp(0, nv as i64 - 1) as usize;
+                        plane[i * nv + j] += wa * wb;
+                    }
+                }
+            }
+            TransientStart::Gaussian {
+                mean_m,
+                std_m,
+                mean_m_per_s,
+                std_m_per_s,
+            } => {
+                for i in 0..nx {
+                    let zx = (grid.x.centre(i) - mean_m) / std_m;
+                    for j in 0..nv {
+                        let zv = (grid.v.centre(j) - mean_m_per_s) / std_m_per_s;
+                        plane[i * nv + j] = (-0.5 * (zx * zx + zv * zv)).exp();
+                    }
+                }
+            }
+            TransientStart::Pdf {
+                x_m,
+                v_m_per_s,
+                density,
+            } => {
+                // Bilinear interpolation of the given density at the centres, zero outside.
+                let locate = |axis: &[f64], value: f64| -> Option<(usize, f64)> {
+                    if value < axis[0] || value > axis[axis.len() - 1] {
+                        return None;
+                    }
+                    let k = axis
+                        .partition_point(|a| *a <= value)
+                        .clamp(1, axis.len() - 1)
+                        - 1;
+                    Some((k, (value - axis[k]) / (axis[k + 1] - axis[k])))
+                };
+                for i in 0..nx {
+                    let Some((a, ta)) = locate(x_m, grid.x.centre(i)) else {
+                        continue;
+                    };
+                    for j in 0..nv {
+                        let Some((b, tb)) = locate(v_m_per_s, grid.v.centre(j)) else {
+                            continue;
+                        };
+                        let d = density[a][b] * (1.0 - ta) * (1.0 - tb)
+                            + density[a + 1][b] * ta * (1.0 - tb)
+                            + density[a][b + 1] * (1.0 - ta) * tb
+                            + density[a + 1][b + 1] * ta * tb;
+                        plane[i * nv + j] = d.max(0.0);
+                    }
+                }
+            }
+        }
+        let total: f64 = plane.iter().sum();
+        if !(total > 0.0 && total.is_finite()) {
+            return Err(EngineError::OutOfDomain(
+                "the transient's start holds no probability on the grid".into(),
+            ));
+        }
+        plane.iter_mut().for_each(|p| *p /= total);
+        let Some(f) = grid.f else {
+            return Ok(plane);
+        };
+        // F starts in its stationary law N(μ, σ_F²), kept exactly by the cells.
+        let law = Gaussian {
+            mean: self.exact_mean[2],
+            std: self.exact_cov[(2, 2)].sqrt(),
+        };
+        let pf = Distribution::moment_preserving(f, &law)
+            .ok_or_else(|| EngineError::OutOfDomain("the force axis holds no probability".into()))?
+            .distribution
+            .probabilities;
+        let mut p = Vec::with_capacity(grid.len());
+        for w in pf {
+            p.extend(plane.iter().map(|q| q * w));
+        }
+        Ok(p)
+    }
+
+    /// Evolves the density of a transient; one snapshot per requested step.
+    pub fn evolve(&self, observer: &dyn Observer) -> Result<Vec<Snapshot>, EngineError> {
+        let t = self
+            .problem
+            .transient
+            .as_ref()
+            .expect("evolve is called for transients");
+        observer.stage(0.05, "building the transition operator");
+        let op: Box<dyn Transition> = match self.operator() {
+            Operator::SimpleWhite(s) => Box::new(s),
+            Operator::Any(a) => a,
+        };
+        let mut p = self.transient_start(&t.start)?;
+        let mut q = vec![0.0; p.len()];
+        let last = t.steps.last().copied().unwrap_or(0);
+        let mut snapshots = Vec::with_capacity(t.steps.len());
+        let mut next = 0;
+        for step in 0..=last {
+            if step > 0 {
+                op.apply(&p, &mut q);
+                std::mem::swap(&mut p, &mut q);
+                if observer.cancelled() {
+                    return Err(EngineError::Cancelled);
+                }
+                observer.iteration(step, step as f64 / last.max(1) as f64);
+            }
+            while next < t.steps.len() && t.steps[next] == step {
+                let (m, c) = &self.transient_exact[next];
+                snapshots.push(Snapshot {
+                    step,
+                    p: p.clone(),
+                    exact_mean: m.clone(),
+                    exact_cov: c.clone(),
+                });
+                next += 1;
+            }
+        }
+        Ok(snapshots)
+    }
+
     fn solve_multilevel(&self, observer: &dyn Observer) -> Result<Solution, EngineError> {
         let levels = hierarchy(self.grid, MIN_LEVEL_CELLS, MAX_LEVELS);
         // The inverse covariance of the warm start is checked once, here.
@@ -764,14 +1049,19 @@ impl Plan {
             }
         };
         let warm = |g: &StateGrid| self.start_on(g).unwrap_or_else(|_| vec![1.0; g.len()]);
-        let (p, convergence, levels) =
-            multilevel::solve(&levels, &build, &warm, &self.multilevel, self.cycles.as_ref(), observer).map_err(
-                |e| match e {
-                    SolveError::Cancelled => EngineError::Cancelled,
-                    SolveError::OutOfDomain { .. } => EngineError::OutOfDomain(e.to_string()),
-                    SolveError::Diverged { iteration } => EngineError::Diverged { iteration },
-                },
-            )?;
+        let (p, convergence, levels) = multilevel::solve(
+            &levels,
+            &build,
+            &warm,
+            &self.multilevel,
+            self.cycles.as_ref(),
+            observer,
+        )
+        .map_err(|e| match e {
+            SolveError::Cancelled => EngineError::Cancelled,
+            SolveError::OutOfDomain { .. } => EngineError::OutOfDomain(e.to_string()),
+            SolveError::Diverged { iteration } => EngineError::Diverged { iteration },
+        })?;
         Ok(Solution {
             p,
             convergence,

@@ -139,13 +139,7 @@ fn interpolation(from: &Axis, to: &Axis) -> Vec<(usize, [f64; 4])> {
 
 /// Probabilities on `from` (cells of `from`) interpolated as a density onto `to`, along one
 /// axis of a row-major block: `outer` blocks of `n_from × inner` values.
-fn along(
-    p: &[f64],
-    outer: usize,
-    inner: usize,
-    from: &Axis,
-    to: &Axis,
-) -> Vec<f64> {
+fn along(p: &[f64], outer: usize, inner: usize, from: &Axis, to: &Axis) -> Vec<f64> {
     let table = interpolation(from, to);
     let ratio = to.spacing() / from.spacing();
     let (nf, nt) = (from.cells, to.cells);
@@ -235,7 +229,7 @@ fn defect(op: &dyn Transition, e: &[f64], rhs: &[f64]) -> Vec<f64> {
         .for_each(|(o, (r, x))| {
             o.iter_mut()
                 .zip(r.iter().zip(x))
-                .for_each(|(ov, (rv, xv))| *ov = rv - xv + *ov)
+                .for_each(|(ov, (rv, xv))| *ov += rv - xv)
         });
     out
 }
@@ -528,9 +522,9 @@ pub fn solve(
             changes.push(delta);
             last = now;
             // Discretisation error of this level's marginals, from the coarser level's.
-            estimate = coarse_marginals.as_ref().map(|c| {
-                last.iter().zip(c).map(|(a, b)| (a - b).abs()).sum::<f64>() / 3.0
-            });
+            estimate = coarse_marginals
+                .as_ref()
+                .map(|c| last.iter().zip(c).map(|(a, b)| (a - b).abs()).sum::<f64>() / 3.0);
             // Coarser levels only start the next one and estimate its discretisation error:
             // ten times looser.
             target = if fine {
@@ -565,10 +559,14 @@ pub fn solve(
         all_settled &= settled;
         let (_, std_m) = super::stats::moments(&grid.x.centres(), &grid.marginals(&p).0);
         reports.push(LevelReport {
-            cells: [Some(grid.x.cells), Some(grid.v.cells), grid.f.map(|f| f.cells)]
-                .into_iter()
-                .flatten()
-                .collect(),
+            cells: [
+                Some(grid.x.cells),
+                Some(grid.v.cells),
+                grid.f.map(|f| f.cells),
+            ]
+            .into_iter()
+            .flatten()
+            .collect(),
             iterations,
             fine_equivalent_applications: work,
             seconds: t0.elapsed().as_secs_f64(),

@@ -270,10 +270,16 @@ fn power(
         if !converged && it % CHECK_EVERY == 0 && observer.settled(it, &p) {
             check_frame(&p, frame_fraction, config, it)?;
             history.record(it, residual, true);
-            return Ok((p, Convergence::new(it, residual, config.tolerance, history, true)));
+            return Ok((
+                p,
+                Convergence::new(it, residual, config.tolerance, history, true),
+            ));
         }
         if converged {
-            return Ok((p, Convergence::new(it, residual, config.tolerance, history, false)));
+            return Ok((
+                p,
+                Convergence::new(it, residual, config.tolerance, history, false),
+            ));
         }
     }
     check_frame(&p, frame_fraction, config, config.max_iterations)?;

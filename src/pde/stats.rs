@@ -49,6 +49,26 @@ impl StateGrid {
         (px, pv, pf)
     }
 
+    /// Probability on the edge cells of each axis: x (first and last rows), v (first and last
+    /// columns), F (first and last slices; 0 without F).
+    pub fn edge_mass(&self, p: &[f64]) -> [f64; 3] {
+        let (nx, nv, nf) = (self.x.cells, self.v.cells, self.slices());
+        let mut edges = [0.0; 3];
+        for (f, slice) in p.chunks(self.plane()).enumerate() {
+            let f_edge = self.f.is_some() && (f == 0 || f == nf - 1);
+            for (i, row) in slice.chunks(nv).enumerate() {
+                if i == 0 || i == nx - 1 {
+                    edges[0] += row.iter().sum::<f64>();
+                }
+                edges[1] += row[0] + row[nv - 1];
+                if f_edge {
+                    edges[2] += row.iter().sum::<f64>();
+                }
+            }
+        }
+        edges
+    }
+
     /// Probability on cells at the edge of any axis over that of the interior.
     pub fn frame_fraction(&self, p: &[f64]) -> f64 {
         let (nx, nv, nf) = (self.x.cells, self.v.cells, self.slices());

@@ -25,7 +25,7 @@ use crate::model::oscillator::Oscillator;
 use crate::model::ModelError;
 use crate::pde::engine::{
     default_cells, memory_estimate, plan, AxisSpec, EngineError, ForceLaw, GridSpec, Plan, Problem,
-    SolveOptions, WhiteLaw,
+    SolveOptions, TransientSpec, TransientStart, WhiteLaw,
 };
 pub use crate::pde::engine::{CriterionChoice, Scheme, SolverChoice, WarmStart, MAX_AXIS_CELLS};
 use crate::pde::grid::Axis;
@@ -104,7 +104,53 @@ pub struct PdeOptions {
     #[schema(minimum = 2, maximum = 200)]
     pub restart: Option<u64>,
     pub warm_start: Option<WarmStart>,
+    /// Evolve the density in time instead of solving for the stationary one.
+    pub transient: Option<TransientInput>,
 }
+
+/// `options.transient`: the density after each of `times_s` from `start`.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TransientInput {
+    /// Default `"rest"` (x = 0, v = 0; for AR(1) forcing F starts in its stationary law).
+    pub start: Option<TransientStartInput>,
+    /// Times, s, non-decreasing, rounded to whole time steps; 1 to 200 of them.
+    #[schema(example = json!([0.5, 1, 2, 5, 10, 30]))]
+    pub times_s: Vec<f64>,
+}
+
+/// Where a transient starts.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum TransientStartInput {
+    /// At rest at x = 0.
+    Rest,
+    /// At a point (v default 0).
+    Point { x_m: f64, v_m_per_s: Option<f64> },
+    /// Independent Gaussians in x and v (mean velocity default 0).
+    Gaussian {
+        mean_m: f64,
+        std_m: f64,
+        mean_m_per_s: Option<f64>,
+        std_m_per_s: f64,
+    },
+    /// A joint density, as a results document's `joint_pdf` (row per x).
+    Pdf {
+        x_m: Vec<f64>,
+        v_m_per_s: Vec<f64>,
+        density: Vec<Vec<f64>>,
+    },
+    /// An earlier successful job's stationary `joint_pdf`, by job id (the service replaces it
+    /// with that `pdf` when the job is submitted).
+    Job(String),
+}
+
+/// Most times of a transient.
+pub const MAX_TRANSIENT_TIMES: usize = 200;
+/// Most time steps of a transient.
+pub const MAX_TRANSIENT_STEPS: usize = 1_000_000;
+/// Most cell-steps (state cells × steps) of a transient.
+pub const MAX_TRANSIENT_WORK: f64 = 5e10;
 
 /// Convergence of the stationary solve.
 #[derive(Debug, Clone, Serialize, ToSchema)]
@@ -180,6 +226,33 @@ pub struct InputLawDocument {
     pub discretisation: String,
 }
 
+/// Moments at each time of a transient.
+#[derive(Debug, Clone, Default, Serialize, ToSchema)]
+pub struct TransientMoments {
+    pub mean_m: Vec<f64>,
+    pub std_m: Vec<f64>,
+    pub mean_m_per_s: Vec<f64>,
+    pub std_m_per_s: Vec<f64>,
+}
+
+/// The density evolving in time.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct TransientDocument {
+    /// The reported times: whole steps of Δt.
+    pub times_s: Vec<f64>,
+    pub steps: Vec<usize>,
+    /// Of the PDE's density.
+    pub moments: TransientMoments,
+    /// Of the same linear system, exactly (discrete-time mean and covariance recursion).
+    pub exact: TransientMoments,
+    pub x_m: Vec<f64>,
+    pub v_m_per_s: Vec<f64>,
+    /// Marginal densities at each time, 1/m and s/m.
+    pub displacement_density: Vec<Vec<f64>>,
+    pub velocity_density: Vec<Vec<f64>>,
+    pub out_of_domain_probability: Vec<f64>,
+}
+
 /// Results document of `pde`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct PdeResults {
@@ -201,6 +274,10 @@ pub struct PdeResults {
     pub analytic: Value,
     /// How the white force law (or, for AR(1), the innovations' law) sits on its axis.
     pub input_law: InputLawDocument,
+    /// The transient, when `options.transient` was given (the other fields then describe the
+    /// density at its last time).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub transient: Option<TransientDocument>,
     pub warnings: Vec<String>,
     #[schema(value_type = Object)]
     pub settings: Value,
@@ -283,6 +360,120 @@ fn over_budget(state: u128, bytes: u128, budget: u64) -> ProcessError {
         limit: budget as f64,
         requested: bytes as f64,
     }
+}
+
+/// Checks `options.transient` and turns its times into steps of Δt.
+fn check_transient(t: &TransientInput, dt: f64, checks: &mut Checks) -> Option<TransientSpec> {
+    let p = "/inputs/options/transient";
+    let before = checks.len();
+    if t.times_s.is_empty() || t.times_s.len() > MAX_TRANSIENT_TIMES {
+        checks.error(
+            format!("{p}/times_s"),
+            format!(
+                "needs 1 to {MAX_TRANSIENT_TIMES} times, got {}",
+                t.times_s.len()
+            ),
+        );
+    } else if let Some(i) = t.times_s.iter().position(|v| !v.is_finite() || *v < 0.0) {
+        checks.error(
+            format!("{p}/times_s/{i}"),
+            "must be a finite, non-negative time",
+        );
+    } else if let Some(i) = t.times_s.windows(2).position(|w| w[1] < w[0]) {
+        checks.error(format!("{p}/times_s/{}", i + 1), "times must not decrease");
+    } else if dt > 0.0 {
+        let last = (t.times_s[t.times_s.len() - 1] / dt).round();
+        if last > MAX_TRANSIENT_STEPS as f64 {
+            checks.error(
+                format!("{p}/times_s/{}", t.times_s.len() - 1),
+                format!("{last} steps of {dt} s exceed the limit of {MAX_TRANSIENT_STEPS}"),
+            );
+        }
+    }
+    let q = format!("{p}/start");
+    let start = match t.start.clone().unwrap_or(TransientStartInput::Rest) {
+        TransientStartInput::Rest => TransientStart::Point {
+            x_m: 0.0,
+            v_m_per_s: 0.0,
+        },
+        TransientStartInput::Point { x_m, v_m_per_s } => {
+            checks.finite_value(&format!("{q}/point/x_m"), x_m);
+            let v = v_m_per_s.unwrap_or(0.0);
+            checks.finite_value(&format!("{q}/point/v_m_per_s"), v);
+            TransientStart::Point { x_m, v_m_per_s: v }
+        }
+        TransientStartInput::Gaussian {
+            mean_m,
+            std_m,
+            mean_m_per_s,
+            std_m_per_s,
+        } => {
+            checks.finite_value(&format!("{q}/gaussian/mean_m"), mean_m);
+            checks.positive(&format!("{q}/gaussian/std_m"), std_m);
+            let mv = mean_m_per_s.unwrap_or(0.0);
+            checks.finite_value(&format!("{q}/gaussian/mean_m_per_s"), mv);
+            checks.positive(&format!("{q}/gaussian/std_m_per_s"), std_m_per_s);
+            TransientStart::Gaussian {
+                mean_m,
+                std_m,
+                mean_m_per_s: mv,
+                std_m_per_s,
+            }
+        }
+        TransientStartInput::Pdf {
+            x_m,
+            v_m_per_s,
+            density,
+        } => {
+            let r = format!("{q}/pdf");
+            for (name, axis) in [("x_m", &x_m), ("v_m_per_s", &v_m_per_s)] {
+                if axis.len() < 2 || axis.len() > 1001 {
+                    checks.error(format!("{r}/{name}"), "needs 2 to 1001 points");
+                } else if let Some(i) = axis.iter().position(|v| !v.is_finite()) {
+                    checks.error(format!("{r}/{name}/{i}"), "must be a finite number");
+                } else if let Some(i) = axis.windows(2).position(|w| w[1] <= w[0]) {
+                    checks.error(format!("{r}/{name}/{}", i + 1), "must increase");
+                }
+            }
+            if density.len() != x_m.len() {
+                checks.error(format!("{r}/density"), "needs one row per x_m");
+            } else if let Some(i) = density.iter().position(|row| row.len() != v_m_per_s.len()) {
+                checks.error(format!("{r}/density/{i}"), "needs one value per v_m_per_s");
+            } else if let Some((i, j)) = density.iter().enumerate().find_map(|(i, row)| {
+                row.iter()
+                    .position(|d| !d.is_finite() || *d < 0.0)
+                    .map(|j| (i, j))
+            }) {
+                checks.error(
+                    format!("{r}/density/{i}/{j}"),
+                    "must be a finite, non-negative number",
+                );
+            } else if density.iter().flatten().all(|d| *d == 0.0) {
+                checks.error(format!("{r}/density"), "is zero everywhere");
+            }
+            TransientStart::Pdf {
+                x_m,
+                v_m_per_s,
+                density,
+            }
+        }
+        TransientStartInput::Job(_) => {
+            checks.error(
+                format!("{q}/job"),
+                "a job reference is resolved by the service when a job is submitted; `stochtower run` takes the job's `joint_pdf` as `pdf`",
+            );
+            return None;
+        }
+    };
+    if checks.len() > before || !(dt > 0.0 && dt.is_finite()) {
+        return None;
+    }
+    let steps = t
+        .times_s
+        .iter()
+        .map(|t| (t / dt).round() as usize)
+        .collect();
+    Some(TransientSpec { start, steps })
 }
 
 impl Process for PdeProcess {
@@ -388,6 +579,10 @@ impl Process for PdeProcess {
         if let Some(r) = o.restart {
             checks.count("/inputs/options/restart", r, 2, 200);
         }
+        let transient = o
+            .transient
+            .as_ref()
+            .and_then(|t| check_transient(t, time_step_s, &mut checks));
         let scheme = d.scheme.unwrap_or_default();
         let ar1 = matches!(
             load,
@@ -464,8 +659,24 @@ impl Process for PdeProcess {
             scheme,
             grid,
             options,
+            transient,
         };
         let plan = plan(problem).map_err(engine_error)?;
+        if let Some(t) = &plan.problem().transient {
+            let steps = t.steps.last().copied().unwrap_or(0) as f64;
+            let work = steps * plan.grid.len() as f64;
+            if work > MAX_TRANSIENT_WORK {
+                return Err(ProcessError::LimitExceeded {
+                    pointer: "/inputs/options/transient/times_s".into(),
+                    message: format!(
+                        "{steps} steps of {} cells make {work:e} cell-steps, over the limit of {MAX_TRANSIENT_WORK:e}",
+                        plan.grid.len()
+                    ),
+                    limit: MAX_TRANSIENT_WORK,
+                    requested: work,
+                });
+            }
+        }
         let bytes = plan.memory_bytes();
         if bytes > u128::from(limits.memory_budget_bytes) {
             return Err(over_budget(
@@ -621,7 +832,59 @@ impl Prepared for PdeRun {
             tolerance,
             first: std::cell::Cell::new(f64::NAN),
         };
-        let solution = plan.solve(&observer).map_err(engine_error)?;
+        let mut transient_doc = None;
+        let solution = if plan.problem().transient.is_some() {
+            let snapshots = plan.evolve(&observer).map_err(engine_error)?;
+            let grid = plan.grid;
+            let (xs, vs) = (grid.x.centres(), grid.v.centres());
+            let dt = plan.problem().time_step_s;
+            let mut doc = TransientDocument {
+                times_s: snapshots.iter().map(|s| s.step as f64 * dt).collect(),
+                steps: snapshots.iter().map(|s| s.step).collect(),
+                moments: TransientMoments::default(),
+                exact: TransientMoments::default(),
+                x_m: xs.clone(),
+                v_m_per_s: vs.clone(),
+                displacement_density: Vec::new(),
+                velocity_density: Vec::new(),
+                out_of_domain_probability: Vec::new(),
+            };
+            for snap in &snapshots {
+                let (px, pv, _) = grid.marginals(&snap.p);
+                let (mx, sx) = moments(&xs, &px);
+                let (mv, sv) = moments(&vs, &pv);
+                doc.moments.mean_m.push(mx);
+                doc.moments.std_m.push(sx);
+                doc.moments.mean_m_per_s.push(mv);
+                doc.moments.std_m_per_s.push(sv);
+                doc.exact.mean_m.push(snap.exact_mean[0]);
+                doc.exact.std_m.push(snap.exact_cov[(0, 0)].max(0.0).sqrt());
+                doc.exact.mean_m_per_s.push(snap.exact_mean[1]);
+                doc.exact
+                    .std_m_per_s
+                    .push(snap.exact_cov[(1, 1)].max(0.0).sqrt());
+                doc.displacement_density
+                    .push(density_document(&grid.x, &px));
+                doc.velocity_density.push(density_document(&grid.v, &pv));
+                let frame = grid.frame_fraction(&snap.p);
+                doc.out_of_domain_probability.push(frame / (1.0 + frame));
+            }
+            let last = snapshots.last().expect("at least one time");
+            transient_doc = Some(doc);
+            crate::pde::engine::Solution {
+                p: last.p.clone(),
+                convergence: crate::pde::solver::Convergence::settled(
+                    last.step,
+                    0.0,
+                    true,
+                    Vec::new(),
+                ),
+                solver: "transient (time stepping)".into(),
+                levels: Vec::new(),
+            }
+        } else {
+            plan.solve(&observer).map_err(engine_error)?
+        };
         let convergence = &solution.convergence;
         if !convergence.converged {
             warnings.push(format!(
@@ -666,6 +929,24 @@ impl Prepared for PdeRun {
             })
             .collect();
         let frame_fraction = grid.frame_fraction(p);
+        // The state grid's frame, like an input law's axis: a warning above 1e-6 (the solve
+        // fails above 1e-3 of the interior).
+        let edges = grid.edge_mass(p);
+        let crowded: Vec<&str> = ["x", "v", "force"]
+            .iter()
+            .zip(edges)
+            .filter(|(_, m)| *m > 1e-6)
+            .map(|(name, _)| *name)
+            .collect();
+        if !crowded.is_empty() {
+            warnings.push(format!(
+                "the grid's edge cells hold {:.2e} of the probability (above 1e-6), on the {} {}: what crosses an edge is held there, which biases σ and the tails; widen {}",
+                frame_fraction / (1.0 + frame_fraction),
+                crowded.join(", "),
+                if crowded.len() > 1 { "axes" } else { "axis" },
+                if crowded.len() > 1 { "those axes" } else { "that axis" }
+            ));
+        }
         let negative: f64 = p.iter().filter(|q| **q < 0.0).sum();
         let force_doc = match (grid.f, pf) {
             (Some(f), Some(pf)) => {
@@ -734,7 +1015,11 @@ impl Prepared for PdeRun {
                 converged: convergence.converged,
                 residual: convergence.residual,
                 residual_history: convergence.residual_history.clone(),
-                termination: format!("{:?}", convergence.termination).to_lowercase(),
+                termination: if transient_doc.is_some() {
+                    "times_reached".into()
+                } else {
+                    format!("{:?}", convergence.termination).to_lowercase()
+                },
                 solver: solution.solver.clone(),
                 criterion: if solution.levels.is_empty() {
                     format!("{:?}", plan.config.criterion).to_lowercase()
@@ -754,6 +1039,7 @@ impl Prepared for PdeRun {
                 "std_m_per_s": cov[(1, 1)].sqrt(),
             }),
             input_law,
+            transient: transient_doc,
             warnings,
             settings: json!({
                 "structure": self.structure_settings,

@@ -135,6 +135,11 @@ impl Checks {
         self.errors.is_empty()
     }
 
+    /// Problems recorded so far.
+    pub fn len(&self) -> usize {
+        self.errors.len()
+    }
+
     /// `Ok` when nothing was recorded.
     pub fn finish(self) -> Result<(), ProcessError> {
         if self.errors.is_empty() {
