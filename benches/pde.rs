@@ -1,76 +1,156 @@
-//! PDE benchmark: `cargo bench --bench pde` (release, both cores).
+//! PDE benchmark: `cargo bench --bench pde` (release, both cores). Default options unless a
+//! row says otherwise; every case runs in its own `stochtower run pde` process (the release
+//! binary), so that its peak memory is its own (from `/usr/bin/time` where it exists).
 //!
-//! 1. `simple` on the SDOF white case at twice the thesis resolution (201 × 561 × 101) against
+//! 1. Tower mode 1, load case 10, AR(1) forcing at 1 M, 4 M and 16 M state cells (+ 30 noise
+//!    cells): seconds, operator applications, σ against the exact discrete-time value, peak RSS.
+//! 2. The SDOF AR(1) example on the thesis' grid, noise axis shifted to hold its law.
+//! 3. `simple` on the SDOF white case at twice the thesis resolution (201 × 561 × 101) against
 //!    the numpy/scipy power iteration of the same scheme (`shared/bench/pde_baseline.py 0.025`),
-//!    run in the same process tree when python3 with numpy and scipy is available.
-//! 2. The default `moment` scheme on the thesis grid (101 × 281 × 101).
-//! 3. Tower mode 1, load case 10, AR(1) forcing at the thesis resolution (200 × 200 × 100 state
-//!    cells, 30 noise cells): time, iterations, time per iteration, peak memory.
+//!    run in the same bench when python3 has numpy and scipy.
+//! 4. The default `moment` scheme on the thesis' SDOF white grid, and a transient.
 
-use std::process::Command;
+use std::io::Write;
+use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use serde_json::{json, Value};
-use stochtower::processes::{run_to_completion, Silent};
 
-fn peak_rss_mib() -> f64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| {
-                l.split_whitespace()
-                    .nth(1)
-                    .and_then(|k| k.parse::<f64>().ok())
-            })
-        })
-        .map_or(f64::NAN, |kib| kib / 1024.0)
+/// Runs `stochtower run pde` on `inputs`: (wall seconds, results, peak RSS in MiB).
+fn run(inputs: &Value) -> (f64, Value, Option<f64>) {
+    let binary = env!("CARGO_BIN_EXE_stochtower");
+    let timed = std::path::Path::new("/usr/bin/time").exists();
+    let mut cmd = if timed {
+        let mut c = Command::new("/usr/bin/time");
+        c.args(["-f", "PEAK_KB %M", binary]);
+        c
+    } else {
+        Command::new(binary)
+    };
+    let t0 = Instant::now();
+    let mut child = cmd
+        .args(["run", "pde", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start stochtower");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(inputs.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let secs = t0.elapsed().as_secs_f64();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let peak = stderr
+        .lines()
+        .find_map(|l| l.strip_prefix("PEAK_KB "))
+        .and_then(|k| k.trim().parse::<f64>().ok())
+        .map(|k| k / 1024.0);
+    (secs, serde_json::from_slice(&out.stdout).unwrap(), peak)
 }
 
-fn timed(inputs: Value) -> (f64, Value) {
-    let t0 = Instant::now();
-    let r = run_to_completion("pde", &inputs, &Silent).expect("pde runs");
-    (t0.elapsed().as_secs_f64(), r)
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+fn rss(peak: Option<f64>) -> String {
+    peak.map_or("n/a".into(), |m| format!("{m:.0} MiB"))
 }
 
 fn main() {
     let sdof = json!({"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}});
     let white = json!({"white_noise": {"mean_n": 30, "std_n": 5}});
-    println!("| case | result |");
-    println!("| --- | --- |");
-
-    // 3 first, so that the peak memory is this case's.
-    let (secs, r) = timed(json!({
-        "structure": {"tower": "nrel5mw-thesis", "mode": 1},
-        "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B", "forcing": "ar1"}},
-        "discretisation": {"grid": {"x": {"cells": 200}, "v": {"cells": 200}, "force": {"cells": 100}, "noise": {"cells": 30}}},
-        "options": {"tolerance": 1e-6, "restart": 20}
-    }));
-    let it = r["convergence"]["iterations"].as_f64().unwrap();
+    println!("| case (default options unless stated) | cells | seconds | s per M cells | operator applications (fine-grid equivalents) | σ_u vs exact discrete-time | peak RSS |");
+    println!("| --- | --- | --- | --- | --- | --- | --- |");
+    for (nx, nf) in [(126, 63), (200, 100), (320, 160)] {
+        let inputs = json!({
+            "structure": {"tower": "nrel5mw-thesis", "mode": 1},
+            "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B", "forcing": "ar1"}},
+            "discretisation": {"grid": {"x": {"cells": nx}, "v": {"cells": nx}, "force": {"cells": nf}, "noise": {"cells": 30}}}
+        });
+        let (secs, r, peak) = run(&inputs);
+        let cells = (nx * nx * nf) as f64;
+        let levels = r["convergence"]["levels"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
+        let work: f64 = levels
+            .iter()
+            .map(|l| {
+                f(&l["fine_equivalent_applications"]) * {
+                    let c: f64 = l["cells"].as_array().unwrap().iter().map(f).product();
+                    c / cells
+                }
+            })
+            .sum();
+        let (std, exact) = (f(&r["displacement"]["std_m"]), f(&r["analytic"]["std_m"]));
+        println!(
+            "| tower LC10 AR(1), {nx} × {nx} × {nf} + 30 noise | {:.1} M | {secs:.1} | {:.2} | {work:.0} ({} levels) | {std:.6} m vs {exact:.6} m ({:+.1e}) | {} |",
+            cells / 1e6,
+            secs / (cells / 1e6),
+            levels.len(),
+            std / exact - 1.0,
+            rss(peak)
+        );
+    }
+    let thesis_ar1 = json!({"structure": sdof, "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
+        "discretisation": {"grid": {"x": {"min": -0.5, "max": 6.5, "cells": 141}, "v": {"min": -11, "max": 11, "cells": 441},
+                                    "force": {"min": 10, "max": 50, "cells": 81}, "noise": {"min": -3.5, "max": 21.5, "cells": 51}}}});
+    let (secs, r, peak) = run(&thesis_ar1);
     println!(
-        "| tower LC10 AR(1), `moment`, 200×200×100 cells + 30 noise (4.0 M cells) | {secs:.1} s, {it} operator applications (GMRES(20), L1 residual {:.1e}), {:.0} ms per application incl. Krylov work, peak RSS {:.0} MiB; σ_u = {:.5} m vs exact discrete-time {:.5} m |",
-        r["convergence"]["residual"].as_f64().unwrap(),
-        1e3 * secs / it,
-        peak_rss_mib(),
-        r["displacement"]["std_m"].as_f64().unwrap(),
-        r["analytic"]["std_m"].as_f64().unwrap()
+        "| SDOF AR(1), thesis grid 141 × 441 × 81, noise −3.5 … 21.5 (51) | 5.0 M | {secs:.1} | {:.2} | {} | {:.5} m vs {:.5} m (the grid's ±3.6σ frame; warned) | {} |",
+        secs / 5.03,
+        r["convergence"]["iterations"],
+        f(&r["displacement"]["std_m"]),
+        f(&r["analytic"]["std_m"]),
+        rss(peak)
+    );
+    let thesis = json!({"x": {"min": 0.5, "max": 5.5, "cells": 101}, "v": {"min": -7, "max": 7, "cells": 281},
+                        "force": {"min": 5, "max": 55, "cells": 101}});
+    let (secs, r, _) =
+        run(&json!({"structure": sdof, "load": white, "discretisation": {"grid": thesis}}));
+    println!(
+        "| `moment`, SDOF white, thesis grid 101 × 281 × 101 force | 28 k | {secs:.2} | | {} | {:.6} m vs {:.6} m | |",
+        r["convergence"]["iterations"],
+        f(&r["displacement"]["std_m"]),
+        f(&r["analytic"]["std_m"])
+    );
+    let (secs, r, _) = run(&json!({"structure": sdof, "load": white,
+        "options": {"transient": {"times_s": [0.5, 1, 2, 5, 10, 30, 60]}}}));
+    let t = &r["transient"];
+    let last = t["steps"].as_array().unwrap().len() - 1;
+    println!(
+        "| transient from rest, SDOF white, 101 × 101, 1 200 steps | 10 k | {secs:.2} | | {} steps | σ(60 s) {:.6} m vs {:.6} m | |",
+        r["convergence"]["iterations"],
+        f(&t["moments"]["std_m"][last]),
+        f(&t["exact"]["std_m"][last])
     );
 
+    println!();
+    println!("| `simple` scheme, SDOF white, 201 × 561 × 101 (best of 3) | seconds | σ_u |");
+    println!("| --- | --- | --- |");
     let fine = json!({"x": {"min": 0.5, "max": 5.5, "cells": 201}, "v": {"min": -7, "max": 7, "cells": 561},
                       "force": {"min": 5, "max": 55, "cells": 101}});
     let mut best = f64::INFINITY;
     let mut simple = Value::Null;
     for _ in 0..3 {
-        let (secs, r) = timed(
-            json!({"structure": sdof, "load": white, "discretisation": {"scheme": "simple", "grid": fine}}),
+        let (_, r, _) = run(
+            &json!({"structure": sdof, "load": white, "discretisation": {"scheme": "simple", "grid": fine}}),
         );
+        // The solve itself, as the baseline times its own.
+        let secs = f(&r["convergence"]["seconds"]);
         if secs < best {
             best = secs;
             simple = r;
         }
     }
-    let std = simple["displacement"]["std_m"].as_f64().unwrap();
+    let std = f(&simple["displacement"]["std_m"]);
     println!(
-        "| `simple`, SDOF white, 201×561×101 (best of 3) | {best:.3} s, {} operator applications (aggregation), σ_u = {std:.7} m |",
+        "| stochtower (aggregation, {} operator applications) | {best:.3} | {std:.7} m |",
         simple["convergence"]["iterations"]
     );
     let script = concat!(
@@ -99,29 +179,12 @@ fn main() {
                 .and_then(|s| s.trim().parse::<f64>().ok())
                 .unwrap_or(f64::NAN);
             println!(
-                "| numpy/scipy power iteration of the same scheme (same run) | {seconds:.1} s, σ_u = {their_std:.7} m → stochtower {:.0}× faster |",
+                "| numpy/scipy power iteration of the same scheme (same run) | {seconds:.1} | {their_std:.7} m → stochtower {:.0}× faster |",
                 seconds / best
             );
         }
         None => println!(
-            "| numpy/scipy baseline | not run: python3 with numpy and scipy is not installed |"
+            "| numpy/scipy baseline | not run: python3 with numpy and scipy is not installed | |"
         ),
     }
-
-    let thesis = json!({"x": {"min": 0.5, "max": 5.5, "cells": 101}, "v": {"min": -7, "max": 7, "cells": 281},
-                        "force": {"min": 5, "max": 55, "cells": 101}});
-    let (secs, r) =
-        timed(json!({"structure": sdof, "load": white, "discretisation": {"grid": thesis}}));
-    println!(
-        "| `moment` (default), SDOF white, 101×281×101 | {secs:.2} s, {} operator applications (GMRES(30)), σ_u = {:.6} m vs discrete-time truth 0.444107 m |",
-        r["convergence"]["iterations"],
-        r["displacement"]["std_m"].as_f64().unwrap()
-    );
-    let (secs, r) = timed(
-        json!({"structure": sdof, "load": white, "discretisation": {"scheme": "simple", "grid": thesis}}),
-    );
-    println!(
-        "| `simple`, SDOF white, 101×281×101 | {secs:.3} s, σ_u = {:.6} m (the scheme's +3.0 % bias) |",
-        r["displacement"]["std_m"].as_f64().unwrap()
-    );
 }

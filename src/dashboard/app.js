@@ -48,6 +48,14 @@ const PRESETS = [
       { pointer: "/discretisation/time_step_s", label: "Time step", unit: "s", range: "0 < Δt ≤ 10", step: 0.01 }],
   },
   {
+    id: "sdof-transient", title: "SDOF, transient from rest (PDE)", processes: ["pde"],
+    inputs: { structure: SDOF, load: { white_noise: { mean_n: 30, std_n: 5 } },
+      options: { transient: { start: "rest", times_s: [0, 0.25, 0.5, 1, 1.5, 2, 3, 4, 6, 8, 10, 15, 20, 30] } } },
+    fields: [...sdofFields,
+      { pointer: "/load/white_noise/mean_n", label: "Mean force", unit: "N", range: "any" },
+      { pointer: "/load/white_noise/std_n", label: "Force std", unit: "N", range: "> 0" }],
+  },
+  {
     id: "sdof-ar1", title: "SDOF, AR(1) force (φ = 0.7)", processes: ["pde", "analytic", "monte-carlo"],
     inputs: { structure: SDOF, load: { ar1: { mean_n: 30, phi: 0.7, noise_variance_n2: 12.75 } } },
     fields: [...sdofFields,
@@ -95,8 +103,9 @@ const PROCESS_FIELDS = {
     { pointer: "/discretisation/scheme", label: "Scheme", unit: "", kind: "select", options: ["", "moment", "simple"] },
     { pointer: "/discretisation/grid/x/cells", label: "Displacement cells", unit: "–", range: "3 … 4001 (default 101 white, 61 AR(1))", step: 1 },
     { pointer: "/discretisation/grid/v/cells", label: "Velocity cells", unit: "–", range: "3 … 4001", step: 1 },
-    { pointer: "/options/solver", label: "Stationary solver", unit: "", kind: "select", options: ["", "auto", "gmres", "aggregation", "power"] },
-    { pointer: "/options/tolerance", label: "Tolerance (L1 change)", unit: "–", range: "0 < tol ≤ 1 (default 1e-8 moment, 1e-10 simple)" },
+    { pointer: "/options/solver", label: "Stationary solver", unit: "", kind: "select", options: ["", "auto", "multilevel", "gmres", "aggregation", "power"] },
+    { pointer: "/options/tolerance", label: "Tolerance", unit: "–", range: "0 < tol ≤ 1: multilevel's floor on the marginals' change (default 1e-7); L1 change for gmres, power, aggregation" },
+    { pointer: "/options/transient/times_s", label: "Transient times (from rest unless the JSON says otherwise)", unit: "s", kind: "list", range: "e.g. 0.5, 1, 2, 5, 10 — empty: stationary" },
   ],
   "monte-carlo": [
     { pointer: "/discretisation/duration_s", label: "Duration", unit: "s", range: "> 0 (default 1800)" },
@@ -151,6 +160,9 @@ function renderFields() {
       input = el("select", { id, "aria-describedby": `${hintId} ${errId}` });
       for (const lc of state.loadCases) input.append(el("option", { value: lc.v_ref_m_per_s }, `LC${lc.load_case}: V = ${lc.v_ref_m_per_s} m/s, σ_v = ${lc.sigma_v_m_per_s} m/s`));
       input.value = String(getAt(state.inputs, f.pointer));
+    } else if (f.kind === "list") {
+      input = el("input", { id, type: "text", inputmode: "decimal", placeholder: "none", "aria-describedby": `${hintId} ${errId}` });
+      input.value = (getAt(state.inputs, f.pointer) || []).join(", ");
     } else {
       input = el("input", { id, type: "number", step: f.step ?? "any", inputmode: "decimal", placeholder: "default", "aria-describedby": `${hintId} ${errId}` });
       input.value = getAt(state.inputs, f.pointer) ?? "";
@@ -158,7 +170,10 @@ function renderFields() {
     input.dataset.pointer = f.pointer;
     input.addEventListener("change", () => {
       const raw = input.value;
-      const value = raw === "" ? undefined : f.kind === "select" ? raw : Number(raw);
+      const value = raw.trim() === "" ? undefined
+        : f.kind === "select" ? raw
+        : f.kind === "list" ? raw.split(/[\s,;]+/).filter((t) => t !== "").map(Number)
+        : Number(raw);
       setAt(state.inputs, f.pointer, value);
       syncJson();
     });
@@ -363,6 +378,56 @@ function heatmap(joint) {
   return box;
 }
 
+// The transient: the x-marginal at the time the slider picks (with the exact Gaussian of that
+// time), played as an animation, and the mean ± σ against time beside the exact values.
+function transientView(t) {
+  const box = el("div", { class: "plot transient" }, el("h3", {}, "Transient"));
+  const n = t.times_s.length;
+  const label = el("span", { id: "transient-time", "aria-live": "polite" });
+  const slider = el("input", { type: "range", min: "0", max: String(n - 1), step: "1", value: "0", "aria-label": "time", id: "transient-slider" });
+  const play = el("button", { type: "button", id: "transient-play" }, "Play");
+  const x = t.x_m;
+  const at = (k) => [x, t.displacement_density[k], gaussian(x, t.exact.mean_m[k], Math.max(t.exact.std_m[k], 1e-12))];
+  const width = Math.min(560, ($("#results").clientWidth || 900) - 20);
+  const frame = el("div", { "data-plot": "Transient PDF" });
+  const u = new uPlot({
+    width, height: 240, scales: { x: { time: false } },
+    axes: [{ label: "x [m]" }, { label: "f(x, t) [1/m]", size: 70 }],
+    series: [{ label: "x [m]" }, { label: "PDE", stroke: COLORS[0], width: 1.6 }, { label: "exact Gaussian", stroke: COLORS[1], width: 1.2, dash: [6, 4] }],
+  }, at(0), frame);
+  const show = (k) => {
+    slider.value = String(k);
+    u.setData(at(k));
+    label.textContent = ` t = ${t.times_s[k].toFixed(3)} s: mean ${t.moments.mean_m[k].toPrecision(5)} m (exact ${t.exact.mean_m[k].toPrecision(5)}), σ ${t.moments.std_m[k].toPrecision(5)} m (exact ${t.exact.std_m[k].toPrecision(5)})`;
+  };
+  slider.addEventListener("input", () => show(Number(slider.value)));
+  let timer = null;
+  play.addEventListener("click", () => {
+    if (timer) { clearInterval(timer); timer = null; play.textContent = "Play"; return; }
+    play.textContent = "Pause";
+    let k = Number(slider.value) >= n - 1 ? 0 : Number(slider.value);
+    timer = setInterval(() => { show(k); k += 1; if (k >= n) { clearInterval(timer); timer = null; play.textContent = "Play"; } }, 350);
+  });
+  box.append(el("div", { class: "controls" }, play, " ", slider, label), frame);
+  show(0);
+  const up = (m, s) => m.map((v, i) => v + s[i]), down = (m, s) => m.map((v, i) => v - s[i]);
+  box.append(linePlot("Transient moments", "t [s]", "x [m]", t.times_s, [
+    { label: "mean", y: t.moments.mean_m }, { label: "mean + σ", y: up(t.moments.mean_m, t.moments.std_m) },
+    { label: "mean − σ", y: down(t.moments.mean_m, t.moments.std_m) },
+    { label: "exact mean", y: t.exact.mean_m, dash: [6, 4] }]));
+  return box;
+}
+
+function levelsTable(levels) {
+  const t = el("table", { class: "levels" }, el("caption", {}, "Multilevel solve, coarsest first"),
+    el("tr", {}, ...["cells", "steps or cycles", "fine-grid applications", "s", "start", "target", "remaining", "discretisation error (L1)"].map((h) => el("th", { scope: "col" }, h))));
+  for (const l of levels) {
+    t.append(el("tr", {}, ...[l.cells.join(" × "), l.iterations, l.fine_equivalent_applications.toFixed(0), l.seconds.toFixed(2), l.start,
+      l.target.toExponential(1), l.remaining_estimate.toExponential(1), l.discretisation_estimate == null ? "–" : l.discretisation_estimate.toExponential(1)].map((v) => el("td", {}, String(v)))));
+  }
+  return t;
+}
+
 function table(rows) {
   const t = el("table", { class: "moments" });
   for (const [k, v] of rows) t.append(el("tr", {}, el("th", { scope: "row" }, k), el("td", {}, typeof v === "number" ? v.toPrecision(6) : String(v))));
@@ -401,6 +466,9 @@ function renderResults() {
     if (ref && ref.std_m_per_s) vs.push({ label: "Gaussian (analytic)", y: gaussian(v, 0, ref.std_m_per_s), dash: [6, 4] });
     plots.append(linePlot("Velocity PDF", "ẋ [m/s]", "f(ẋ) [s/m]", v, vs));
     plots.append(heatmap(r.joint_pdf));
+    if (r.transient) plots.append(transientView(r.transient));
+    if (r.convergence && r.convergence.levels) box.append(levelsTable(r.convergence.levels));
+    if (r.warnings && r.warnings.length) box.append(el("p", { class: "problem", role: "note" }, r.warnings.join("\n")));
     if (r.convergence && r.convergence.residual_history.length > 1) {
       const h = r.convergence.residual_history;
       plots.append(linePlot("PDE convergence", "iteration", "residual", h.map((p) => p[0]), [{ label: "residual", y: h.map((p) => Math.max(p[1], 1e-300)) }], { logY: true }));

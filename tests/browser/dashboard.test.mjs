@@ -86,6 +86,29 @@ test("a PDE job submitted through the form finishes and its plots render", async
   await page.close();
 });
 
+test("a PDE transient plays as an animation with a time slider", async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const problems = [];
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  page.on("pageerror", (e) => problems.push(String(e)));
+  await page.goto(base + "/", { waitUntil: "networkidle" });
+  await page.getByRole("button", { name: "SDOF, transient from rest (PDE)" }).click();
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  await page.waitForSelector('[data-plot="Transient PDF"] canvas');
+  const first = await page.textContent("#transient-time");
+  assert.match(first, /t = 0\.000 s/);
+  await page.locator("#transient-slider").fill("8");
+  const later = await page.textContent("#transient-time");
+  assert.match(later, /t = 6\.000 s/);
+  assert.notEqual(first, later);
+  await page.getByRole("button", { name: "Play" }).click();
+  await page.waitForFunction(() => document.getElementById("transient-play").textContent === "Play", null, { timeout: 20000 });
+  assert.match(await page.textContent("#transient-time"), /t = 30\.000 s/);
+  assert.deepEqual(problems, [], "console errors");
+  await page.close();
+});
+
 test("the landing page is JSON for API clients and HTML for browsers", async () => {
   const json = await fetch(base + "/", { headers: { Accept: "*/*" } });
   assert.match(json.headers.get("content-type"), /application\/json/);
