@@ -171,21 +171,37 @@ fn axpy(y: &mut [f64], alpha: f64, x: &[f64]) {
     }
 }
 
+/// Σ f(a_i, b_i) over fixed chunks added in order: parallel, and the same on any thread count.
+fn chunked_sum(a: &[f64], b: &[f64], f: impl Fn(f64, f64) -> f64 + Sync) -> f64 {
+    if a.len() < PAR_MIN {
+        return a.iter().zip(b).map(|(x, y)| f(*x, *y)).sum();
+    }
+    let partial: Vec<f64> = a
+        .par_chunks(8192)
+        .zip(b.par_chunks(8192))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| f(*p, *q)).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+
 fn normalise(p: &mut [f64]) -> Option<f64> {
-    let total: f64 = p.iter().sum();
+    let total = chunked_sum(p, p, |x, _| x);
     if !(total.is_finite() && total != 0.0) {
         return None;
     }
-    p.iter_mut().for_each(|x| *x /= total);
+    if p.len() >= PAR_MIN {
+        p.par_chunks_mut(8192)
+            .for_each(|c| c.iter_mut().for_each(|x| *x /= total));
+    } else {
+        p.iter_mut().for_each(|x| *x /= total);
+    }
     Some(total)
 }
 
 fn change(criterion: Criterion, p: &[f64], q: &[f64]) -> f64 {
     match criterion {
-        Criterion::L1 => p.iter().zip(q).map(|(a, b)| (a - b).abs()).sum(),
-        Criterion::Rms => {
-            (p.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / p.len() as f64).sqrt()
-        }
+        Criterion::L1 => chunked_sum(p, q, |a, b| (a - b).abs()),
+        Criterion::Rms => (chunked_sum(p, q, |a, b| (a - b).powi(2)) / p.len() as f64).sqrt(),
     }
 }
 
@@ -520,20 +536,36 @@ pub fn solve_aggregated(
         count[b as usize] += 1;
     }
     while iterations < config.max_iterations {
+        // Block masses: per fixed chunk of cells, then added in order (deterministic).
+        let partial: Vec<Vec<f64>> = p
+            .par_chunks(16384)
+            .zip(block_of.par_chunks(16384))
+            .map(|(pc, bc)| {
+                let mut m = vec![0.0; blocks];
+                for (v, &b) in pc.iter().zip(bc) {
+                    m[b as usize] += v;
+                }
+                m
+            })
+            .collect();
         let mut mass = vec![0.0; blocks];
-        for (cell, &b) in block_of.iter().enumerate() {
-            mass[b as usize] += p[cell];
+        for m in &partial {
+            mass.iter_mut().zip(m).for_each(|(a, b)| *a += b);
         }
         let coarse = op.aggregate(&p, &mass);
         if let Some(z) = coarse_stationary(&coarse, &mass) {
-            for (cell, &b) in block_of.iter().enumerate() {
-                let b = b as usize;
-                p[cell] = if mass[b] > 0.0 {
-                    p[cell] * z[b] / mass[b]
-                } else {
-                    z[b] / count[b] as f64
-                };
-            }
+            p.par_chunks_mut(16384)
+                .zip(block_of.par_chunks(16384))
+                .for_each(|(pc, bc)| {
+                    for (v, &b) in pc.iter_mut().zip(bc) {
+                        let b = b as usize;
+                        *v = if mass[b] > 0.0 {
+                            *v * z[b] / mass[b]
+                        } else {
+                            z[b] / count[b] as f64
+                        };
+                    }
+                });
             normalise(&mut p).ok_or(SolveError::Diverged {
                 iteration: iterations,
             })?;
