@@ -62,3 +62,54 @@ pub fn damage_rate(rates: &CrossingRates, mean: f64, stress_per_unit: f64, curve
     };
     jump + gauss_legendre_pieces(edges, |s| g(s) * curve.damage_slope(s))
 }
+
+/// ∫ n(S) S^m dS per second (the damage-equivalent range's m-th power rate), by parts
+/// ∫ G(S) m S^(m−1) dS, for ranges `stress_per_unit` × 2 × amplitude.
+pub fn range_moment_rate(
+    rates: &CrossingRates,
+    mean: f64,
+    stress_per_unit: f64,
+    wohler_exponent: f64,
+) -> f64 {
+    let c = stress_per_unit.abs();
+    let top = rates.levels.last().copied().unwrap_or(mean);
+    if c == 0.0 || top <= mean {
+        return 0.0;
+    }
+    let g = |s: f64| rates.at(mean + s / (2.0 * c));
+    let s_max = 2.0 * c * (top - mean);
+    let mut edges: Vec<f64> = rates
+        .levels
+        .iter()
+        .map(|x| 2.0 * c * (x - mean))
+        .filter(|s| *s > 0.0 && *s < s_max)
+        .collect();
+    edges.push(0.0);
+    edges.push(s_max);
+    let m = wohler_exponent;
+    gauss_legendre_pieces(edges, |s| g(s) * m * s.powf(m - 1.0))
+}
+
+/// The density of ranges per cycle, −G'(S)/G(0), at `ranges_mpa` (central differences of half
+/// the spacing; zero where no cycle is counted).
+pub fn range_density(
+    rates: &CrossingRates,
+    mean: f64,
+    stress_per_unit: f64,
+    ranges_mpa: &[f64],
+) -> Vec<f64> {
+    let c = stress_per_unit.abs();
+    let g0 = rates.at(mean);
+    if c == 0.0 || g0 <= 0.0 || ranges_mpa.len() < 2 {
+        return vec![0.0; ranges_mpa.len()];
+    }
+    let h = 0.5 * (ranges_mpa[1] - ranges_mpa[0]);
+    let g = |s: f64| rates.at(mean + s.max(0.0) / (2.0 * c));
+    ranges_mpa
+        .iter()
+        .map(|s| {
+            let (a, b) = ((s - h).max(0.0), s + h);
+            ((g(a) - g(b)) / (b - a) / g0).max(0.0)
+        })
+        .collect()
+}

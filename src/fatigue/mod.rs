@@ -3,6 +3,7 @@
 //! spectral methods (narrow-band, Dirlik, Tovo–Benasciutti) that give range distributions and
 //! damage rates from a stress PSD. Pure functions; stresses in MPa, time in seconds.
 
+pub mod assess;
 pub mod extremes;
 pub mod level_crossing;
 pub mod rainflow;

@@ -345,3 +345,143 @@ pub fn transient_path(
         visit(step, m.as_slice(), &c);
     }
 }
+
+/// Spectral moments of several modes driven by the one top force, cross terms kept
+/// (FATIGUE.md §1): λ_k^{ij} = φ_i φ_j ∫ ω^k Re(H_i H_j*) S_F dω for k = 0, 1, 2, 4, with η_j
+/// = φ_j H_j F the modal coordinates. Any linear image y = Σ_j c_j η_j (a section's stress, the
+/// top displacement) has moments λ_k = Σ_ij c_i c_j λ_k^{ij}.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalCrossMoments {
+    pub modes: usize,
+    /// λ_k^{ij} at `[k][i * modes + j]`, k indexing (0, 1, 2, 4).
+    pub lambda: [Vec<f64>; 4],
+    /// Mean modal coordinates φ_j F̄ / K̃_j.
+    pub mean: Vec<f64>,
+    pub relative_error_estimate: f64,
+    pub evaluations: usize,
+}
+
+/// The spectral powers held in [`ModalCrossMoments::lambda`].
+pub const MOMENT_POWERS: [i32; 4] = [0, 1, 2, 4];
+
+impl ModalCrossMoments {
+    /// (λ₀, λ₁, λ₂, λ₄) of Σ_j c_j η_j.
+    pub fn combine(&self, c: &[f64]) -> [f64; 4] {
+        let n = self.modes;
+        let mut out = [0.0; 4];
+        for (k, l) in self.lambda.iter().enumerate() {
+            let mut s = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    s += c[i] * c[j] * l[i * n + j];
+                }
+            }
+            out[k] = s.max(0.0);
+        }
+        out
+    }
+
+    /// Mean of Σ_j c_j η_j.
+    pub fn combine_mean(&self, c: &[f64]) -> f64 {
+        c.iter().zip(&self.mean).map(|(a, b)| a * b).sum()
+    }
+}
+
+/// The complex dynamic stiffness (k − mω²) + i cω of a modal equation.
+fn dynamic_stiffness(o: &Oscillator, w: f64) -> (f64, f64) {
+    (
+        o.stiffness_n_per_m - o.mass_kg * w * w,
+        o.damping_kg_per_s * w,
+    )
+}
+
+/// φ_i φ_j Re(H_i H_j*) at ω.
+fn cross_receptance(a: &ModalLoad, b: &ModalLoad, w: f64) -> f64 {
+    let (ar, ai) = dynamic_stiffness(&a.oscillator, w);
+    let (br, bi) = dynamic_stiffness(&b.oscillator, w);
+    // H = conj(d)/|d|², so Re(H_a conj H_b) = Re(d_a conj d_b)/(|d_a|²|d_b|²).
+    a.participation * b.participation * (ar * br + ai * bi)
+        / ((ar * ar + ai * ai) * (br * br + bi * bi))
+}
+
+/// One-sided PSD of Σ_j c_j η_j at ω: |Σ_j c_j φ_j H_j|² S_F.
+pub fn combined_psd(loads: &[ModalLoad], c: &[f64], w: f64) -> f64 {
+    let (mut re, mut im) = (0.0, 0.0);
+    for (l, cj) in loads.iter().zip(c) {
+        let (dr, di) = dynamic_stiffness(&l.oscillator, w);
+        let d2 = dr * dr + di * di;
+        re += cj * l.participation * dr / d2;
+        im -= cj * l.participation * di / d2;
+    }
+    match loads.first() {
+        Some(l) => (re * re + im * im) * l.spectrum.psd(w),
+        None => 0.0,
+    }
+}
+
+/// Cross-spectral moments of the modes `loads` (one oscillator and participation each, the same
+/// force spectrum and mean). Diagonals to `config`'s relative tolerance; cross terms to the same
+/// fraction of √(λ_ii λ_jj), since they may vanish.
+pub fn modal_cross_moments(
+    loads: &[ModalLoad],
+    config: QuadratureConfig,
+) -> Result<ModalCrossMoments, ModelError> {
+    let n = loads.len();
+    let first = loads
+        .first()
+        .ok_or_else(|| ModelError::InvalidParameter("no modes".into()))?;
+    let mut points: Vec<f64> = loads.iter().flat_map(breakpoints).collect();
+    points.sort_by(f64::total_cmp);
+    points.dedup();
+    let upper = if first.spectrum.cutoff_rad_per_s().is_some() {
+        Upper::AtLastBreakpoint
+    } else {
+        Upper::Infinity
+    };
+    let spectrum = first.spectrum;
+    let mut lambda: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n * n]);
+    let mut rel: f64 = 0.0;
+    let mut evaluations = 0;
+    for (k, power) in MOMENT_POWERS.iter().enumerate() {
+        // Diagonals first: they scale the cross terms' tolerance.
+        let pairs = (0..n)
+            .map(|i| (i, i))
+            .chain((0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))));
+        for (i, j) in pairs {
+            {
+                let scale = if i == j {
+                    0.0
+                } else {
+                    (lambda[k][i * n + i] * lambda[k][j * n + j]).sqrt()
+                };
+                let cfg = QuadratureConfig {
+                    absolute_tolerance: config.relative_tolerance * scale,
+                    ..config
+                };
+                let r = integrate(
+                    |w| {
+                        w.powi(*power) * cross_receptance(&loads[i], &loads[j], w) * spectrum.psd(w)
+                    },
+                    &points,
+                    upper,
+                    cfg,
+                )?;
+                let denom = if i == j { r.value.abs() } else { scale };
+                rel = rel.max(r.error_estimate / denom.max(f64::MIN_POSITIVE));
+                evaluations += r.evaluations;
+                lambda[k][i * n + j] = r.value;
+                lambda[k][j * n + i] = r.value;
+            }
+        }
+    }
+    Ok(ModalCrossMoments {
+        modes: n,
+        lambda,
+        mean: loads
+            .iter()
+            .map(|l| l.participation * l.mean_force_n / l.oscillator.stiffness_n_per_m)
+            .collect(),
+        relative_error_estimate: rel,
+        evaluations,
+    })
+}

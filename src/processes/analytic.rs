@@ -12,6 +12,11 @@ use super::inputs::{
     StructureInput, WindLoad,
 };
 use super::schema::json_schema;
+use super::sections::{
+    plan_settings, resolve_plan, ExtremesDocument, ExtremesInput, FatigueInput, PlanInputs,
+    SectionDocument, SectionPlan, SectionsInput,
+};
+use super::stress::analytic_sections;
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::analytic::{
@@ -34,6 +39,11 @@ pub struct AnalyticInputs {
     pub discretisation: DiscretisationInput,
     #[serde(default)]
     pub options: AnalyticOptions,
+    /// Section stresses at these heights (tower only; with `fatigue` or `extremes` alone, the
+    /// default heights).
+    pub sections: Option<SectionsInput>,
+    pub fatigue: Option<FatigueInput>,
+    pub extremes: Option<ExtremesInput>,
 }
 
 /// Output grids of `analytic`.
@@ -119,6 +129,12 @@ pub struct AnalyticResults {
     pub discrete_time: Option<DiscreteTime>,
     pub force: ForceSummary,
     pub oscillator: OscillatorSummary,
+    /// Section stresses, fatigue and extremes of the superposed `modes` (when asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<SectionDocument>>,
+    /// The maximum of the top displacement of the superposed modes (with `sections`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<ExtremesDocument>,
     pub warnings: Vec<String>,
     #[schema(value_type = Object)]
     pub settings: Value,
@@ -311,6 +327,7 @@ pub struct AnalyticProcess;
 
 struct AnalyticRun {
     structure: ResolvedStructure,
+    plan: Option<SectionPlan>,
     force: ForceSpec,
     grid: GridSettings,
     time_step_s: f64,
@@ -343,8 +360,22 @@ impl Process for AnalyticProcess {
         let time_step_s = resolve_time_step(&raw.discretisation, &mut checks);
         let force = ForceSpec::resolve(&raw.load, structure.as_ref(), time_step_s, &mut checks);
         let grid = GridSettings::resolve(&raw.options, &mut checks);
+        let plan = resolve_plan(
+            &PlanInputs {
+                structure: &raw.structure,
+                sections: raw.sections.as_ref(),
+                fatigue: raw.fatigue.as_ref(),
+                extremes: raw.extremes.as_ref(),
+                lifetime: false,
+                default_modes: vec![1, 2, 3],
+                superposes: true,
+            },
+            structure.as_ref(),
+            &mut checks,
+        );
         checks.finish()?;
         Ok(Box::new(AnalyticRun {
+            plan,
             structure: resolved(structure)?,
             force: force.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
             grid,
@@ -436,6 +467,17 @@ impl Prepared for AnalyticRun {
             ForceSpec::Wind { wind, .. } => Some(wind),
             _ => None,
         };
+        let mut warnings = warnings;
+        let outcome = match (&self.plan, &self.structure) {
+            (Some(plan), ResolvedStructure::Tower { model, .. }) => {
+                progress.report(0.8, "sections");
+                let analysis = model.analyse()?;
+                let outcome = analytic_sections(model, &analysis, plan, mean_force_n, spectrum)?;
+                warnings.extend(outcome.warnings.iter().cloned());
+                Some(outcome)
+            }
+            _ => None,
+        };
         let results = AnalyticResults {
             process: "analytic".into(),
             displacement,
@@ -463,8 +505,11 @@ impl Prepared for AnalyticRun {
                 damping_ratio: oscillator.damping_ratio(),
                 participation,
             },
+            extremes: outcome.as_ref().map(|o| o.top.extremes.clone()),
+            sections: outcome.map(|o| o.sections.into_iter().map(|s| s.document).collect()),
             warnings,
             settings: json!({
+                "sections": self.plan.as_ref().map(plan_settings),
                 "structure": structure_settings,
                 "wind": wind,
                 "time_step_s": self.time_step_s,

@@ -47,6 +47,9 @@ pub struct StructureInput {
     /// 1-based mode whose response is computed (default 1).
     #[schema(minimum = 1)]
     pub mode: Option<u64>,
+    /// 1-based modes superposed for section stresses (`analytic`, `monte-carlo`; default
+    /// [1, 2, 3], or `mode` alone for tower drag; `pde` solves `mode` only).
+    pub modes: Option<Vec<u64>>,
 }
 
 /// A tower preset by name, or a custom tower.
@@ -185,6 +188,14 @@ pub struct TowerAnalysis {
 }
 
 impl TowerModel {
+    /// Physical modes this model has (the thesis flexibility matrix: 18 of its 20).
+    pub fn available_modes(&self) -> usize {
+        match self.stiffness {
+            StiffnessRoute::BeamFe => self.dofs,
+            StiffnessRoute::FlexibilityMatrix => flexibility_matrix_mode_count(),
+        }
+    }
+
     /// Discretises, builds the stiffness and solves the eigenproblem.
     pub fn analyse(&self) -> Result<TowerAnalysis, ModelError> {
         let lumped = self.params.discretise(self.dofs);

@@ -12,6 +12,8 @@ pub mod modal;
 pub mod monte_carlo;
 pub mod pde;
 pub mod schema;
+pub mod sections;
+pub mod stress;
 pub mod tower_drag;
 pub mod validate;
 

@@ -15,6 +15,12 @@ use super::inputs::{
     LoadInput, ResolvedStructure, StiffnessRoute, StructureInput, WindLoad,
 };
 use super::schema::json_schema;
+use super::sections::SectionsOutcome;
+use super::sections::{
+    plan_settings, resolve_plan, ExtremesDocument, ExtremesInput, FatigueInput, PlanInputs,
+    SectionDocument, SectionPlan, SectionsInput,
+};
+use super::stress::{monte_carlo_sections, ModalRecord};
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::analytic::{discrete_time_moments, response_moments, ForceSpectrum, ModalLoad};
@@ -45,6 +51,10 @@ pub struct MonteCarloInputs {
     pub discretisation: MonteCarloDiscretisation,
     #[serde(default)]
     pub options: MonteCarloOptions,
+    /// Section stresses from the simulated modal coordinates (tower, `modal-zoh`).
+    pub sections: Option<SectionsInput>,
+    pub fatigue: Option<FatigueInput>,
+    pub extremes: Option<ExtremesInput>,
 }
 
 /// How the structure is integrated.
@@ -164,6 +174,12 @@ pub struct MonteCarloResults {
     pub autocovariance: AutocovarianceDocument,
     /// The analytic Gaussian answer to the same force where there is one.
     pub analytic: Value,
+    /// Section stresses (rainflow, block maxima) of the superposed `modes`, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<SectionDocument>>,
+    /// Block maxima of the top displacement of the superposed modes (with `sections`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<ExtremesDocument>,
     pub warnings: Vec<String>,
     #[schema(value_type = Object)]
     pub settings: Value,
@@ -185,8 +201,9 @@ enum McForce {
     Tabulated(TabulatedPdf),
 }
 
-struct McRun {
+pub struct McRun {
     structure: ResolvedStructure,
+    plan: Option<SectionPlan>,
     force: McForce,
     dt: f64,
     steps: usize,
@@ -224,6 +241,12 @@ impl Process for MonteCarloProcess {
         json_schema::<MonteCarloResults>()
     }
     fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
+        Ok(Box::new(self.prepare_run(inputs)?))
+    }
+}
+
+impl MonteCarloProcess {
+    fn prepare_run(&self, inputs: &Value) -> Result<McRun, ProcessError> {
         let raw: MonteCarloInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let d = &raw.discretisation;
@@ -307,6 +330,35 @@ impl Process for MonteCarloProcess {
         checks.positive("/inputs/options/psd_segment_s", segment_s);
         let max_lag_s = o.max_lag_s.unwrap_or(20.0);
         checks.positive("/inputs/options/max_lag_s", max_lag_s);
+        let drag = matches!(force, Some(McForce::Drag(_)));
+        let mode = raw.structure.mode.unwrap_or(1) as usize;
+        let plan = resolve_plan(
+            &PlanInputs {
+                structure: &raw.structure,
+                sections: raw.sections.as_ref(),
+                fatigue: raw.fatigue.as_ref(),
+                extremes: raw.extremes.as_ref(),
+                lifetime: false,
+                default_modes: if drag { vec![mode] } else { vec![1, 2, 3] },
+                superposes: true,
+            },
+            structure.as_ref(),
+            &mut checks,
+        );
+        if let Some(plan) = &plan {
+            if integration == Integration::MdofNewmark {
+                checks.error(
+                    "/inputs/discretisation/integration",
+                    "sections are computed from the modal coordinates: use modal-zoh",
+                );
+            }
+            if drag && plan.modes != [mode] {
+                checks.error(
+                    "/inputs/structure/modes",
+                    format!("tower drag is projected on one mode: modes must be [{mode}] (the `mode` simulated)"),
+                );
+            }
+        }
         checks.finish()?;
         let steps_f = ((duration + transient) / dt).ceil();
         let total = steps_f * realisations as f64;
@@ -328,7 +380,8 @@ impl Process for MonteCarloProcess {
                 "too short: keep at least 16 steps after the transient",
             ));
         }
-        Ok(Box::new(McRun {
+        Ok(McRun {
+            plan,
             structure: resolved(structure)?,
             force: force.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
             dt,
@@ -342,7 +395,7 @@ impl Process for MonteCarloProcess {
             std_range,
             segment: ((segment_s / dt).round() as usize).clamp(16, steps - skip),
             max_lag: ((max_lag_s / dt).round() as usize).clamp(1, steps - skip - 1),
-        }))
+        })
     }
 }
 
@@ -357,6 +410,23 @@ impl Prepared for McRun {
     }
 
     fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+        let (results, _) = self.solve(progress)?;
+        Ok(serde_json::to_value(results).expect("results serialise"))
+    }
+}
+
+impl McRun {
+    /// Parses and validates `inputs` of `monte-carlo` (for processes that run it per case).
+    pub fn prepare(inputs: &Value) -> Result<Self, ProcessError> {
+        let prepared = MonteCarloProcess.prepare_run(inputs)?;
+        Ok(prepared)
+    }
+
+    /// The results document and, when sections were asked for, their typed outcome.
+    pub fn solve(
+        &self,
+        progress: &dyn Progress,
+    ) -> Result<(MonteCarloResults, Option<SectionsOutcome>), ProcessError> {
         progress.report(0.0, "structure");
         let (osc, phi_top, mut warnings, structure_settings) = oscillator_of(&self.structure)?;
         let dt = self.dt;
@@ -495,9 +565,58 @@ impl Prepared for McRun {
                 )?))
             }
         };
+        // The section modes: each mode's equation in the output coordinate u = φ_top η, and
+        // the factor of the simulated force in its modal force.
+        let section_model = match (&self.plan, &self.structure) {
+            (Some(_), ResolvedStructure::Tower { model, .. }) => Some((model, model.analyse()?)),
+            _ => None,
+        };
+        let section_modes: Vec<(Oscillator, f64)> = match (&self.plan, &section_model) {
+            (Some(plan), Some((_, an))) => plan
+                .modes
+                .iter()
+                .map(|m| {
+                    let mode = an.mode(*m)?;
+                    Ok((
+                        Oscillator {
+                            mass_kg: mode.modal_mass_kg,
+                            damping_kg_per_s: mode.modal_damping_kg_per_s,
+                            stiffness_n_per_m: mode.modal_stiffness_n_per_m,
+                        },
+                        if at_top { mode.top() } else { 1.0 },
+                    ))
+                })
+                .collect::<Result<_, crate::model::ModelError>>()?,
+            _ => Vec::new(),
+        };
+        let modal_record = |forces: &[f64]| -> ModalRecord {
+            let mut rec = ModalRecord::default();
+            for (osc, gain) in &section_modes {
+                // η from the modal equation M̃ η̈ + C̃ η̇ + K̃ η = gain·F (the ZOH of the
+                // equation divided by gain, for η itself).
+                let eq = Oscillator {
+                    mass_kg: osc.mass_kg / gain,
+                    damping_kg_per_s: osc.damping_kg_per_s / gain,
+                    stiffness_n_per_m: osc.stiffness_n_per_m / gain,
+                };
+                let r = crate::montecarlo::integrate::zoh(&eq, dt, forces, self.skip);
+                let acc: Vec<f64> = forces[self.skip..]
+                    .iter()
+                    .zip(r.displacement_m.iter().zip(&r.velocity_m_per_s))
+                    .map(|(f, (x, v))| {
+                        (gain * f - osc.damping_kg_per_s * v - osc.stiffness_n_per_m * x)
+                            / osc.mass_kg
+                    })
+                    .collect();
+                rec.eta.push(r.displacement_m);
+                rec.eta_dot.push(r.velocity_m_per_s);
+                rec.eta_ddot.push(acc);
+            }
+            rec
+        };
         let done = AtomicUsize::new(0);
         let total = self.realisations;
-        let one = |r: usize| -> Option<(Vec<f64>, Response)> {
+        let one = |r: usize| -> Option<(Vec<f64>, Response, ModalRecord)> {
             if progress.is_cancelled() {
                 return None;
             }
@@ -556,15 +675,39 @@ impl Prepared for McRun {
                 0.9 * k as f64 / total as f64,
                 &format!("realisation {k} of {total}"),
             );
-            Some((forces[self.skip..].to_vec(), response))
+            let record = modal_record(&forces);
+            Some((forces[self.skip..].to_vec(), response, record))
         };
-        let runs: Vec<Option<(Vec<f64>, Response)>> =
+        let runs: Vec<Option<(Vec<f64>, Response, ModalRecord)>> =
             (0..self.realisations).into_par_iter().map(one).collect();
         if progress.is_cancelled() || runs.iter().any(Option::is_none) {
             return Err(ProcessError::Cancelled);
         }
         progress.report(0.92, "estimating");
-        let runs: Vec<(Vec<f64>, Response)> = runs.into_iter().flatten().collect();
+        let (runs, records): (Vec<(Vec<f64>, Response)>, Vec<ModalRecord>) = runs
+            .into_iter()
+            .flatten()
+            .map(|(f, r, m)| ((f, r), m))
+            .unzip();
+        let outcome = match (&self.plan, &section_model) {
+            (Some(plan), Some((model, an))) => {
+                progress.report(0.95, "sections");
+                let static_force = at_top.then_some(mean_force);
+                let o = monte_carlo_sections(
+                    model,
+                    an,
+                    plan,
+                    &records,
+                    dt,
+                    static_force,
+                    self.segment,
+                )?;
+                warnings.extend(o.warnings.iter().cloned());
+                Some(o)
+            }
+            _ => None,
+        };
+        drop(records);
         let x: Vec<f64> = runs
             .iter()
             .flat_map(|r| r.1.displacement_m.iter().copied())
@@ -692,8 +835,13 @@ impl Prepared for McRun {
                 displacement_m2: acov_x,
             },
             analytic,
+            extremes: outcome.as_ref().map(|o| o.top.extremes.clone()),
+            sections: outcome
+                .as_ref()
+                .map(|o| o.sections.iter().map(|s| s.document.clone()).collect()),
             warnings,
             settings: json!({
+                "sections": self.plan.as_ref().map(plan_settings),
                 "structure": structure_settings,
                 "time_step_s": dt,
                 "steps_per_realisation": self.steps,
@@ -707,6 +855,6 @@ impl Prepared for McRun {
             }),
         };
         progress.report(1.0, "done");
-        Ok(serde_json::to_value(results).expect("results serialise"))
+        Ok((results, outcome))
     }
 }

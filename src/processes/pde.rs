@@ -10,12 +10,18 @@ use utoipa::ToSchema;
 
 use super::analytic::oscillator_of;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
+use super::inputs::TowerModel;
 use super::inputs::{
     check_ar1, check_white_noise, resolve_drag, resolve_force_pdf, resolve_structure,
     resolve_time_step, resolve_wind, resolved, DiscretisationInput, Forcing, LoadInput,
     ResolvedStructure, StiffnessRoute, StructureInput,
 };
 use super::schema::json_schema;
+use super::sections::{
+    plan_settings, resolve_plan, ExtremesDocument, ExtremesInput, FatigueInput, PlanInputs,
+    SectionDocument, SectionPlan, SectionsInput, SectionsOutcome,
+};
+use super::stress::pde_sections;
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::model::ar1::{fit_to_spectrum, SpectralFitConfig};
@@ -44,6 +50,10 @@ pub struct PdeInputs {
     pub discretisation: PdeDiscretisation,
     #[serde(default)]
     pub options: PdeOptions,
+    /// Section stresses of the solved mode (its linear image) with level-crossing fatigue.
+    pub sections: Option<SectionsInput>,
+    pub fatigue: Option<FatigueInput>,
+    pub extremes: Option<ExtremesInput>,
 }
 
 /// `discretisation` of `pde`.
@@ -281,6 +291,12 @@ pub struct PdeResults {
     /// density at its last time).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub transient: Option<TransientDocument>,
+    /// Section stresses of the solved mode with level-crossing fatigue, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<SectionDocument>>,
+    /// The maximum of the top displacement from the joint PDF's up-crossing rates (Poisson).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<ExtremesDocument>,
     pub warnings: Vec<String>,
     #[schema(value_type = Object)]
     pub settings: Value,
@@ -603,6 +619,26 @@ impl Process for PdeProcess {
                 "aggregation is implemented for the simple scheme with white forcing",
             );
         }
+        let mode = raw.structure.mode.unwrap_or(1) as usize;
+        let section_plan = resolve_plan(
+            &PlanInputs {
+                structure: &raw.structure,
+                sections: raw.sections.as_ref(),
+                fatigue: raw.fatigue.as_ref(),
+                extremes: raw.extremes.as_ref(),
+                lifetime: false,
+                default_modes: vec![mode],
+                superposes: false,
+            },
+            structure.as_ref(),
+            &mut checks,
+        );
+        if section_plan.is_some() && transient.is_some() {
+            checks.error(
+                "/inputs/options/transient",
+                "sections, fatigue and extremes are of the stationary density: leave out `transient`",
+            );
+        }
         checks.finish()?;
         let grid = GridSpec {
             x: AxisInput::spec(grid_in.x.as_ref()),
@@ -688,8 +724,13 @@ impl Process for PdeProcess {
                 limits.memory_budget_bytes,
             ));
         }
+        let sections = match (section_plan, &structure) {
+            (Some(p), ResolvedStructure::Tower { model, mode }) => Some((p, model.clone(), *mode)),
+            _ => None,
+        };
         Ok(Box::new(PdeRun {
             plan,
+            sections,
             warnings,
             structure_settings,
             force_settings,
@@ -776,8 +817,9 @@ fn resolve_load(
     })
 }
 
-struct PdeRun {
+pub struct PdeRun {
     plan: Plan,
+    sections: Option<(SectionPlan, TowerModel, usize)>,
     warnings: Vec<String>,
     structure_settings: Value,
     force_settings: Value,
@@ -825,6 +867,17 @@ impl Prepared for PdeRun {
     }
 
     fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+        let (results, _) = self.solve(progress)?;
+        Ok(serde_json::to_value(results).expect("results serialise"))
+    }
+}
+
+impl PdeRun {
+    /// The results document and, when sections were asked for, their typed outcome.
+    pub fn solve(
+        &self,
+        progress: &dyn Progress,
+    ) -> Result<(PdeResults, Option<SectionsOutcome>), ProcessError> {
         let t0 = Instant::now();
         let plan = &self.plan;
         let mut warnings = self.warnings.clone();
@@ -989,6 +1042,25 @@ impl Prepared for PdeRun {
             grid_std_n: law.grid_std,
             discretisation: law.discretisation.into(),
         };
+        let outcome = match &self.sections {
+            Some((section_plan, model, mode)) => {
+                let analysis = model.analyse()?;
+                let density_x = density_document(&grid.x, &px);
+                let o = pde_sections(
+                    model,
+                    &analysis,
+                    section_plan,
+                    *mode,
+                    &xs,
+                    &density_x,
+                    &rates,
+                    mx,
+                    sx,
+                )?;
+                Some(o)
+            }
+            None => None,
+        };
         let problem = plan.problem();
         let eq = problem.oscillator;
         let (mean, cov) = (&plan.exact_mean, &plan.exact_cov);
@@ -1055,8 +1127,13 @@ impl Prepared for PdeRun {
             }),
             input_law,
             transient: transient_doc,
+            extremes: outcome.as_ref().map(|o| o.top.extremes.clone()),
+            sections: outcome
+                .as_ref()
+                .map(|o| o.sections.iter().map(|s| s.document.clone()).collect()),
             warnings,
             settings: json!({
+                "sections": self.sections.as_ref().map(|s| plan_settings(&s.0)),
                 "structure": self.structure_settings,
                 "scheme": problem.scheme,
                 "time_step_s": problem.time_step_s,
@@ -1072,6 +1149,6 @@ impl Prepared for PdeRun {
             }),
         };
         progress.report(1.0, "done");
-        Ok(serde_json::to_value(results).expect("results serialise"))
+        Ok((results, outcome))
     }
 }

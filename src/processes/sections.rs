@@ -1,0 +1,554 @@
+//! The optional `sections`, `fatigue` and `extremes` inputs of `analytic`, `monte-carlo`, `pde`
+//! and `lifetime` (API.md "Sections, fatigue, extremes, lifetime"), their validation, and the
+//! section documents every route fills in. The engines are `model::sections` (geometry, moment
+//! shapes) and `fatigue` (counting, damage, extremes).
+
+use std::fmt;
+
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::{Deserialize, Serialize};
+use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Schema, Type};
+use utoipa::openapi::{Ref, RefOr};
+use utoipa::{PartialSchema, ToSchema};
+
+use super::inputs::{ResolvedStructure, StructureInput, TowerModel};
+use super::validate::Checks;
+use crate::fatigue::assess::{FatigueSettings, SectionFatigue};
+use crate::fatigue::extremes::{CrossingModel, MaxDistribution};
+use crate::fatigue::sn::{SnCurve, THICKNESS_EXPONENT_D_E};
+
+/// Most sections one result may hold.
+pub const MAX_SECTIONS: usize = 201;
+/// Most modes that may be superposed.
+pub const MAX_MODES: usize = 20;
+/// Most quantiles of a maximum.
+pub const MAX_QUANTILES: usize = 20;
+/// The default short-term period of the extremes, s.
+pub const DEFAULT_DURATION_S: f64 = 600.0;
+/// Largest stress-concentration factor accepted.
+pub const MAX_SCF: f64 = 20.0;
+
+/// `sections`: where along the tower stresses are computed.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SectionsInput {
+    /// Heights above the base, within [0, tower height] (default: the base and every DOF).
+    pub heights_m: Option<Vec<f64>>,
+}
+
+/// A built-in S–N curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SnCurveName {
+    DnvD,
+    DnvE,
+}
+
+/// `fatigue.sn_curve`: `"dnv-d"`, `"dnv-e"` or a user curve.
+#[derive(Debug, Clone)]
+pub enum SnCurveInput {
+    Named(SnCurveName),
+    Custom(CustomSnCurve),
+}
+
+impl<'de> Deserialize<'de> for SnCurveInput {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct CurveVisitor;
+        impl<'de> Visitor<'de> for CurveVisitor {
+            type Value = SnCurveInput;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(
+                    f,
+                    "\"dnv-d\", \"dnv-e\" or a curve object {{m1, log10_a1, ...}}"
+                )
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<SnCurveInput, E> {
+                match v {
+                    "dnv-d" => Ok(SnCurveInput::Named(SnCurveName::DnvD)),
+                    "dnv-e" => Ok(SnCurveInput::Named(SnCurveName::DnvE)),
+                    other => Err(E::custom(format!(
+                        "unknown S-N curve '{other}': built in are \"dnv-d\" and \"dnv-e\", or give {{m1, log10_a1, m2, log10_a2, knee_cycles}}"
+                    ))),
+                }
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<SnCurveInput, A::Error> {
+                CustomSnCurve::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(SnCurveInput::Custom)
+            }
+        }
+        deserializer.deserialize_any(CurveVisitor)
+    }
+}
+
+impl PartialSchema for SnCurveInput {
+    fn schema() -> RefOr<Schema> {
+        let named = ObjectBuilder::new()
+            .schema_type(Type::String)
+            .enum_values(Some(["dnv-d", "dnv-e"]))
+            .description(Some("DNV-RP-C203 curve D or E in air"));
+        OneOfBuilder::new()
+            .item(named)
+            .item(Ref::from_schema_name("CustomSnCurve"))
+            .into()
+    }
+}
+
+impl ToSchema for SnCurveInput {
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        schemas.push(("CustomSnCurve".into(), CustomSnCurve::schema()));
+    }
+}
+
+/// A user S–N curve: N = ā₁ Δσ^(−m₁) up to `knee_cycles`, ā₂ Δσ^(−m₂) beyond (Δσ in MPa).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CustomSnCurve {
+    pub m1: f64,
+    pub log10_a1: f64,
+    /// Second slope (give it with `log10_a2`, or neither for one slope).
+    pub m2: Option<f64>,
+    pub log10_a2: Option<f64>,
+    /// Cycles at the knee (default 10⁷).
+    pub knee_cycles: Option<f64>,
+    /// Ranges at or below this do no damage (default none).
+    pub cutoff_mpa: Option<f64>,
+    /// Thickness exponent k (default 0.20, as curves D and E).
+    pub thickness_exponent: Option<f64>,
+}
+
+/// `fatigue`: S–N curve, factors and the DEL's convention.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct FatigueInput {
+    /// Default `"dnv-d"`.
+    pub sn_curve: Option<SnCurveInput>,
+    /// Stress-concentration factor on the nominal range (default 1, at most 20).
+    pub scf: Option<f64>,
+    /// DNV-RP-C203 thickness correction (t/25 mm)^k for walls over 25 mm (default true).
+    pub thickness_correction: Option<bool>,
+    /// Wöhler exponent m of the DEL (default 4).
+    pub wohler_exponent: Option<f64>,
+    /// N_eq of the lifetime DEL (default 10⁷).
+    pub reference_cycles: Option<f64>,
+}
+
+/// `extremes`: the short-term period and the quantiles of its maximum.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExtremesInput {
+    /// Default 600 s.
+    pub duration_s: Option<f64>,
+    /// Probabilities in (0, 1) (default [0.5, 0.9, 0.99]).
+    pub quantiles: Option<Vec<f64>>,
+    /// `lifetime` only: the return period of the long-term extremes (default 50 years).
+    pub return_period_years: Option<f64>,
+}
+
+/// The extremes settings in force.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExtremesSettings {
+    pub duration_s: f64,
+    pub quantiles: Vec<f64>,
+    pub return_period_years: f64,
+}
+
+/// What sections, fatigue and extremes a run computes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SectionPlan {
+    pub heights_m: Vec<f64>,
+    pub modes: Vec<usize>,
+    pub fatigue: FatigueSettings,
+    pub sn_curve: String,
+    pub extremes: ExtremesSettings,
+}
+
+/// The inputs a process passes to [`resolve_plan`].
+pub struct PlanInputs<'a> {
+    pub structure: &'a StructureInput,
+    pub sections: Option<&'a SectionsInput>,
+    pub fatigue: Option<&'a FatigueInput>,
+    pub extremes: Option<&'a ExtremesInput>,
+    /// Whether `return_period_years` may be given (`lifetime`).
+    pub lifetime: bool,
+    /// The modes superposed by default (`[mode]` for the single-mode routes).
+    pub default_modes: Vec<usize>,
+    /// Whether the route superposes modes at all (`pde` does not).
+    pub superposes: bool,
+}
+
+/// Checks `sections`, `fatigue`, `extremes` and `structure.modes` against the resolved tower;
+/// `None` when none of them was given (and the route is not `lifetime`) or an error was recorded.
+pub fn resolve_plan(
+    inputs: &PlanInputs,
+    structure: Option<&ResolvedStructure>,
+    checks: &mut Checks,
+) -> Option<SectionPlan> {
+    let asked = inputs.sections.is_some()
+        || inputs.fatigue.is_some()
+        || inputs.extremes.is_some()
+        || inputs.structure.modes.is_some();
+    if !asked && !inputs.lifetime {
+        return None;
+    }
+    let before = checks.len();
+    let tower = match structure {
+        Some(ResolvedStructure::Tower { model, .. }) => Some(model),
+        Some(ResolvedStructure::Sdof(_)) => {
+            checks.error(
+                "/inputs/structure/sdof",
+                "sections, fatigue and extremes need a tower (an SDOF has no sections)",
+            );
+            None
+        }
+        None => None,
+    };
+    let heights = resolve_heights(inputs.sections, tower, checks);
+    let modes = resolve_modes(inputs, tower, checks);
+    let (fatigue, sn_curve) = resolve_fatigue(inputs.fatigue, checks);
+    let extremes = resolve_extremes(inputs.extremes, inputs.lifetime, checks);
+    (checks.len() == before && tower.is_some()).then_some(SectionPlan {
+        heights_m: heights,
+        modes,
+        fatigue,
+        sn_curve,
+        extremes,
+    })
+}
+
+fn resolve_heights(
+    sections: Option<&SectionsInput>,
+    tower: Option<&TowerModel>,
+    checks: &mut Checks,
+) -> Vec<f64> {
+    let p = "/inputs/sections/heights_m";
+    let Some(tower) = tower else {
+        return Vec::new();
+    };
+    let h = tower.params.height_m;
+    match sections.and_then(|s| s.heights_m.as_ref()) {
+        None => {
+            let lumped = tower.params.discretise(tower.dofs);
+            std::iter::once(0.0)
+                .chain(lumped.heights_m.iter().copied())
+                .collect()
+        }
+        Some(list) => {
+            if list.is_empty() {
+                checks.error(p, "give at least one height");
+            }
+            if list.len() > MAX_SECTIONS {
+                checks.error(
+                    p,
+                    format!("{} heights exceed the limit of {MAX_SECTIONS}", list.len()),
+                );
+            }
+            for (i, z) in list.iter().enumerate() {
+                if !z.is_finite() || *z < 0.0 || *z > h {
+                    checks.error(
+                        format!("{p}/{i}"),
+                        format!("{z} m is outside the tower: heights lie in [0, {h}] m"),
+                    );
+                }
+            }
+            list.clone()
+        }
+    }
+}
+
+fn resolve_modes(
+    inputs: &PlanInputs,
+    tower: Option<&TowerModel>,
+    checks: &mut Checks,
+) -> Vec<usize> {
+    let p = "/inputs/structure/modes";
+    let Some(tower) = tower else {
+        return Vec::new();
+    };
+    let available = tower.available_modes();
+    match &inputs.structure.modes {
+        None => inputs
+            .default_modes
+            .iter()
+            .copied()
+            .filter(|m| *m <= available)
+            .collect(),
+        Some(list) => {
+            if !inputs.superposes {
+                checks.error(
+                    p,
+                    "this route solves one mode (`mode`); superposed modes are for analytic and monte-carlo",
+                );
+            }
+            if list.is_empty() {
+                checks.error(p, "give at least one mode");
+            }
+            if list.len() > MAX_MODES {
+                checks.error(
+                    p,
+                    format!("{} modes exceed the limit of {MAX_MODES}", list.len()),
+                );
+            }
+            let mut seen = Vec::new();
+            for (i, m) in list.iter().enumerate() {
+                if *m == 0 || *m as usize > available {
+                    checks.error(
+                        format!("{p}/{i}"),
+                        format!("must be between 1 and {available} (the physical modes of this model), got {m}"),
+                    );
+                } else if seen.contains(m) {
+                    checks.error(format!("{p}/{i}"), format!("mode {m} is listed twice"));
+                }
+                seen.push(*m);
+            }
+            list.iter().map(|m| *m as usize).collect()
+        }
+    }
+}
+
+fn resolve_fatigue(input: Option<&FatigueInput>, checks: &mut Checks) -> (FatigueSettings, String) {
+    let p = "/inputs/fatigue";
+    let default = FatigueInput::default();
+    let f = input.unwrap_or(&default);
+    let (curve, name, exponent) = match &f.sn_curve {
+        None | Some(SnCurveInput::Named(SnCurveName::DnvD)) => (
+            SnCurve::dnv_d(),
+            "dnv-d".to_string(),
+            THICKNESS_EXPONENT_D_E,
+        ),
+        Some(SnCurveInput::Named(SnCurveName::DnvE)) => (
+            SnCurve::dnv_e(),
+            "dnv-e".to_string(),
+            THICKNESS_EXPONENT_D_E,
+        ),
+        Some(SnCurveInput::Custom(c)) => {
+            let (curve, k) = check_custom_curve(c, checks);
+            (curve, "custom".to_string(), k)
+        }
+    };
+    let scf = f.scf.unwrap_or(1.0);
+    checks.positive_at_most(&format!("{p}/scf"), scf, MAX_SCF);
+    let wohler = f.wohler_exponent.unwrap_or(4.0);
+    checks.positive_at_most(&format!("{p}/wohler_exponent"), wohler, 20.0);
+    let reference = f.reference_cycles.unwrap_or(1e7);
+    checks.positive_at_most(&format!("{p}/reference_cycles"), reference, 1e15);
+    (
+        FatigueSettings {
+            curve,
+            scf,
+            thickness_exponent: f.thickness_correction.unwrap_or(true).then_some(exponent),
+            wohler_exponent: wohler,
+            reference_cycles: reference,
+        },
+        name,
+    )
+}
+
+fn check_custom_curve(c: &CustomSnCurve, checks: &mut Checks) -> (SnCurve, f64) {
+    let p = "/inputs/fatigue/sn_curve";
+    checks.positive_at_most(&format!("{p}/m1"), c.m1, 20.0);
+    checks.positive_at_most(&format!("{p}/log10_a1"), c.log10_a1, 40.0);
+    let knee = c.knee_cycles.unwrap_or(1e7);
+    checks.positive_at_most(&format!("{p}/knee_cycles"), knee, 1e15);
+    if let Some(cut) = c.cutoff_mpa {
+        checks.positive(&format!("{p}/cutoff_mpa"), cut);
+    }
+    let k = c.thickness_exponent.unwrap_or(THICKNESS_EXPONENT_D_E);
+    if !(k.is_finite() && (0.0..=1.0).contains(&k)) {
+        checks.error(
+            format!("{p}/thickness_exponent"),
+            format!("must lie in [0, 1], got {k}"),
+        );
+    }
+    let mut curve = SnCurve {
+        m1: c.m1,
+        log10_a1: c.log10_a1,
+        m2: None,
+        log10_a2: None,
+        knee_cycles: knee,
+        cutoff_mpa: c.cutoff_mpa,
+    };
+    match (c.m2, c.log10_a2) {
+        (None, None) => {}
+        (Some(m2), Some(a2)) => {
+            checks.positive_at_most(&format!("{p}/m2"), m2, 40.0);
+            checks.positive_at_most(&format!("{p}/log10_a2"), a2, 60.0);
+            if m2.is_finite() && m2 > 0.0 && c.m1.is_finite() && m2 < c.m1 {
+                checks.error(
+                    format!("{p}/m2"),
+                    format!("the slope beyond the knee must not be steeper than the first: m2 {m2} < m1 {}", c.m1),
+                );
+            }
+            curve.m2 = Some(m2);
+            curve.log10_a2 = Some(a2);
+            // The two slopes must meet at the knee (DNV's rounded tables do within 1e-3
+            // decades), or N(Δσ) would jump there.
+            let s_knee = curve.knee_mpa();
+            let gap = a2 - m2 * s_knee.log10() - knee.log10();
+            if s_knee.is_finite() && gap.is_finite() && gap.abs() > 0.02 {
+                checks.error(
+                    format!("{p}/log10_a2"),
+                    format!(
+                        "the second slope does not meet the first at the knee ({knee:e} cycles, {s_knee:.4} MPa): it gives log10 N = {:.4} there; log10_a2 = {:.4} would",
+                        a2 - m2 * s_knee.log10(),
+                        knee.log10() + m2 * s_knee.log10()
+                    ),
+                );
+            }
+        }
+        (Some(_), None) => checks.error(
+            format!("{p}/log10_a2"),
+            "a second slope `m2` needs its `log10_a2`",
+        ),
+        (None, Some(_)) => checks.error(format!("{p}/m2"), "`log10_a2` needs its slope `m2`"),
+    }
+    (curve, k)
+}
+
+fn resolve_extremes(
+    input: Option<&ExtremesInput>,
+    lifetime: bool,
+    checks: &mut Checks,
+) -> ExtremesSettings {
+    let p = "/inputs/extremes";
+    let default = ExtremesInput::default();
+    let e = input.unwrap_or(&default);
+    let duration = e.duration_s.unwrap_or(DEFAULT_DURATION_S);
+    checks.positive_at_most(&format!("{p}/duration_s"), duration, 1e8);
+    let quantiles = e.quantiles.clone().unwrap_or_else(|| vec![0.5, 0.9, 0.99]);
+    if quantiles.len() > MAX_QUANTILES {
+        checks.error(
+            format!("{p}/quantiles"),
+            format!(
+                "{} quantiles exceed the limit of {MAX_QUANTILES}",
+                quantiles.len()
+            ),
+        );
+    }
+    for (i, q) in quantiles.iter().enumerate() {
+        checks.open_range(&format!("{p}/quantiles/{i}"), *q, 0.0, 1.0);
+    }
+    let period = e.return_period_years.unwrap_or(50.0);
+    if e.return_period_years.is_some() && !lifetime {
+        checks.error(
+            format!("{p}/return_period_years"),
+            "return periods are long-term: they belong to process `lifetime`",
+        );
+    }
+    checks.positive_at_most(&format!("{p}/return_period_years"), period, 1e4);
+    ExtremesSettings {
+        duration_s: duration,
+        quantiles,
+        return_period_years: period,
+    }
+}
+
+/// Bending moment at a section.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct MomentDocument {
+    pub mean_n_m: f64,
+    pub std_n_m: f64,
+}
+
+/// A stress density.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct StressPdf {
+    pub stress_mpa: Vec<f64>,
+    /// 1/MPa.
+    pub density: Vec<f64>,
+}
+
+/// One-sided stress PSD on angular frequency.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct StressPsd {
+    pub omega_rad_per_s: Vec<f64>,
+    /// MPa²·s/rad.
+    pub psd_mpa2_s_per_rad: Vec<f64>,
+}
+
+/// Up-crossing rates of the stress.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct StressUpcrossing {
+    pub levels_mpa: Vec<f64>,
+    pub rate_per_s: Vec<f64>,
+}
+
+/// The outer-fibre fore-aft bending stress at a section (self-weight not included).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct StressDocument {
+    pub mean_mpa: f64,
+    pub std_mpa: f64,
+    pub pdf: StressPdf,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub psd: Option<StressPsd>,
+    pub upcrossing: StressUpcrossing,
+}
+
+/// The maximum stress in the short-term period.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SectionExtremes {
+    pub duration_s: f64,
+    pub stress_max_mpa: MaxDistribution,
+}
+
+/// One section's results.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SectionDocument {
+    pub height_m: f64,
+    pub diameter_m: f64,
+    pub thickness_m: f64,
+    /// (D/2)/I × 10⁻⁶: MPa per N·m of moment.
+    pub stress_per_moment_mpa_per_n_m: f64,
+    pub moment: MomentDocument,
+    pub stress: StressDocument,
+    pub fatigue: SectionFatigue,
+    pub extremes: SectionExtremes,
+}
+
+/// The maximum of the top displacement in the short-term period.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ExtremesDocument {
+    pub duration_s: f64,
+    pub displacement_max_m: MaxDistribution,
+}
+
+/// A section's results with its stress' crossing model (for the lifetime's long-term extremes).
+#[derive(Debug, Clone)]
+pub struct SectionResult {
+    pub document: SectionDocument,
+    pub crossing: CrossingModel,
+}
+
+/// The top displacement behind the long-term PDF and the displacement extremes.
+#[derive(Debug, Clone)]
+pub struct TopResult {
+    pub x_m: Vec<f64>,
+    pub density: Vec<f64>,
+    pub crossing: CrossingModel,
+    pub extremes: ExtremesDocument,
+}
+
+/// Everything one load case gives the sections.
+#[derive(Debug, Clone)]
+pub struct SectionsOutcome {
+    pub sections: Vec<SectionResult>,
+    pub top: TopResult,
+    pub warnings: Vec<String>,
+}
+
+/// The settings block results carry for sections.
+pub fn plan_settings(plan: &SectionPlan) -> serde_json::Value {
+    serde_json::json!({
+        "heights_m": plan.heights_m,
+        "modes": plan.modes,
+        "sn_curve": plan.sn_curve,
+        "curve": plan.fatigue.curve,
+        "scf": plan.fatigue.scf,
+        "thickness_exponent": plan.fatigue.thickness_exponent,
+        "thickness_reference_m": crate::fatigue::sn::REFERENCE_THICKNESS_M,
+        "wohler_exponent": plan.fatigue.wohler_exponent,
+        "reference_cycles": plan.fatigue.reference_cycles,
+        "del": "nominal stress range (no SCF, no thickness factor), 1 Hz convention: N_eq = T cycles per T seconds",
+        "damage": "Palmgren-Miner on nominal range x SCF x thickness factor",
+        "stress": "outer-fibre fore-aft bending stress M (D/2)/I; self-weight axial stress not included",
+        "extremes": plan.extremes,
+    })
+}
