@@ -96,6 +96,21 @@ impl MethodValues {
         }
     }
 
+    /// x / y per method present in both (absent where y is 0).
+    pub fn ratio(x: &Self, y: &Self) -> Self {
+        let f = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) if b != 0.0 => Some(a / b),
+            _ => None,
+        };
+        Self {
+            narrow_band: f(x.narrow_band, y.narrow_band),
+            dirlik: f(x.dirlik, y.dirlik),
+            tovo_benasciutti: f(x.tovo_benasciutti, y.tovo_benasciutti),
+            rainflow: f(x.rainflow, y.rainflow),
+            level_crossing: f(x.level_crossing, y.level_crossing),
+        }
+    }
+
     fn set(&mut self, method: &str, value: f64) {
         let slot = match method {
             "narrow_band" => &mut self.narrow_band,

@@ -132,7 +132,7 @@ impl CrossingModel {
 
     /// The level of largest rate (where the maximum's distribution starts) and a level far
     /// above any quantile asked of it.
-    fn search_range(&self) -> (f64, f64) {
+    pub fn search_range(&self) -> (f64, f64) {
         match self {
             Self::Gaussian { mean, std, .. } => (*mean, mean + 60.0 * std.abs()),
             Self::Tabulated { levels, rates_hz } => {

@@ -6,6 +6,7 @@
 pub mod assess;
 pub mod extremes;
 pub mod level_crossing;
+pub mod lifetime;
 pub mod rainflow;
 pub mod sn;
 pub mod spectral;

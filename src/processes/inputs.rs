@@ -653,7 +653,16 @@ pub fn resolve_sigma_v(
 
 /// Resolves a `wind` load; `default_hub_height_m` is the structure's.
 pub fn resolve_wind(wind: &WindInput, default_hub_height_m: f64, checks: &mut Checks) -> WindLoad {
-    let p = "/inputs/load/wind";
+    resolve_wind_at(wind, default_hub_height_m, "/inputs/load/wind", checks)
+}
+
+/// [`resolve_wind`] for a wind load at pointer `p` (a lifetime's load cases).
+pub fn resolve_wind_at(
+    wind: &WindInput,
+    default_hub_height_m: f64,
+    p: &str,
+    checks: &mut Checks,
+) -> WindLoad {
     checks.positive_at_most(
         &format!("{p}/v_ref_m_per_s"),
         wind.v_ref_m_per_s,

@@ -8,6 +8,7 @@ pub mod analytic;
 pub mod ar1_fit;
 pub mod documents;
 pub mod inputs;
+pub mod lifetime;
 pub mod modal;
 pub mod monte_carlo;
 pub mod pde;
@@ -180,6 +181,7 @@ static PROCESSES: &[&dyn Process] = &[
     &tower_drag::TowerDragProcess,
     &pde::PdeProcess,
     &monte_carlo::MonteCarloProcess,
+    &lifetime::LifetimeProcess,
 ];
 
 /// All processes, in the order `GET /processes` lists them.

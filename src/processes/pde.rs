@@ -516,6 +516,13 @@ impl Process for PdeProcess {
         json_schema::<PdeResults>()
     }
     fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
+        Ok(Box::new(PdeRun::prepare(inputs, limits)?))
+    }
+}
+
+impl PdeRun {
+    /// Parses and validates `inputs` of `pde` (for processes that run it per case).
+    pub fn prepare(inputs: &Value, limits: &Limits) -> Result<Self, ProcessError> {
         let raw: PdeInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let d = &raw.discretisation;
@@ -728,13 +735,13 @@ impl Process for PdeProcess {
             (Some(p), ResolvedStructure::Tower { model, mode }) => Some((p, model.clone(), *mode)),
             _ => None,
         };
-        Ok(Box::new(PdeRun {
+        Ok(PdeRun {
             plan,
             sections,
             warnings,
             structure_settings,
             force_settings,
-        }))
+        })
     }
 }
 
