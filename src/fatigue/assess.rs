@@ -215,14 +215,20 @@ impl SectionFatigue {
             ("dirlik", Method::Dirlik),
             ("tovo_benasciutti", Method::TovoBenasciutti),
         ] {
-            let cycles = spectral::cycle_rate_hz(method, m);
-            let damage = spectral::damage_rate(method, m, &settings.curve, factor);
-            let moment = spectral::range_moment_rate(method, m, settings.wohler_exponent);
+            let r = spectral::rates(
+                method,
+                m,
+                &settings.curve,
+                factor,
+                settings.wohler_exponent,
+            );
+            let (cycles, damage, moment) = (r.cycles_hz, r.damage_per_s, r.range_moment_per_s);
+            let shape = spectral::RangeDensity::new(method, m);
             let density = out
                 .range_pdf
                 .range_mpa
                 .iter()
-                .map(|s| spectral::range_rate_density(method, m, *s) / cycles)
+                .map(|s| shape.at(*s) / cycles)
                 .collect();
             out.record(name, cycles, damage, moment, settings, density);
         }

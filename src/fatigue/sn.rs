@@ -77,6 +77,60 @@ impl SnCurve {
     }
 }
 
+/// An S–N curve's damage 1/N with its constants worked out: 1/ā and integer slopes by
+/// multiplication.
+#[derive(Debug, Clone, Copy)]
+pub struct FastCurve {
+    inv_a1: f64,
+    m1: f64,
+    inv_a2: Option<f64>,
+    m2: f64,
+    knee_mpa: f64,
+    cutoff_mpa: f64,
+}
+
+impl FastCurve {
+    /// 1/N(Δσ), as [`SnCurve::damage`].
+    #[inline]
+    pub fn damage(&self, range_mpa: f64) -> f64 {
+        if range_mpa <= 0.0 || range_mpa <= self.cutoff_mpa {
+            return 0.0;
+        }
+        match self.inv_a2 {
+            Some(inv) if range_mpa < self.knee_mpa => inv * int_pow(range_mpa, self.m2),
+            _ => self.inv_a1 * int_pow(range_mpa, self.m1),
+        }
+    }
+}
+
+#[inline]
+fn int_pow(x: f64, m: f64) -> f64 {
+    if m.fract() == 0.0 && m.abs() <= 16.0 {
+        x.powi(m as i32)
+    } else {
+        x.powf(m)
+    }
+}
+
+impl SnCurve {
+    /// The same curve for many evaluations. The knee is where N = `knee_cycles` on the first
+    /// slope, as in [`SnCurve::cycles`].
+    pub fn fast(&self) -> FastCurve {
+        let (inv_a2, m2) = match (self.m2, self.log10_a2) {
+            (Some(m2), Some(a2)) => (Some(10f64.powf(-a2)), m2),
+            _ => (None, self.m1),
+        };
+        FastCurve {
+            inv_a1: 10f64.powf(-self.log10_a1),
+            m1: self.m1,
+            inv_a2,
+            m2,
+            knee_mpa: self.knee_mpa(),
+            cutoff_mpa: self.cutoff_mpa.unwrap_or(0.0),
+        }
+    }
+}
+
 /// The factor on nominal ranges of a wall `thickness_m` thick: (t/t_ref)^k above t_ref.
 pub fn thickness_factor(thickness_m: f64, exponent: f64) -> f64 {
     if thickness_m > REFERENCE_THICKNESS_M {

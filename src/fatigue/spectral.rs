@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use super::sn::SnCurve;
-use crate::model::quadrature::gauss_legendre_pieces;
+use crate::model::quadrature::{gauss_legendre_pieces, GAUSS_LEGENDRE_8};
 
 /// Spectral moments λ₀, λ₁, λ₂, λ₄ of a one-sided PSD on angular frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -101,60 +101,203 @@ fn dirlik_parameters(m: &Moments) -> (f64, f64, f64, f64, f64) {
 
 /// n(S): cycles per second per MPa of range S.
 pub fn range_rate_density(method: Method, m: &Moments, s: f64) -> f64 {
-    if s < 0.0 {
-        return 0.0;
-    }
-    match method {
-        Method::NarrowBand => m.zero_upcrossing_rate_hz() * rayleigh_range(s, m.l0),
-        Method::Dirlik => {
-            let (d1, d2, d3, q, r) = dirlik_parameters(m);
-            let sd = m.l0.sqrt();
-            let z = s / (2.0 * sd);
-            let p = d1 / q * (-z / q).exp()
-                + d2 * z / (r * r) * (-z * z / (2.0 * r * r)).exp()
-                + d3 * z * (-z * z / 2.0).exp();
-            m.peak_rate_hz() * p / (2.0 * sd)
+    RangeDensity::new(method, m).at(s)
+}
+
+/// A method's range density with its constants worked out once (the integrals evaluate it
+/// thousands of times).
+#[derive(Debug, Clone, Copy)]
+pub struct RangeDensity {
+    method: Method,
+    /// Rate and variance of the first Rayleigh term (NB, TB).
+    rate_a: f64,
+    var_a: f64,
+    /// Rate and variance of TB's second term.
+    rate_b: f64,
+    var_b: f64,
+    /// Dirlik: D₁/Q, D₂/R², D₃, 1/Q, 1/(2R²), and ν_p/(2σ), 1/(2σ).
+    dirlik: [f64; 7],
+}
+
+impl RangeDensity {
+    pub fn new(method: Method, m: &Moments) -> Self {
+        let mut out = Self {
+            method,
+            rate_a: 0.0,
+            var_a: m.l0,
+            rate_b: 0.0,
+            var_b: m.l0,
+            dirlik: [0.0; 7],
+        };
+        match method {
+            Method::NarrowBand => out.rate_a = m.zero_upcrossing_rate_hz(),
+            Method::TovoBenasciutti => {
+                let b = tovo_benasciutti_weight(m);
+                let a2 = m.alpha2();
+                out.rate_a = b * m.zero_upcrossing_rate_hz();
+                out.rate_b = (1.0 - b) * m.peak_rate_hz();
+                out.var_b = a2 * a2 * m.l0;
+            }
+            Method::Dirlik => {
+                let (d1, d2, d3, q, r) = dirlik_parameters(m);
+                let sd = m.l0.sqrt();
+                out.dirlik = [
+                    d1 / q,
+                    d2 / (r * r),
+                    d3,
+                    1.0 / q,
+                    1.0 / (2.0 * r * r),
+                    m.peak_rate_hz() / (2.0 * sd),
+                    1.0 / (2.0 * sd),
+                ];
+            }
         }
-        Method::TovoBenasciutti => {
-            let b = tovo_benasciutti_weight(m);
-            let a2 = m.alpha2();
-            b * m.zero_upcrossing_rate_hz() * rayleigh_range(s, m.l0)
-                + (1.0 - b) * m.peak_rate_hz() * rayleigh_range(s, a2 * a2 * m.l0)
+        out
+    }
+
+    /// n(S), cycles per second per MPa.
+    #[inline]
+    pub fn at(&self, s: f64) -> f64 {
+        if s < 0.0 {
+            return 0.0;
+        }
+        match self.method {
+            Method::NarrowBand => self.rate_a * rayleigh_range(s, self.var_a),
+            Method::TovoBenasciutti => {
+                let first = if self.rate_a > 0.0 {
+                    self.rate_a * rayleigh_range(s, self.var_a)
+                } else {
+                    0.0
+                };
+                let second = if self.rate_b > 0.0 {
+                    self.rate_b * rayleigh_range(s, self.var_b)
+                } else {
+                    0.0
+                };
+                first + second
+            }
+            Method::Dirlik => {
+                let [a, b, d3, iq, ir2, scale, iz] = self.dirlik;
+                let z = s * iz;
+                let p = a * (-z * iq).exp() + b * z * (-z * z * ir2).exp() + d3 * z * (-0.5 * z * z).exp();
+                scale * p
+            }
         }
     }
 }
 
-/// ∫₀^∞ n(S) g(S) dS by eight-point Gauss–Legendre on pieces of σ/4, split at `breaks` (the
-/// S–N knee and cut-off), out to where the densities are below 1e-30 of their peak.
-fn integrate(method: Method, m: &Moments, breaks: &[f64], g: impl Fn(f64) -> f64) -> f64 {
+/// Cycle rate, damage rate and range-moment rate of one method, from one pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpectralRates {
+    pub cycles_hz: f64,
+    pub damage_per_s: f64,
+    pub range_moment_per_s: f64,
+}
+
+/// ∫ n, ∫ n/N(factor·S) and ∫ n S^m in one pass over the same nodes (split at the knee and
+/// cut-off).
+pub fn rates(
+    method: Method,
+    m: &Moments,
+    curve: &SnCurve,
+    factor: f64,
+    wohler_exponent: f64,
+) -> SpectralRates {
+    let mut breaks = vec![curve.knee_mpa() / factor];
+    if let Some(c) = curve.cutoff_mpa {
+        breaks.push(c / factor);
+    }
+    let density = RangeDensity::new(method, m);
+    let Some(edges) = edges(method, m, &breaks) else {
+        return SpectralRates {
+            cycles_hz: 0.0,
+            damage_per_s: 0.0,
+            range_moment_per_s: 0.0,
+        };
+    };
+    let fast = curve.fast();
+    let power = Power::new(wohler_exponent);
+    let (mut n, mut d, mut r) = (0.0, 0.0, 0.0);
+    for w in edges.windows(2) {
+        let (mid, half) = (0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]));
+        for (x, wt) in GAUSS_LEGENDRE_8.iter() {
+            let s = mid + half * x;
+            let f = wt * half * density.at(s);
+            n += f;
+            d += f * fast.damage(s * factor);
+            r += f * power.of(s);
+        }
+    }
+    SpectralRates {
+        cycles_hz: n,
+        damage_per_s: d,
+        range_moment_per_s: r,
+    }
+}
+
+/// x^m, by multiplication for small integer m.
+#[derive(Debug, Clone, Copy)]
+struct Power {
+    m: f64,
+    integer: Option<i32>,
+}
+
+impl Power {
+    fn new(m: f64) -> Self {
+        let integer = (m.fract() == 0.0 && m.abs() <= 16.0).then_some(m as i32);
+        Self { m, integer }
+    }
+    #[inline]
+    fn of(&self, x: f64) -> f64 {
+        match self.integer {
+            Some(k) => x.powi(k),
+            None => x.powf(self.m),
+        }
+    }
+}
+
+/// The pieces of the range integrals: σ/4 wide, split at `breaks` (the S–N knee and cut-off),
+/// out to where the densities are below 1e-30 of their peak (`None` for a zero spectrum).
+fn edges(method: Method, m: &Moments, breaks: &[f64]) -> Option<Vec<f64>> {
     let sd = m.l0.sqrt();
     if !(sd > 0.0 && sd.is_finite()) {
-        return 0.0;
+        return None;
     }
-    // Dirlik's exponential term decays as e^{−S/(2σQ)} (where it has weight); the Gaussian
-    // terms by 12σ. At most 4 000 pieces, whatever Q is.
-    let reach = match method {
-        Method::Dirlik => {
-            let (d1, _, _, q, _) = dirlik_parameters(m);
-            let exponential = if d1 > 1e-9 && q.is_finite() {
-                70.0 * q
-            } else {
-                0.0
-            };
-            2.0 * sd * exponential.clamp(12.0, 1000.0)
+    // The Rayleigh terms e^{−S²/8σ²} have left e^{−32} by 16σ: pieces of σ/2 there (against
+    // σ/4 out to 24σ, tower damages and DELs move by 2e-9). Dirlik's exponential term decays as
+    // e^{−S/(2σQ)}: beyond, where it has weight, pieces of 4σQ (two e-folds) out to 140σQ. At
+    // most 4 000 pieces, whatever Q is.
+    let gaussian = 16.0 * sd;
+    let mut edges: Vec<f64> = (0..=32).map(|k| gaussian * k as f64 / 32.0).collect();
+    if method == Method::Dirlik {
+        let (d1, _, _, q, _) = dirlik_parameters(m);
+        if d1 > 1e-9 && q.is_finite() && q > 0.0 {
+            let reach = (140.0 * sd * q).min(2000.0 * sd);
+            let step = (4.0 * sd * q).max((reach - gaussian) / 3900.0);
+            let mut s = gaussian + step;
+            while s < reach {
+                edges.push(s);
+                s += step;
+            }
+            if reach > gaussian {
+                edges.push(reach);
+            }
         }
-        _ => 2.0 * sd * 12.0,
-    };
-    let mut edges: Vec<f64> = vec![0.0];
-    let step = (0.25 * sd).max(reach / 4000.0);
-    let mut s = step;
-    while s < reach {
-        edges.push(s);
-        s += step;
     }
-    edges.push(reach);
+    let reach = *edges.last().expect("edges");
     edges.extend(breaks.iter().copied().filter(|b| *b > 0.0 && *b < reach));
-    gauss_legendre_pieces(edges, |s| range_rate_density(method, m, s) * g(s))
+    edges.sort_by(f64::total_cmp);
+    edges.dedup();
+    Some(edges)
+}
+
+/// ∫₀^∞ n(S) g(S) dS by eight-point Gauss–Legendre on the pieces of [`edges`].
+fn integrate(method: Method, m: &Moments, breaks: &[f64], g: impl Fn(f64) -> f64) -> f64 {
+    let density = RangeDensity::new(method, m);
+    match edges(method, m, breaks) {
+        Some(e) => gauss_legendre_pieces(e, |s| density.at(s) * g(s)),
+        None => 0.0,
+    }
 }
 
 /// Cycles per second of all ranges.

@@ -47,7 +47,11 @@ impl Kaimal {
     /// S_v(f) = 4σ²(L/V)/(1 + 6fL/V)^(5/3), one-sided, (m/s)²/Hz; ∫S df = σ².
     pub fn psd_per_hz(&self, frequency_hz: f64) -> f64 {
         let lv = self.length_scale_m / self.mean_speed_m_per_s;
-        4.0 * self.sigma_v_m_per_s.powi(2) * lv / (1.0 + 6.0 * frequency_hz * lv).powf(5.0 / 3.0)
+        // x^(5/3) as x·∛x² (cbrt is several times cheaper than powf; the spectral integrals
+        // evaluate this thousands of times).
+        let x = 1.0 + 6.0 * frequency_hz * lv;
+        let c = x.cbrt();
+        4.0 * self.sigma_v_m_per_s.powi(2) * lv / (x * c * c)
     }
 
     /// The same per rad/s: S(ω) = S(f = ω/2π)/(2π).

@@ -15,7 +15,8 @@ use utoipa::ToSchema;
 use super::analytic::ForceSpec;
 use super::inputs::{
     hub_height_of, resolve_structure, resolve_time_step, resolve_wind_at, resolved,
-    DiscretisationInput, ResolvedStructure, StiffnessRoute, StructureInput, WindInput, WindLoad,
+    DiscretisationInput, ResolvedStructure, StiffnessRoute, StructureInput, TowerAnalysis,
+    WindInput, WindLoad,
 };
 use super::monte_carlo::McRun;
 use super::pde::PdeRun;
@@ -727,20 +728,26 @@ impl Progress for CaseProgress<'_> {
 }
 
 impl LifetimeRun {
-    fn solve_case(&self, k: usize, progress: &dyn Progress) -> Result<SectionsOutcome, ProcessError> {
+    fn solve_case(
+        &self,
+        k: usize,
+        analysis: Option<&TowerAnalysis>,
+        progress: &dyn Progress,
+    ) -> Result<SectionsOutcome, ProcessError> {
         let case = &self.cases[k];
         match &self.runners[k] {
             Runner::Analytic => {
-                let ResolvedStructure::Tower { model, .. } = &self.structure else {
+                let (ResolvedStructure::Tower { model, .. }, Some(analysis)) =
+                    (&self.structure, analysis)
+                else {
                     return Err(ProcessError::field("/inputs/structure/sdof", "needs a tower"));
                 };
-                let analysis = model.analyse()?;
                 let spec = ForceSpec::Wind {
                     wind: case.wind,
                     time_step_s: self.time_step_s,
                 };
                 let (mean, spectrum, _) = spec.spectrum()?;
-                Ok(analytic_sections(model, &analysis, &self.plan, mean, spectrum)?)
+                Ok(analytic_sections(model, analysis, &self.plan, mean, spectrum)?)
             }
             Runner::MonteCarlo(run) => run
                 .solve(progress)?
@@ -766,6 +773,13 @@ impl Prepared for LifetimeRun {
         let total = operating.len();
         let done = AtomicUsize::new(0);
         progress.report(0.0, &format!("{total} load cases"));
+        // The modal analysis once, for the analytic route's cases.
+        let analysis = match (&self.structure, self.method) {
+            (ResolvedStructure::Tower { model, .. }, LifetimeMethod::Analytic) => {
+                Some(model.analyse()?)
+            }
+            _ => None,
+        };
         let outcomes: Vec<Result<SectionsOutcome, ProcessError>> = operating
             .par_iter()
             .map(|k| {
@@ -779,7 +793,7 @@ impl Prepared for LifetimeRun {
                     total,
                     label: format!("load case at {} m/s", case.wind.v_ref_m_per_s),
                 };
-                let o = self.solve_case(*k, &sub);
+                let o = self.solve_case(*k, analysis.as_ref(), &sub);
                 let n = done.fetch_add(1, Ordering::SeqCst) + 1;
                 progress.report(
                     0.95 * n as f64 / total as f64,

@@ -134,7 +134,7 @@ pub fn analytic_sections(
         })
         .collect();
     let config = QuadratureConfig {
-        relative_tolerance: 1e-8,
+        relative_tolerance: 1e-6,
         ..QuadratureConfig::default()
     };
     let cross = modal_cross_moments(&loads, config)?;
