@@ -33,12 +33,14 @@ fn main() {
         .num_threads(1)
         .build()
         .unwrap();
-    // `cargo bench --bench fatigue -- rainflow` runs only part 2 (without the baseline).
+    // `cargo bench --bench fatigue -- rainflow` runs only part 2 (without the baseline),
+    // `-- analytic` only part 1.
     let only_rainflow = std::env::args().any(|a| a == "rainflow");
     if only_rainflow {
         rainflow_part(&one, false);
         return;
     }
+    let only_analytic = std::env::args().any(|a| a == "analytic");
     // 1. Analytic lifetime, one core.
     let inputs = lifetime("analytic");
     let mut times = Vec::new();
@@ -64,11 +66,18 @@ fn main() {
     );
     println!(
         "  base: lifetime damage Dirlik {:.3}, DEL(m 4, 10⁷) {:.2} MPa, 50-year stress {:.1} MPa",
-        base["lifetime_damage"]["dirlik"].as_f64().unwrap_or(f64::NAN),
-        base["lifetime_del_mpa"]["dirlik"].as_f64().unwrap_or(f64::NAN),
+        base["lifetime_damage"]["dirlik"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        base["lifetime_del_mpa"]["dirlik"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
         base["extreme_stress_mpa"].as_f64().unwrap_or(f64::NAN)
     );
 
+    if only_analytic {
+        return;
+    }
     rainflow_part(&one, true);
     monte_carlo_part();
 }
@@ -158,7 +167,11 @@ fn monte_carlo_part() {
         "  median {:.2} s of {} runs; base: lifetime damage rainflow {:.3}, DEL {:.2} MPa",
         median(mc),
         3,
-        base["lifetime_damage"]["rainflow"].as_f64().unwrap_or(f64::NAN),
-        base["lifetime_del_mpa"]["rainflow"].as_f64().unwrap_or(f64::NAN)
+        base["lifetime_damage"]["rainflow"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        base["lifetime_del_mpa"]["rainflow"]
+            .as_f64()
+            .unwrap_or(f64::NAN)
     );
 }

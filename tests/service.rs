@@ -42,6 +42,12 @@ fn cases() -> Vec<(&'static str, Value)> {
                               "load": {"ar1": {"mean_n": 30, "phi": 0.7, "noise_variance_n2": 12.75}},
                               "discretisation": {"duration_s": 600, "realisations": 3, "seed": 11}}}),
         ),
+        (
+            "lifetime",
+            json!({"inputs": {"structure": {"tower": "nrel5mw-thesis"},
+                              "load_cases": [{"v_ref_m_per_s": 8}, {"v_ref_m_per_s": 12}],
+                              "sections": {"heights_m": [0.0, 43.8]}}}),
+        ),
     ]
 }
 

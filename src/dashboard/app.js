@@ -81,6 +81,34 @@ const PRESETS = [
       { pointer: "/load/tower_drag/drag_coefficient", label: "Drag coefficient", unit: "–", range: "0 < C_D ≤ 10", step: 0.05 }],
   },
   {
+    id: "lifetime-base", title: "NREL 5-MW, 20-year fatigue at the base (IEC class B, Rayleigh 10 m/s)", processes: ["lifetime"],
+    inputs: { structure: { tower: "nrel5mw-thesis" }, wind_distribution: { rayleigh: { mean_m_per_s: 10 } },
+      operating_range_m_per_s: [3, 25], design_life_years: 20, availability: 1, method: "analytic",
+      fatigue: { sn_curve: "dnv-d", scf: 1, wohler_exponent: 4 }, extremes: { return_period_years: 50 } },
+    fields: [
+      { pointer: "/wind_distribution/rayleigh/mean_m_per_s", label: "Mean wind at hub (Rayleigh)", unit: "m/s", range: "0 < V_ave ≤ 50 (IEC I 10, II 8.5, III 7.5)" },
+      { pointer: "/operating_range_m_per_s", label: "Operating range (cut-in, cut-out)", unit: "m/s", kind: "list", range: "0 ≤ cut-in < cut-out ≤ 100" },
+      { pointer: "/design_life_years", label: "Design life", unit: "years", range: "0 < T ≤ 200" },
+      { pointer: "/availability", label: "Availability", unit: "–", range: "0 < a ≤ 1", step: 0.01 },
+      { pointer: "/method", label: "Route per load case", unit: "", kind: "select", options: ["analytic", "monte-carlo", "pde"] },
+      { pointer: "/fatigue/sn_curve", label: "S–N curve (DNV-RP-C203, in air)", unit: "", kind: "select", options: ["dnv-d", "dnv-e"] },
+      { pointer: "/fatigue/scf", label: "Stress concentration factor", unit: "–", range: "0 < SCF ≤ 20", step: 0.05 },
+      { pointer: "/fatigue/wohler_exponent", label: "DEL Wöhler exponent m", unit: "–", range: "0 < m ≤ 20", step: 1 },
+      { pointer: "/extremes/return_period_years", label: "Return period", unit: "years", range: "0 < T_R ≤ 10000" }],
+  },
+  {
+    id: "tower-sections", title: "Tower sections: stress, fatigue and 10-minute extremes (one load case)", processes: ["analytic", "monte-carlo", "pde"],
+    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 12, turbulence_class: "B" } },
+      sections: { heights_m: [0, 21.9, 43.8, 65.7] }, fatigue: { sn_curve: "dnv-d", scf: 1 }, extremes: { duration_s: 600, quantiles: [0.5, 0.9, 0.99] } },
+    fields: [
+      { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
+      { pointer: "/sections/heights_m", label: "Section heights", unit: "m", kind: "list", range: "0 … 87.6 (the tower's height)" },
+      { pointer: "/structure/modes", label: "Superposed modes (analytic, Monte Carlo)", unit: "–", kind: "list", range: "1 … 20, default 1, 2, 3" },
+      { pointer: "/fatigue/sn_curve", label: "S–N curve (DNV-RP-C203, in air)", unit: "", kind: "select", options: ["dnv-d", "dnv-e"] },
+      { pointer: "/fatigue/scf", label: "Stress concentration factor", unit: "–", range: "0 < SCF ≤ 20", step: 0.05 },
+      { pointer: "/extremes/duration_s", label: "Short-term period", unit: "s", range: "0 < T ≤ 1e8 (default 600)" }],
+  },
+  {
     id: "modal", title: "Modal analysis of the tower", processes: ["modal"],
     inputs: { structure: { tower: "nrel5mw-thesis" }, discretisation: { dofs: 20, stiffness: "beam-fe", elements: 40 } },
     fields: [
@@ -112,6 +140,10 @@ const PROCESS_FIELDS = {
     { pointer: "/discretisation/transient_s", label: "Transient discarded", unit: "s", range: "≥ 0 (default 60)" },
     { pointer: "/discretisation/realisations", label: "Realisations", unit: "–", range: "1 … 10000 (default 1)", step: 1 },
     { pointer: "/discretisation/seed", label: "Seed", unit: "–", range: "integer ≥ 0 (default 1)", step: 1 },
+  ],
+  lifetime: [
+    { pointer: "/discretisation/duration_s", label: "Monte Carlo record per realisation", unit: "s", range: "> 0 (default 600; monte-carlo route only)" },
+    { pointer: "/discretisation/realisations", label: "Monte Carlo realisations per case", unit: "–", range: "1 … 10000 (default 6; monte-carlo route only)", step: 1 },
   ],
   analytic: [
     { pointer: "/options/grid_points", label: "PDF points", unit: "–", range: "2 … 20001 (default 201)", step: 1 },
@@ -338,7 +370,8 @@ function linePlot(title, xLabel, yLabel, x, series, opts = {}) {
   const u = new uPlot({
     width, height: 240, scales: { x: { time: false }, y: opts.logY ? { distr: 3 } : {} },
     axes: [{ label: xLabel }, { label: yLabel, size: 70, values: opts.logY ? (u, vals) => vals.map((v) => (v == null ? "" : v.toExponential(0))) : undefined }],
-    series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.label, stroke: COLORS[i % COLORS.length], width: 1.6, dash: s.dash }))],
+    series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.label, stroke: COLORS[i % COLORS.length], width: 1.6, dash: s.dash,
+      points: opts.bars ? { show: true, size: 7 } : undefined }))],
   }, data, box);
   box.dataset.plot = title;
   return box;
@@ -353,11 +386,19 @@ function viridis(t) {
   return stops[i].map((c, k) => Math.round(c + f * (stops[i + 1][k] - c)));
 }
 
+function ticks(lo, hi, n = 5) {
+  const span = hi - lo, raw = span / n, mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((k) => k * mag).find((k) => span / k <= n) || raw;
+  const out = [];
+  for (let t = Math.ceil(lo / step) * step; t <= hi + 1e-12 * span; t += step) out.push(Math.abs(t) < 1e-12 * span ? 0 : t);
+  return out;
+}
+
 function heatmap(joint) {
   const nx = joint.x_m.length, nv = joint.v_m_per_s.length;
   const box = el("div", { class: "plot" }, el("h3", {}, "Joint PDF f(x, ẋ)"));
-  const pad = 46, w = 420, h = 300;
-  const c = el("canvas", { width: String(w + pad + 10), height: String(h + pad), class: "heat", role: "img", "aria-label": "joint probability density of displacement and velocity" });
+  const left = 64, bottom = 40, w = 400, h = 280, bar = 14, right = 90;
+  const c = el("canvas", { width: String(left + w + right), height: String(h + bottom + 8), class: "heat", role: "img", "aria-label": "joint probability density of displacement and velocity, with axis ticks and a colour scale" });
   const ctx = c.getContext("2d");
   let max = 0;
   for (const row of joint.density) for (const d of row) max = Math.max(max, d);
@@ -368,14 +409,100 @@ function heatmap(joint) {
     const o = 4 * (py * w + px);
     img.data[o] = r; img.data[o + 1] = g; img.data[o + 2] = b; img.data[o + 3] = 255;
   }
-  ctx.putImageData(img, pad, 0);
-  ctx.fillStyle = "#1b1f24"; ctx.font = "11px system-ui";
-  ctx.fillText(`x [m]: ${joint.x_m[0].toPrecision(3)} … ${joint.x_m[nx - 1].toPrecision(3)}`, pad, h + 16);
-  ctx.save(); ctx.translate(12, h); ctx.rotate(-Math.PI / 2);
-  ctx.fillText(`ẋ [m/s]: ${joint.v_m_per_s[0].toPrecision(3)} … ${joint.v_m_per_s[nv - 1].toPrecision(3)}`, 0, 0);
+  ctx.putImageData(img, left, 4);
+  ctx.fillStyle = "#1b1f24"; ctx.strokeStyle = "#1b1f24"; ctx.font = "11px system-ui";
+  const [x0, x1] = [joint.x_m[0], joint.x_m[nx - 1]], [v0, v1] = [joint.v_m_per_s[0], joint.v_m_per_s[nv - 1]];
+  const fmt = (t) => Math.abs(t) >= 1e4 || (Math.abs(t) < 1e-2 && t !== 0) ? t.toExponential(1) : String(Number(t.toPrecision(3)));
+  ctx.textAlign = "center";
+  for (const t of ticks(x0, x1)) {
+    const px = left + (t - x0) / (x1 - x0) * w;
+    ctx.beginPath(); ctx.moveTo(px, h + 4); ctx.lineTo(px, h + 9); ctx.stroke();
+    ctx.fillText(fmt(t), px, h + 21);
+  }
+  ctx.fillText("x [m]", left + w / 2, h + 36);
+  ctx.textAlign = "right";
+  for (const t of ticks(v0, v1)) {
+    const py = 4 + (1 - (t - v0) / (v1 - v0)) * h;
+    ctx.beginPath(); ctx.moveTo(left - 5, py); ctx.lineTo(left, py); ctx.stroke();
+    ctx.fillText(fmt(t), left - 7, py + 4);
+  }
+  ctx.save(); ctx.translate(12, 4 + h / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = "center";
+  ctx.fillText("ẋ [m/s]", 0, 0);
+  ctx.restore();
+  // Colour scale: density from 0 to its maximum, 1/(m²/s).
+  const bx = left + w + 12;
+  for (let py = 0; py < h; py++) {
+    const [r, g, b] = viridis(1 - py / h);
+    ctx.fillStyle = `rgb(${r},${g},${b})`; ctx.fillRect(bx, 4 + py, bar, 1);
+  }
+  ctx.fillStyle = "#1b1f24"; ctx.textAlign = "left";
+  for (const t of ticks(0, max, 4)) {
+    const py = 4 + (1 - t / max) * h;
+    ctx.fillText(fmt(t), bx + bar + 4, py + 4);
+  }
+  ctx.save(); ctx.translate(bx + bar + 4 + 58, 4 + h / 2); ctx.rotate(-Math.PI / 2); ctx.textAlign = "center";
+  ctx.fillText("f [1/(m²/s)]", 0, 0);
   ctx.restore();
   box.append(c);
   return box;
+}
+
+const METHODS = [["narrow_band", "narrow-band"], ["dirlik", "Dirlik"], ["tovo_benasciutti", "Tovo–Benasciutti"], ["rainflow", "rainflow"], ["level_crossing", "level crossing"]];
+const present = (obj) => METHODS.filter(([k]) => obj && obj[k] != null);
+
+// Sections of one load case: stress σ and the 10-minute maximum along the tower, each method's
+// damage, and the range PDFs and stress PSD of the lowest section.
+function sectionsView(r, box, plots) {
+  const s = r.sections;
+  const z = s.map((q) => q.height_m);
+  const base = s[0];
+  const methods = present(base.fatigue.damage_per_hour);
+  const rows = [["section height [m]", base.height_m], ["mean stress [MPa]", base.stress.mean_mpa], ["stress σ [MPa]", base.stress.std_mpa]];
+  if (base.fatigue.irregularity_factor != null) rows.push(["irregularity factor α₂", base.fatigue.irregularity_factor]);
+  for (const [k, name] of methods) rows.push([`damage per hour, ${name}`, base.fatigue.damage_per_hour[k].toExponential(3)], [`DEL (1 Hz) ${name} [MPa]`, base.fatigue.del_mpa[k]]);
+  rows.push([`median ${base.extremes.duration_s} s maximum [MPa] (${base.extremes.stress_max_mpa.method})`, base.extremes.stress_max_mpa.median]);
+  if (r.extremes) rows.push(["median maximum top displacement [m]", r.extremes.displacement_max_m.median]);
+  box.append(table(rows));
+  if (s.length > 1) {
+    plots.append(linePlot("Stress along the tower", "height [m]", "σ [MPa]", z, [
+      { label: "mean", y: s.map((q) => q.stress.mean_mpa) }, { label: "std", y: s.map((q) => q.stress.std_mpa) },
+      { label: `median ${base.extremes.duration_s} s max`, y: s.map((q) => q.extremes.stress_max_mpa.median) }]));
+    plots.append(linePlot("Damage per hour along the tower", "height [m]", "damage / h", z,
+      methods.map(([k, name]) => ({ label: name, y: s.map((q) => Math.max(q.fatigue.damage_per_hour[k], 1e-300)) })), { logY: true }));
+  }
+  const rp = base.fatigue.range_pdf;
+  const withPdf = present(rp.density).filter(([k]) => rp.density[k].length === rp.range_mpa.length);
+  if (withPdf.length) plots.append(linePlot(`Range PDF at ${base.height_m} m`, "ΔS [MPa]", "f(ΔS) [1/MPa]", rp.range_mpa, withPdf.map(([k, name]) => ({ label: name, y: rp.density[k] }))));
+  if (base.stress.psd) {
+    const p = base.stress.psd;
+    plots.append(linePlot(`Stress PSD at ${base.height_m} m`, "ω [rad/s]", "S [MPa²·s/rad]", p.omega_rad_per_s, [{ label: "S_σ(ω)", y: p.psd_mpa2_s_per_rad.map((v) => Math.max(v, 1e-300)) }], { logY: true }));
+  }
+  if (base.stress.pdf.stress_mpa.length) plots.append(linePlot(`Stress PDF at ${base.height_m} m`, "σ [MPa]", "f(σ) [1/MPa]", base.stress.pdf.stress_mpa, [{ label: "f(σ)", y: base.stress.pdf.density }]));
+}
+
+// The lifetime: σ and DEL against wind speed, each case's share of the damage, lifetime damage
+// and extreme stress along the tower, the long-term PDF.
+function lifetimeView(r, box, plots) {
+  const cases = r.load_cases.filter((c) => c.operating);
+  const v = cases.map((c) => c.v_ref_m_per_s);
+  const base = r.sections[0];
+  const methods = present(base.lifetime_damage);
+  const rows = [["route", r.method], ["operating fraction", r.coverage.operating_fraction], ["not covered fraction", r.coverage.not_covered_fraction],
+    [`section height [m]`, base.height_m]];
+  for (const [k, name] of methods) rows.push([`lifetime damage, ${name}`, base.lifetime_damage[k]], [`fatigue life, ${name} [years]`, base.fatigue_life_years[k] ?? "∞"], [`lifetime DEL ${name} [MPa]`, base.lifetime_del_mpa[k]]);
+  rows.push([`${r.extremes.return_period_years}-year stress [MPa]`, base.extreme_stress_mpa], [`${r.extremes.return_period_years}-year top displacement [m]`, r.extremes.displacement_m]);
+  box.append(table(rows));
+  if (r.warnings && r.warnings.length) box.append(el("p", { class: "problem", role: "note" }, r.warnings.join("\n")));
+  plots.append(linePlot(`Stress σ against wind speed (${base.height_m} m)`, "V [m/s]", "σ [MPa]", v, [{ label: "σ", y: cases.map((c) => c.sections[0].std_mpa) }]));
+  plots.append(linePlot(`DEL (1 Hz) against wind speed (${base.height_m} m)`, "V [m/s]", "DEL [MPa]", v, methods.map(([k, name]) => ({ label: name, y: cases.map((c) => c.sections[0].del_mpa[k]) }))));
+  const shares = r.load_cases.map((c, i) => [c, base.contributions[i]]).filter(([c]) => c.operating);
+  plots.append(linePlot(`Damage contribution per load case (${base.height_m} m)`, "V [m/s]", "share of lifetime damage", v,
+    methods.map(([k, name]) => ({ label: name, y: shares.map(([, q]) => q[k] ?? 0) })), { bars: true }));
+  const z = r.sections.map((q) => q.height_m);
+  plots.append(linePlot("Lifetime damage along the tower", "height [m]", "damage", z,
+    methods.map(([k, name]) => ({ label: name, y: r.sections.map((q) => Math.max(q.lifetime_damage[k], 1e-300)) })), { logY: true }));
+  plots.append(linePlot(`${r.extremes.return_period_years}-year stress along the tower`, "height [m]", "σ [MPa]", z, [{ label: "return level", y: r.sections.map((q) => q.extreme_stress_mpa) }]));
+  plots.append(linePlot("Long-term PDF of the top displacement", "x [m]", "f(x) [1/m]", r.long_term_pdf.x_m, [{ label: "mixture over the load cases", y: r.long_term_pdf.density }]));
 }
 
 // The transient: the x-marginal at the time the slider picks (with the exact Gaussian of that
@@ -473,6 +600,9 @@ function renderResults() {
       const h = r.convergence.residual_history;
       plots.append(linePlot("PDE convergence", "iteration", "residual", h.map((p) => p[0]), [{ label: "residual", y: h.map((p) => Math.max(p[1], 1e-300)) }], { logY: true }));
     }
+    if (r.sections && r.sections.length) sectionsView(r, box, plots);
+  } else if (r.process === "lifetime") {
+    lifetimeView(r, box, plots);
   } else if (r.process === "modal") {
     box.append(table(r.modes.slice(0, 6).map((m) => [`mode ${m.mode}`, `${m.frequency_hz.toFixed(4)} Hz, M̃ = ${m.modal_mass_kg.toFixed(1)} kg, K̃ = ${m.modal_stiffness_n_per_m.toExponential(5)} N/m`])));
     if (r.warnings.length) box.append(el("p", { class: "problem" }, r.warnings.join("\n")));

@@ -198,8 +198,14 @@ impl SectionFatigue {
         }
     }
 
-    /// From the spectral moments of the nominal stress: narrow-band, Dirlik and TB.
-    pub fn spectral(m: &Moments, settings: &FatigueSettings, thickness_m: f64) -> Self {
+    /// From the spectral moments of the nominal stress: narrow-band, Dirlik and TB (range PDFs
+    /// only `with_pdfs`).
+    pub fn spectral(
+        m: &Moments,
+        settings: &FatigueSettings,
+        thickness_m: f64,
+        with_pdfs: bool,
+    ) -> Self {
         let sd = m.l0.sqrt();
         let mut out = Self::new(
             Some(finite_or_zero(m.alpha2())),
@@ -215,21 +221,18 @@ impl SectionFatigue {
             ("dirlik", Method::Dirlik),
             ("tovo_benasciutti", Method::TovoBenasciutti),
         ] {
-            let r = spectral::rates(
-                method,
-                m,
-                &settings.curve,
-                factor,
-                settings.wohler_exponent,
-            );
+            let r = spectral::rates(method, m, &settings.curve, factor, settings.wohler_exponent);
             let (cycles, damage, moment) = (r.cycles_hz, r.damage_per_s, r.range_moment_per_s);
             let shape = spectral::RangeDensity::new(method, m);
-            let density = out
-                .range_pdf
-                .range_mpa
-                .iter()
-                .map(|s| shape.at(*s) / cycles)
-                .collect();
+            let density = if with_pdfs {
+                out.range_pdf
+                    .range_mpa
+                    .iter()
+                    .map(|s| shape.at(*s) / cycles)
+                    .collect()
+            } else {
+                Vec::new()
+            };
             out.record(name, cycles, damage, moment, settings, density);
         }
         out

@@ -183,6 +183,18 @@ impl CrossingModel {
     pub fn max_distribution(&self, duration_s: f64, quantiles: &[f64]) -> MaxDistribution {
         MaxDistribution {
             mean: self.expected_max(duration_s),
+            ..self.max_distribution_without_mean(duration_s, quantiles)
+        }
+    }
+
+    /// [`Self::max_distribution`] with its mean left NaN (the integral skipped).
+    pub fn max_distribution_without_mean(
+        &self,
+        duration_s: f64,
+        quantiles: &[f64],
+    ) -> MaxDistribution {
+        MaxDistribution {
+            mean: f64::NAN,
             median: self.max_quantile(duration_s, 0.5),
             quantiles: quantiles
                 .iter()

@@ -42,7 +42,8 @@ pub fn lifetime_del(
     let m = wohler_exponent;
     let rates: Vec<MethodValues> = del_1hz.iter().map(|d| d.map(|x| Some(x.powf(m)))).collect();
     let seconds = design_life_years * SECONDS_PER_YEAR * availability;
-    weighted_sum(probabilities, &rates).map(|r| Some((seconds * r / reference_cycles).powf(1.0 / m)))
+    weighted_sum(probabilities, &rates)
+        .map(|r| Some((seconds * r / reference_cycles).powf(1.0 / m)))
 }
 
 /// The mixture Σ w_k f_k / Σ w_k of densities tabulated on their own grids (linear between

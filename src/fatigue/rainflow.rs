@@ -229,7 +229,9 @@ mod tests {
         let mut y = 0.0;
         let series: Vec<f64> = (0..20_000)
             .map(|i| {
-                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 let u = (state >> 11) as f64 / (1u64 << 53) as f64;
                 if i % 97 != 0 {
                     y += (u - 0.48) * 3.0;

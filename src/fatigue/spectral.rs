@@ -179,7 +179,9 @@ impl RangeDensity {
             Method::Dirlik => {
                 let [a, b, d3, iq, ir2, scale, iz] = self.dirlik;
                 let z = s * iz;
-                let p = a * (-z * iq).exp() + b * z * (-z * z * ir2).exp() + d3 * z * (-0.5 * z * z).exp();
+                let p = a * (-z * iq).exp()
+                    + b * z * (-z * z * ir2).exp()
+                    + d3 * z * (-0.5 * z * z).exp();
                 scale * p
             }
         }

@@ -472,7 +472,8 @@ impl Prepared for AnalyticRun {
             (Some(plan), ResolvedStructure::Tower { model, .. }) => {
                 progress.report(0.8, "sections");
                 let analysis = model.analyse()?;
-                let outcome = analytic_sections(model, &analysis, plan, mean_force_n, spectrum)?;
+                let outcome =
+                    analytic_sections(model, &analysis, plan, mean_force_n, spectrum, true)?;
                 warnings.extend(outcome.warnings.iter().cloned());
                 Some(outcome)
             }

@@ -334,7 +334,9 @@ impl Process for LifetimeProcess {
             _ => {
                 checks.error(
                     rp,
-                    format!("give [cut-in, cut-out] with 0 ≤ cut-in < cut-out ≤ 100 m/s, got {range:?}"),
+                    format!(
+                        "give [cut-in, cut-out] with 0 ≤ cut-in < cut-out ≤ 100 m/s, got {range:?}"
+                    ),
                 );
                 [3.0, 25.0]
             }
@@ -350,13 +352,13 @@ impl Process for LifetimeProcess {
         }
         let hub = structure.as_ref().map(hub_height_of).unwrap_or(90.55);
         let (winds, jsons) = resolve_cases(&raw, inputs, hub, &mut checks);
-        let distribution = raw
-            .wind_distribution
-            .clone()
-            .unwrap_or(WindDistributionInput::Rayleigh(RayleighInput {
-                mean_m_per_s: Some(10.0),
-                iec_class: None,
-            }));
+        let distribution =
+            raw.wind_distribution
+                .clone()
+                .unwrap_or(WindDistributionInput::Rayleigh(RayleighInput {
+                    mean_m_per_s: Some(10.0),
+                    iec_class: None,
+                }));
         let (cases, coverage, distribution_settings) =
             weigh_cases(&distribution, winds, jsons, operating_range, &mut checks);
         checks.finish()?;
@@ -375,9 +377,9 @@ impl Process for LifetimeProcess {
                 LifetimeMethod::MonteCarlo => {
                     Runner::MonteCarlo(Box::new(McRun::prepare(&case_inputs()).map_err(remap)?))
                 }
-                LifetimeMethod::Pde => {
-                    Runner::Pde(Box::new(PdeRun::prepare(&case_inputs(), limits).map_err(remap)?))
-                }
+                LifetimeMethod::Pde => Runner::Pde(Box::new(
+                    PdeRun::prepare(&case_inputs(), limits).map_err(remap)?,
+                )),
             });
         }
         Ok(Box::new(LifetimeRun {
@@ -431,9 +433,13 @@ fn resolve_cases(
         None => presets::iec_class_b_load_cases()
             .iter()
             .map(|c| {
-                let json = json!({"v_ref_m_per_s": c.v_ref_m_per_s, "sigma_v_m_per_s": c.sigma_v_m_per_s});
+                let json =
+                    json!({"v_ref_m_per_s": c.v_ref_m_per_s, "sigma_v_m_per_s": c.sigma_v_m_per_s});
                 let input: WindInput = serde_json::from_value(json.clone()).expect("preset case");
-                (resolve_wind_at(&input, hub, "/inputs/load_cases/-", checks), json)
+                (
+                    resolve_wind_at(&input, hub, "/inputs/load_cases/-", checks),
+                    json,
+                )
             })
             .unzip(),
         Some(list) => {
@@ -455,7 +461,7 @@ fn resolve_cases(
                 let at = format!("{p}/{k}");
                 winds.push(resolve_wind_at(w, hub, &at, checks));
                 jsons.push(inputs["load_cases"][k].clone());
-                if k > 0 && !(w.v_ref_m_per_s > list[k - 1].v_ref_m_per_s) {
+                if k > 0 && w.v_ref_m_per_s <= list[k - 1].v_ref_m_per_s {
                     checks.error(
                         format!("{at}/v_ref_m_per_s"),
                         format!(
@@ -498,7 +504,11 @@ fn weigh_cases(
             if q.len() != winds.len() {
                 checks.error(
                     format!("{p}/histogram/probabilities"),
-                    format!("give one probability per load case: {} for {} cases", q.len(), winds.len()),
+                    format!(
+                        "give one probability per load case: {} for {} cases",
+                        q.len(),
+                        winds.len()
+                    ),
                 );
             }
             for (k, x) in q.iter().enumerate() {
@@ -561,7 +571,11 @@ fn weigh_cases(
                 }
                 WindDistributionInput::Weibull(w) => {
                     checks.positive_at_most(&format!("{p}/weibull/shape"), w.shape, 20.0);
-                    checks.positive_at_most(&format!("{p}/weibull/scale_m_per_s"), w.scale_m_per_s, 50.0);
+                    checks.positive_at_most(
+                        &format!("{p}/weibull/scale_m_per_s"),
+                        w.scale_m_per_s,
+                        50.0,
+                    );
                     WindDistribution::Weibull {
                         shape: w.shape,
                         scale_m_per_s: w.scale_m_per_s,
@@ -740,14 +754,19 @@ impl LifetimeRun {
                 let (ResolvedStructure::Tower { model, .. }, Some(analysis)) =
                     (&self.structure, analysis)
                 else {
-                    return Err(ProcessError::field("/inputs/structure/sdof", "needs a tower"));
+                    return Err(ProcessError::field(
+                        "/inputs/structure/sdof",
+                        "needs a tower",
+                    ));
                 };
                 let spec = ForceSpec::Wind {
                     wind: case.wind,
                     time_step_s: self.time_step_s,
                 };
                 let (mean, spectrum, _) = spec.spectrum()?;
-                Ok(analytic_sections(model, analysis, &self.plan, mean, spectrum)?)
+                Ok(analytic_sections(
+                    model, analysis, &self.plan, mean, spectrum, false,
+                )?)
             }
             Runner::MonteCarlo(run) => run
                 .solve(progress)?
@@ -889,9 +908,8 @@ impl LifetimeRun {
                     height_m: first.height_m,
                     diameter_m: first.diameter_m,
                     thickness_m: first.thickness_m,
-                    fatigue_life_years: damage.map(|x| {
-                        (x > 0.0).then(|| self.design_life_years / x)
-                    }),
+                    fatigue_life_years: damage
+                        .map(|x| (x > 0.0).then(|| self.design_life_years / x)),
                     lifetime_damage: damage,
                     lifetime_del_mpa: lifetime_del(
                         self.design_life_years,

@@ -112,12 +112,15 @@ fn psd_grid(loads: &[ModalLoad]) -> Vec<f64> {
 /// Coherent multi-mode sections of a tower under one top force of mean `mean_force_n` and
 /// spectrum `spectrum`: stress moments λ_k = Σ_ij c_i c_j λ_k^{ij}, the spectral fatigue
 /// methods, Rice's extremes. The mean is the exact static F̄ (H − z), whatever modes are kept.
+/// Without `documents` (the lifetime's cases) the PDFs, PSDs, tables and the maxima's mean are
+/// left empty.
 pub fn analytic_sections(
     model: &TowerModel,
     analysis: &TowerAnalysis,
     plan: &SectionPlan,
     mean_force_n: f64,
     spectrum: ForceSpectrum,
+    documents: bool,
 ) -> Result<SectionsOutcome, ModelError> {
     let modes = plan_modes(analysis, plan)?;
     let loads: Vec<ModalLoad> = modes
@@ -138,7 +141,11 @@ pub fn analytic_sections(
         ..QuadratureConfig::default()
     };
     let cross = modal_cross_moments(&loads, config)?;
-    let omega = psd_grid(&loads);
+    let omega = if documents {
+        psd_grid(&loads)
+    } else {
+        Vec::new()
+    };
     let top = top_height(analysis);
     let e = &plan.extremes;
     let mut sections = Vec::with_capacity(plan.heights_m.len());
@@ -160,7 +167,7 @@ pub fn analytic_sections(
             nu0_hz: nu0,
         };
         let per_moment = section.stress_mpa(1.0);
-        let levels = if std > 0.0 {
+        let levels = if std > 0.0 && documents {
             linspace(
                 mean - PDF_STD_RANGE * std,
                 mean + PDF_STD_RANGE * std,
@@ -181,8 +188,8 @@ pub fn analytic_sections(
             stress: StressDocument {
                 mean_mpa: mean,
                 std_mpa: std,
-                pdf: gaussian_pdf(mean, std),
-                psd: Some(StressPsd {
+                pdf: gaussian_pdf(mean, if documents { std } else { 0.0 }),
+                psd: documents.then(|| StressPsd {
                     psd_mpa2_s_per_rad: omega
                         .iter()
                         .map(|w| combined_psd(&loads, &c, *w))
@@ -191,10 +198,14 @@ pub fn analytic_sections(
                 }),
                 upcrossing: tabulate(&crossing, levels),
             },
-            fatigue: SectionFatigue::spectral(&m, &plan.fatigue, section.thickness_m),
+            fatigue: SectionFatigue::spectral(&m, &plan.fatigue, section.thickness_m, documents),
             extremes: SectionExtremes {
                 duration_s: e.duration_s,
-                stress_max_mpa: crossing.max_distribution(e.duration_s, &e.quantiles),
+                stress_max_mpa: if documents {
+                    crossing.max_distribution(e.duration_s, &e.quantiles)
+                } else {
+                    crossing.max_distribution_without_mean(e.duration_s, &e.quantiles)
+                },
             },
         };
         sections.push(SectionResult { document, crossing });
@@ -212,6 +223,7 @@ pub fn analytic_sections(
             0.0
         },
     };
+    // The long-term PDF mixes these: kept in every case.
     let pdf = gaussian_pdf(mean, std);
     let top = TopResult {
         x_m: pdf.stress_mpa,

@@ -109,6 +109,29 @@ test("a PDE transient plays as an animation with a time slider", async () => {
   await page.close();
 });
 
+test("the 20-year fatigue preset runs a lifetime job and draws it", async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  const problems = [];
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  page.on("pageerror", (e) => problems.push(String(e)));
+  await page.goto(base + "/", { waitUntil: "networkidle" });
+  await page.getByRole("button", { name: "NREL 5-MW, 20-year fatigue at the base (IEC class B, Rayleigh 10 m/s)" }).click();
+  assert.equal(await page.getByLabel("Mean wind at hub (Rayleigh) [m/s]").inputValue(), "10");
+  assert.equal(await page.getByLabel("Operating range (cut-in, cut-out) [m/s]").inputValue(), "3, 25");
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  for (const title of ["Stress σ against wind speed (0 m)", "DEL (1 Hz) against wind speed (0 m)", "Damage contribution per load case (0 m)",
+    "Lifetime damage along the tower", "50-year stress along the tower", "Long-term PDF of the top displacement"]) {
+    await page.waitForSelector(`[data-plot="${title}"] canvas`);
+  }
+  const summary = await page.$eval("table.moments", (t) => t.textContent);
+  assert.match(summary, /lifetime damage, Dirlik/);
+  assert.match(summary, /50-year stress \[MPa\]/);
+  await page.screenshot({ path: join(targetDir, "dashboard-lifetime.png"), fullPage: true });
+  assert.deepEqual(problems, [], "console errors");
+  await page.close();
+});
+
 test("the landing page is JSON for API clients and HTML for browsers", async () => {
   const json = await fetch(base + "/", { headers: { Accept: "*/*" } });
   assert.match(json.headers.get("content-type"), /application\/json/);
