@@ -176,6 +176,19 @@ fn narrow_band_damage_matches_its_closed_forms() {
             "{method:?}: {other:e}"
         );
     }
+    // And rainflow on a Gaussian record of the same spectrum (2²² samples of 0.05 s, 58 h,
+    // about 63 000 cycles) counts the same damage within 3 %.
+    let (dt, n) = (0.05, 1usize << 22);
+    let series = synthesise(&omega, &psd, dt, n, 3);
+    let cycles: Vec<(f64, f64)> = count(&series).iter().map(|c| (c.range, c.count)).collect();
+    let rainflow = miner(&one_slope, cycles.iter().copied()) / (n as f64 * dt);
+    for method in [Method::NarrowBand, Method::Dirlik, Method::TovoBenasciutti] {
+        let spectral = damage_rate(method, &m, &one_slope, 1.0);
+        assert!(
+            (spectral / rainflow - 1.0).abs() < 0.03,
+            "{method:?}: {spectral:e} vs rainflow {rainflow:e}"
+        );
+    }
 }
 
 fn closed_one(m: &Moments, a1: f64) -> f64 {

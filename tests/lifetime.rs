@@ -467,3 +467,38 @@ fn bad_section_fatigue_and_lifetime_inputs_are_refused_by_pointer() {
     );
     assert!((f(&r["coverage"]["not_covered_fraction"]) - 0.2).abs() < 1e-12);
 }
+
+/// The PDE route over two cases, one of them load case 2 (4 m/s), whose default grid's coarse
+/// multilevel level once tripped the frame guard: the lifetime's level-crossing damage is the
+/// cases' own recombined, and each case's warnings come along, named.
+#[test]
+fn pde_lifetime_recombines_its_cases_level_crossing_damage() {
+    let cases = [4.0, 12.0];
+    let life = run(
+        "lifetime",
+        json!({"structure": {"tower": "nrel5mw-thesis"}, "method": "pde",
+            "load_cases": cases.iter().map(|v| json!({"v_ref_m_per_s": v})).collect::<Vec<_>>(),
+            "sections": {"heights_m": [0.0]}}),
+    );
+    let p: Vec<f64> = life["load_cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| f(&c["probability"]))
+        .collect();
+    let hours = 20.0 * 8766.0;
+    let mut expected = 0.0;
+    for (v, pk) in cases.iter().zip(&p) {
+        let r = run(
+            "pde",
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": v}},
+                "sections": {"heights_m": [0.0]}}),
+        );
+        expected +=
+            pk * hours * f(&r["sections"][0]["fatigue"]["damage_per_hour"]["level_crossing"]);
+    }
+    let got = f(&life["sections"][0]["lifetime_damage"]["level_crossing"]);
+    assert!((got / expected - 1.0).abs() < 1e-9, "{got} vs {expected}");
+    let warnings = life["warnings"].to_string();
+    assert!(warnings.contains("load case at 4 m/s"), "{warnings}");
+}

@@ -430,11 +430,19 @@ pub fn solve(
             if cycle.is_none() {
                 residual = l1(&p, &q);
             }
+            // A coarse level's numerical diffusion widens the density (LC 2 at 4 m/s puts
+            // 1.06e-3 on the frame of a 31-cell level and 6e-6 on the 61-cell grid): coarser
+            // levels, which only start the next one, are held to a limit ten times looser.
             let frame = grid.frame_fraction(&p);
-            if frame > config.frame_limit {
+            let limit = if fine {
+                config.frame_limit
+            } else {
+                10.0 * config.frame_limit
+            };
+            if frame > limit {
                 return Err(SolveError::OutOfDomain {
                     frame_fraction: frame,
-                    limit: config.frame_limit,
+                    limit,
                     iteration: total,
                 });
             }

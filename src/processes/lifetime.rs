@@ -29,6 +29,7 @@ use super::stress::analytic_sections;
 use super::validate::{parse, Checks};
 use super::{Limits, Prepared, Process, ProcessError, Progress};
 use crate::fatigue::assess::{MethodValues, HOURS_PER_YEAR};
+use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::lifetime::{lifetime_damage, lifetime_del, mixture_pdf, return_level};
 use crate::model::presets;
 use crate::model::wind_climate::{bins, WindDistribution};
@@ -768,14 +769,14 @@ impl LifetimeRun {
                     model, analysis, &self.plan, mean, spectrum, false,
                 )?)
             }
-            Runner::MonteCarlo(run) => run
-                .solve(progress)?
-                .1
-                .ok_or_else(|| ProcessError::field("/inputs/sections", "no sections")),
-            Runner::Pde(run) => run
-                .solve(progress)?
-                .1
-                .ok_or_else(|| ProcessError::field("/inputs/sections", "no sections")),
+            Runner::MonteCarlo(run) => {
+                let (results, outcome) = run.solve(progress)?;
+                with_case_warnings(outcome, &results.warnings, case.wind.v_ref_m_per_s)
+            }
+            Runner::Pde(run) => {
+                let (results, outcome) = run.solve(progress)?;
+                with_case_warnings(outcome, &results.warnings, case.wind.v_ref_m_per_s)
+            }
         }
     }
 }
@@ -850,6 +851,7 @@ impl LifetimeRun {
             .map(|k| self.cases[*k].probability)
             .collect();
         let f = &self.plan.fatigue;
+        let mut extrapolated: Vec<f64> = Vec::new();
         let mut load_cases: Vec<CaseDocument> = self
             .cases
             .iter()
@@ -898,12 +900,18 @@ impl LifetimeRun {
                     contributions[*k] = dk.map(|x| Some(x * pk * hours));
                     contributions[*k] = MethodValues::ratio(&contributions[*k], &damage);
                 }
-                let crossings: Vec<(f64, &crate::fatigue::extremes::CrossingModel)> = outcomes
+                let crossings: Vec<(f64, &CrossingModel)> = outcomes
                     .iter()
                     .zip(&p)
                     .map(|(o, pk)| (*pk, &o.sections[i].crossing))
                     .collect();
                 let first = &outcomes[0].sections[i].document;
+                let level = return_level(&crossings, self.plan.extremes.return_period_years);
+                if let Some(top) = tabulated_top(&crossings) {
+                    if level > top && !extrapolated.contains(&first.height_m) {
+                        extrapolated.push(first.height_m);
+                    }
+                }
                 LifetimeSection {
                     height_m: first.height_m,
                     diameter_m: first.diameter_m,
@@ -920,20 +928,23 @@ impl LifetimeRun {
                         f.reference_cycles,
                     ),
                     contributions,
-                    extreme_stress_mpa: return_level(
-                        &crossings,
-                        self.plan.extremes.return_period_years,
-                    ),
+                    extreme_stress_mpa: level,
                 }
             })
             .collect();
+        if !extrapolated.is_empty() {
+            warnings.push(format!(
+                "the return-period stress at {} m lies beyond every case's tabulated up-crossing rates: it is extrapolated with an exponential tail (heavier than a Gaussian's, so on the safe side); widen the grid (PDE) or the records (Monte Carlo) to tabulate it",
+                extrapolated.iter().map(|h| h.to_string()).collect::<Vec<_>>().join(", ")
+            ));
+        }
         let pdfs: Vec<(f64, &[f64], &[f64])> = outcomes
             .iter()
             .zip(&p)
             .map(|(o, pk)| (*pk, o.top.x_m.as_slice(), o.top.density.as_slice()))
             .collect();
         let (x_m, density) = mixture_pdf(&pdfs, LONG_TERM_POINTS);
-        let tops: Vec<(f64, &crate::fatigue::extremes::CrossingModel)> = outcomes
+        let tops: Vec<(f64, &CrossingModel)> = outcomes
             .iter()
             .zip(&p)
             .map(|(o, pk)| (*pk, &o.top.crossing))
@@ -974,6 +985,41 @@ impl LifetimeRun {
             }),
         }
     }
+}
+
+/// A case's outcome with its own process' warnings, named by its wind speed.
+fn with_case_warnings(
+    outcome: Option<SectionsOutcome>,
+    warnings: &[String],
+    v_ref: f64,
+) -> Result<SectionsOutcome, ProcessError> {
+    let mut o =
+        outcome.ok_or_else(|| ProcessError::field("/inputs/sections", "no sections computed"))?;
+    o.warnings = warnings
+        .iter()
+        .map(|w| format!("load case at {v_ref} m/s: {w}"))
+        .collect();
+    Ok(o)
+}
+
+/// The highest level with a positive tabulated rate over the cases (`None` when a case is
+/// Gaussian: Rice's rates need no table).
+fn tabulated_top(cases: &[(f64, &CrossingModel)]) -> Option<f64> {
+    let mut top = f64::NEG_INFINITY;
+    for (_, m) in cases {
+        match m {
+            CrossingModel::Tabulated { levels, rates_hz } => {
+                if let Some(k) = (0..levels.len().min(rates_hz.len()))
+                    .rev()
+                    .find(|k| rates_hz[*k] > 0.0)
+                {
+                    top = top.max(levels[k]);
+                }
+            }
+            CrossingModel::Gaussian { .. } => return None,
+        }
+    }
+    top.is_finite().then_some(top)
 }
 
 /// Mean and σ of a tabulated density (trapezoid).
