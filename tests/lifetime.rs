@@ -502,3 +502,47 @@ fn pde_lifetime_recombines_its_cases_level_crossing_damage() {
     let warnings = life["warnings"].to_string();
     assert!(warnings.contains("load case at 4 m/s"), "{warnings}");
 }
+
+/// Dismissal reaches a lifetime inside a case (a long Monte Carlo case) and between cases: the
+/// run returns `Cancelled` soon after the flag is raised.
+#[test]
+fn a_dismissed_lifetime_stops_within_and_between_load_cases() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use stochtower::processes::{find, Limits, Progress};
+    struct CancelAfter(AtomicUsize, usize);
+    impl Progress for CancelAfter {
+        fn report(&self, _fraction: f64, _message: &str) {
+            self.0.fetch_add(1, Ordering::SeqCst);
+        }
+        fn is_cancelled(&self) -> bool {
+            self.0.load(Ordering::SeqCst) > self.1
+        }
+    }
+    // Within: one case of 40 realisations × 2 h; cancelled after a few progress reports.
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "method": "monte-carlo",
+        "load_cases": [{"v_ref_m_per_s": 10}],
+        "discretisation": {"duration_s": 7200, "realisations": 40},
+        "sections": {"heights_m": [0.0]}});
+    let prepared = find("lifetime")
+        .unwrap()
+        .prepare(&inputs, &Limits::default())
+        .unwrap();
+    let progress = CancelAfter(AtomicUsize::new(0), 3);
+    let t0 = std::time::Instant::now();
+    assert!(matches!(
+        prepared.run(&progress),
+        Err(ProcessError::Cancelled)
+    ));
+    assert!(t0.elapsed().as_secs_f64() < 20.0);
+    // Between: the analytic route, cancelled before the first case finishes.
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}});
+    let prepared = find("lifetime")
+        .unwrap()
+        .prepare(&inputs, &Limits::default())
+        .unwrap();
+    let progress = CancelAfter(AtomicUsize::new(0), 0);
+    assert!(matches!(
+        prepared.run(&progress),
+        Err(ProcessError::Cancelled)
+    ));
+}
