@@ -589,6 +589,20 @@ impl McRun {
                 .collect::<Result<_, crate::model::ModelError>>()?,
             _ => Vec::new(),
         };
+        // A record sampled fewer than four times per period of a superposed mode misses its
+        // peaks: rainflow and block maxima then undercount that mode.
+        if let (Some(plan), Some((_, an))) = (&self.plan, &section_model) {
+            for m in &plan.modes {
+                let f = an.mode(*m)?.frequency_hz;
+                if f * dt > 0.25 {
+                    warnings.push(format!(
+                        "mode {m} ({f:.2} Hz) is sampled {:.1} times per period at Δt = {dt} s: rainflow and block maxima miss part of its peaks; use time_step_s ≤ {:.3} s",
+                        1.0 / (f * dt),
+                        0.25 / f
+                    ));
+                }
+            }
+        }
         let modal_record = |forces: &[f64]| -> ModalRecord {
             let mut rec = ModalRecord::default();
             for (osc, gain) in &section_modes {
