@@ -269,6 +269,7 @@ struct LifetimeRun {
     time_step_s: f64,
     coverage: Coverage,
     discretisation: LifetimeDiscretisation,
+    memory_budget_bytes: u64,
 }
 
 pub struct LifetimeProcess;
@@ -396,6 +397,7 @@ impl Process for LifetimeProcess {
             time_step_s,
             coverage,
             discretisation: raw.discretisation.clone(),
+            memory_budget_bytes: limits.memory_budget_bytes,
         }))
     }
 }
@@ -800,31 +802,47 @@ impl Prepared for LifetimeRun {
             }
             _ => None,
         };
-        let outcomes: Vec<Result<SectionsOutcome, ProcessError>> = operating
-            .par_iter()
-            .map(|k| {
-                if progress.is_cancelled() {
-                    return Err(ProcessError::Cancelled);
-                }
-                let case = &self.cases[*k];
-                let sub = CaseProgress {
-                    parent: progress,
-                    done: &done,
-                    total,
-                    label: format!("load case at {} m/s", case.wind.v_ref_m_per_s),
-                };
-                let o = self.solve_case(*k, analysis.as_ref(), &sub);
-                let n = done.fetch_add(1, Ordering::SeqCst) + 1;
-                progress.report(
-                    0.95 * n as f64 / total as f64,
-                    &format!(
-                        "load case at {} m/s done ({n} of {total})",
-                        case.wind.v_ref_m_per_s
-                    ),
-                );
-                o
+        let one = |k: &usize| {
+            if progress.is_cancelled() {
+                return Err(ProcessError::Cancelled);
+            }
+            let case = &self.cases[*k];
+            let sub = CaseProgress {
+                parent: progress,
+                done: &done,
+                total,
+                label: format!("load case at {} m/s", case.wind.v_ref_m_per_s),
+            };
+            let o = self.solve_case(*k, analysis.as_ref(), &sub);
+            let n = done.fetch_add(1, Ordering::SeqCst) + 1;
+            progress.report(
+                0.95 * n as f64 / total as f64,
+                &format!(
+                    "load case at {} m/s done ({n} of {total})",
+                    case.wind.v_ref_m_per_s
+                ),
+            );
+            o
+        };
+        // Each PDE case was sized against the whole memory budget: side by side only while as
+        // many as the pool runs at once fit in it together, else one after another (each solve
+        // spreads over the pool itself, at about 1.6× the time for the default grids).
+        let largest = self
+            .runners
+            .iter()
+            .map(|r| match r {
+                Runner::Pde(run) => run.memory_bytes(),
+                _ => 0,
             })
-            .collect();
+            .max()
+            .unwrap_or(0);
+        let side_by_side = largest.saturating_mul(rayon::current_num_threads() as u128)
+            <= u128::from(self.memory_budget_bytes);
+        let outcomes: Vec<Result<SectionsOutcome, ProcessError>> = if side_by_side {
+            operating.par_iter().map(one).collect()
+        } else {
+            operating.iter().map(one).collect()
+        };
         if progress.is_cancelled() {
             return Err(ProcessError::Cancelled);
         }

@@ -880,6 +880,11 @@ impl Prepared for PdeRun {
 }
 
 impl PdeRun {
+    /// Bytes the solve will hold.
+    pub fn memory_bytes(&self) -> u128 {
+        self.plan.memory_bytes()
+    }
+
     /// The results document and, when sections were asked for, their typed outcome.
     pub fn solve(
         &self,
