@@ -546,3 +546,145 @@ fn a_dismissed_lifetime_stops_within_and_between_load_cases() {
         Err(ProcessError::Cancelled)
     ));
 }
+
+/// Each new limit holds at its value and refuses one past it, naming the limit.
+#[test]
+fn section_and_lifetime_limits_hold_at_their_value() {
+    let wind = json!({"wind": {"v_ref_m_per_s": 10}});
+    let tower = json!({"tower": "nrel5mw-thesis"});
+    let heights = |n: usize| {
+        (0..n)
+            .map(|i| 87.6 * i as f64 / n as f64)
+            .collect::<Vec<_>>()
+    };
+    // 201 sections (MAX_SECTIONS) accepted, 202 refused.
+    let r = run(
+        "analytic",
+        json!({"structure": tower, "load": wind, "sections": {"heights_m": heights(201)}}),
+    );
+    assert_eq!(r["sections"].as_array().unwrap().len(), 201);
+    let e = refused(
+        "analytic",
+        json!({"structure": tower, "load": wind, "sections": {"heights_m": heights(202)}}),
+    );
+    assert!(
+        e.iter()
+            .any(|(p, m)| p == "/inputs/sections/heights_m" && m.contains("limit of 201")),
+        "{e:?}"
+    );
+    // 20 quantiles accepted, 21 refused.
+    let q = |n: usize| {
+        (1..=n)
+            .map(|i| i as f64 / (n + 1) as f64)
+            .collect::<Vec<_>>()
+    };
+    run(
+        "analytic",
+        json!({"structure": tower, "load": wind, "extremes": {"quantiles": q(20)}, "sections": {"heights_m": [0]}}),
+    );
+    assert_points(
+        "analytic",
+        json!({"structure": tower, "load": wind, "extremes": {"quantiles": q(21)}}),
+        "/inputs/extremes/quantiles",
+    );
+    // 20 superposed modes accepted (a 40-DOF tower), 21 refused by the limit.
+    let modes = |n: u64| (1..=n).collect::<Vec<_>>();
+    let r = run(
+        "analytic",
+        json!({"structure": {"tower": "nrel5mw-thesis", "modes": modes(20)}, "load": wind,
+        "discretisation": {"dofs": 40}, "sections": {"heights_m": [0]}}),
+    );
+    assert!(f(&r["sections"][0]["stress"]["std_mpa"]) > 0.0);
+    let e = refused(
+        "analytic",
+        json!({"structure": {"tower": "nrel5mw-thesis", "modes": modes(21)}, "load": wind,
+        "discretisation": {"dofs": 40}}),
+    );
+    assert!(
+        e.iter()
+            .any(|(p, m)| p == "/inputs/structure/modes" && m.contains("limit of 20")),
+        "{e:?}"
+    );
+    // SCF 20 accepted, 20.001 refused.
+    run(
+        "analytic",
+        json!({"structure": tower, "load": wind, "fatigue": {"scf": 20}, "sections": {"heights_m": [0]}}),
+    );
+    assert_points(
+        "analytic",
+        json!({"structure": tower, "load": wind, "fatigue": {"scf": 20.001}}),
+        "/inputs/fatigue/scf",
+    );
+    // 60 load cases accepted, 61 refused.
+    let cases = |n: usize| {
+        (0..n)
+            .map(|i| json!({"v_ref_m_per_s": 3.0 + 22.0 * i as f64 / n as f64}))
+            .collect::<Vec<_>>()
+    };
+    let r = run(
+        "lifetime",
+        json!({"structure": tower, "load_cases": cases(60), "sections": {"heights_m": [0]}}),
+    );
+    assert_eq!(r["load_cases"].as_array().unwrap().len(), 60);
+    let e = refused(
+        "lifetime",
+        json!({"structure": tower, "load_cases": cases(61)}),
+    );
+    assert!(
+        e.iter()
+            .any(|(p, m)| p == "/inputs/load_cases" && m.contains("limit of 60")),
+        "{e:?}"
+    );
+}
+
+/// The top section carries no moment from the top load: every route gives zero stress, empty
+/// densities and no damage there, not NaN or an overflowed density.
+#[test]
+fn a_section_without_moment_is_zero_on_every_route() {
+    let base = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 12}},
+        "sections": {"heights_m": [87.6]}});
+    let mut mc = base.clone();
+    mc["discretisation"] = json!({"duration_s": 1200});
+    let mut pde = base.clone();
+    pde["discretisation"] = json!({"grid": {"x": {"cells": 31}, "v": {"cells": 31}}});
+    for (process, inputs) in [("analytic", base), ("monte-carlo", mc), ("pde", pde)] {
+        let r = run(process, inputs);
+        let s = &r["sections"][0];
+        assert_eq!(f(&s["stress"]["std_mpa"]), 0.0, "{process}");
+        assert_eq!(s["stress"]["pdf"]["density"], json!([]), "{process}");
+        let damage = s["fatigue"]["damage_per_hour"].as_object().unwrap();
+        assert!(
+            !damage.is_empty() && damage.values().all(|d| f(d) == 0.0),
+            "{process}: {damage:?}"
+        );
+        assert!(
+            !r["sections"].to_string().contains("null"),
+            "{process}: a null in the section"
+        );
+    }
+}
+
+/// Monte Carlo samples with sections are sized before anything runs: 2·10⁷ steps of three
+/// modes would hold 2.4 GiB, over the 2 GiB budget.
+#[test]
+fn monte_carlo_section_records_are_refused_over_the_memory_budget() {
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 12}},
+        "discretisation": {"duration_s": 999_940, "transient_s": 60, "time_step_s": 0.05},
+        "sections": {"heights_m": [0]}});
+    match run_to_completion("monte-carlo", &inputs, &Silent) {
+        Err(ProcessError::LimitExceeded {
+            pointer, message, ..
+        }) => {
+            assert_eq!(pointer, "/inputs/discretisation/duration_s");
+            assert!(message.contains("memory budget"), "{message}");
+        }
+        other => panic!("not refused: {:?}", other.map(|_| ())),
+    }
+    // Without sections the same record fits (3 samples a step: 0.45 GiB) and is only sized.
+    let mut plain = inputs.clone();
+    plain.as_object_mut().unwrap().remove("sections");
+    assert!(stochtower::processes::find("monte-carlo")
+        .unwrap()
+        .prepare(&plain, &stochtower::processes::Limits::default())
+        .is_ok());
+}

@@ -69,46 +69,37 @@ impl MethodValues {
         .collect()
     }
 
-    /// `f` applied to every present value (a value `f` maps to `None` is dropped).
-    pub fn map(&self, f: impl Fn(f64) -> Option<f64>) -> Self {
+    /// `f` applied method by method to the values of `self` and `other`.
+    fn zip(&self, other: &Self, f: impl Fn(Option<f64>, Option<f64>) -> Option<f64>) -> Self {
         Self {
-            narrow_band: self.narrow_band.and_then(&f),
-            dirlik: self.dirlik.and_then(&f),
-            tovo_benasciutti: self.tovo_benasciutti.and_then(&f),
-            rainflow: self.rainflow.and_then(&f),
-            level_crossing: self.level_crossing.and_then(&f),
+            narrow_band: f(self.narrow_band, other.narrow_band),
+            dirlik: f(self.dirlik, other.dirlik),
+            tovo_benasciutti: f(self.tovo_benasciutti, other.tovo_benasciutti),
+            rainflow: f(self.rainflow, other.rainflow),
+            level_crossing: f(self.level_crossing, other.level_crossing),
         }
     }
 
-    /// Element-wise a·x + y over the methods present in both (`y` empty: a·x).
+    /// `f` applied to every present value (a value `f` maps to `None` is dropped).
+    pub fn map(&self, f: impl Fn(f64) -> Option<f64>) -> Self {
+        self.zip(self, |x, _| x.and_then(&f))
+    }
+
+    /// Element-wise a·x + y over the methods present in both (`first`: a·x alone).
     pub fn axpy(a: f64, x: &Self, y: &Self, first: bool) -> Self {
-        let f = |xv: Option<f64>, yv: Option<f64>| match (xv, yv, first) {
+        x.zip(y, |xv, yv| match (xv, yv, first) {
             (Some(x), _, true) => Some(a * x),
             (Some(x), Some(y), false) => Some(a * x + y),
             _ => None,
-        };
-        Self {
-            narrow_band: f(x.narrow_band, y.narrow_band),
-            dirlik: f(x.dirlik, y.dirlik),
-            tovo_benasciutti: f(x.tovo_benasciutti, y.tovo_benasciutti),
-            rainflow: f(x.rainflow, y.rainflow),
-            level_crossing: f(x.level_crossing, y.level_crossing),
-        }
+        })
     }
 
     /// x / y per method present in both (absent where y is 0).
     pub fn ratio(x: &Self, y: &Self) -> Self {
-        let f = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        x.zip(y, |a, b| match (a, b) {
             (Some(a), Some(b)) if b != 0.0 => Some(a / b),
             _ => None,
-        };
-        Self {
-            narrow_band: f(x.narrow_band, y.narrow_band),
-            dirlik: f(x.dirlik, y.dirlik),
-            tovo_benasciutti: f(x.tovo_benasciutti, y.tovo_benasciutti),
-            rainflow: f(x.rainflow, y.rainflow),
-            level_crossing: f(x.level_crossing, y.level_crossing),
-        }
+        })
     }
 
     fn set(&mut self, method: &str, value: f64) {
@@ -212,15 +203,17 @@ impl SectionFatigue {
             finite_or_zero(m.zero_upcrossing_rate_hz()),
             range_axis(10.0 * sd),
         );
-        if !(sd > 0.0 && sd.is_finite()) {
-            return out;
-        }
         let factor = settings.damage_factor(thickness_m);
         for (name, method) in [
             ("narrow_band", Method::NarrowBand),
             ("dirlik", Method::Dirlik),
             ("tovo_benasciutti", Method::TovoBenasciutti),
         ] {
+            if !(sd > 0.0 && sd.is_finite()) {
+                // No stress: no cycles, no damage, for every method alike.
+                out.record(name, 0.0, 0.0, 0.0, settings, Vec::new());
+                continue;
+            }
             let r = spectral::rates(method, m, &settings.curve, factor, settings.wohler_exponent);
             let (cycles, damage, moment) = (r.cycles_hz, r.damage_per_s, r.range_moment_per_s);
             let shape = spectral::RangeDensity::new(method, m);

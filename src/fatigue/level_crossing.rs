@@ -32,35 +32,60 @@ impl CrossingRates<'_> {
     }
 }
 
+/// G(S) = ν⁺(μ + S/2c), the rate of cycles whose range exceeds S, with its largest range.
+struct Exceedance<'a> {
+    rates: &'a CrossingRates<'a>,
+    mean: f64,
+    c: f64,
+    s_max: f64,
+}
+
+impl<'a> Exceedance<'a> {
+    /// `None` when no range is counted (zero stress per unit, or no level above the mean).
+    fn new(rates: &'a CrossingRates<'a>, mean: f64, stress_per_unit: f64) -> Option<Self> {
+        let c = stress_per_unit.abs();
+        let top = rates.levels.last().copied().unwrap_or(mean);
+        (c > 0.0 && top > mean).then_some(Self {
+            rates,
+            mean,
+            c,
+            s_max: 2.0 * c * (top - mean),
+        })
+    }
+
+    fn g(&self, s: f64) -> f64 {
+        self.rates.at(self.mean + s / (2.0 * self.c))
+    }
+
+    /// ∫_{lower}^{S_max} G(S) w(S) dS on pieces between the tabulated levels and `breaks`.
+    fn integral(&self, lower: f64, breaks: &[f64], w: impl Fn(f64) -> f64) -> f64 {
+        let mut edges: Vec<f64> = self
+            .rates
+            .levels
+            .iter()
+            .map(|x| 2.0 * self.c * (x - self.mean))
+            .chain(breaks.iter().copied())
+            .filter(|s| *s > lower && *s < self.s_max)
+            .collect();
+        edges.push(lower);
+        edges.push(self.s_max);
+        gauss_legendre_pieces(edges, |s| self.g(s) * w(s))
+    }
+}
+
 /// Damage per second at ranges `stress_per_unit` × 2 × amplitude (MPa per response unit,
 /// SCF and thickness included), cycles counted about `mean`.
 pub fn damage_rate(rates: &CrossingRates, mean: f64, stress_per_unit: f64, curve: &SnCurve) -> f64 {
-    let c = stress_per_unit.abs();
-    let top = rates.levels.last().copied().unwrap_or(mean);
-    if c == 0.0 || top <= mean {
+    let Some(e) = Exceedance::new(rates, mean, stress_per_unit) else {
         return 0.0;
-    }
-    let g = |s: f64| rates.at(mean + s / (2.0 * c));
-    let s_max = 2.0 * c * (top - mean);
-    let s_c = curve.cutoff_mpa.unwrap_or(0.0).min(s_max);
-    let mut edges: Vec<f64> = rates
-        .levels
-        .iter()
-        .map(|x| 2.0 * c * (x - mean))
-        .filter(|s| *s > s_c && *s < s_max)
-        .collect();
-    edges.push(s_c);
-    edges.push(s_max);
-    let knee = curve.knee_mpa();
-    if knee > s_c && knee < s_max {
-        edges.push(knee);
-    }
+    };
+    let s_c = curve.cutoff_mpa.unwrap_or(0.0).min(e.s_max);
     let jump = if s_c > 0.0 {
-        g(s_c) * curve.damage(s_c * (1.0 + 1e-12))
+        e.g(s_c) * curve.damage(s_c * (1.0 + 1e-12))
     } else {
         0.0
     };
-    jump + gauss_legendre_pieces(edges, |s| g(s) * curve.damage_slope(s))
+    jump + e.integral(s_c, &[curve.knee_mpa()], |s| curve.damage_slope(s))
 }
 
 /// ∫ n(S) S^m dS per second (the damage-equivalent range's m-th power rate), by parts
@@ -71,23 +96,9 @@ pub fn range_moment_rate(
     stress_per_unit: f64,
     wohler_exponent: f64,
 ) -> f64 {
-    let c = stress_per_unit.abs();
-    let top = rates.levels.last().copied().unwrap_or(mean);
-    if c == 0.0 || top <= mean {
-        return 0.0;
-    }
-    let g = |s: f64| rates.at(mean + s / (2.0 * c));
-    let s_max = 2.0 * c * (top - mean);
-    let mut edges: Vec<f64> = rates
-        .levels
-        .iter()
-        .map(|x| 2.0 * c * (x - mean))
-        .filter(|s| *s > 0.0 && *s < s_max)
-        .collect();
-    edges.push(0.0);
-    edges.push(s_max);
     let m = wohler_exponent;
-    gauss_legendre_pieces(edges, |s| g(s) * m * s.powf(m - 1.0))
+    Exceedance::new(rates, mean, stress_per_unit)
+        .map_or(0.0, |e| e.integral(0.0, &[], |s| m * s.powf(m - 1.0)))
 }
 
 /// The density of ranges per cycle, −G'(S)/G(0), at `ranges_mpa` (central differences of half

@@ -376,9 +376,9 @@ impl Process for LifetimeProcess {
             let remap = |e: ProcessError| remap_case_error(e, k, raw.load_cases.is_some());
             runners.push(match method {
                 LifetimeMethod::Analytic => Runner::Analytic,
-                LifetimeMethod::MonteCarlo => {
-                    Runner::MonteCarlo(Box::new(McRun::prepare(&case_inputs()).map_err(remap)?))
-                }
+                LifetimeMethod::MonteCarlo => Runner::MonteCarlo(Box::new(
+                    McRun::prepare(&case_inputs(), limits).map_err(remap)?,
+                )),
                 LifetimeMethod::Pde => Runner::Pde(Box::new(
                     PdeRun::prepare(&case_inputs(), limits).map_err(remap)?,
                 )),
@@ -784,8 +784,14 @@ impl LifetimeRun {
 }
 
 impl Prepared for LifetimeRun {
+    /// The analytic route answers synchronously up to about ten times the default's work
+    /// (15 cases × 3² mode pairs, 15 × 21 sections: 19 ms on one core).
     fn is_quick(&self) -> bool {
+        let cases = self.cases.iter().filter(|c| c.operating).count();
+        let modes = self.plan.modes.len();
         self.method == LifetimeMethod::Analytic
+            && cases * modes * modes <= 1_350
+            && cases * self.plan.heights_m.len() <= 3_150
     }
 
     fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
@@ -824,15 +830,17 @@ impl Prepared for LifetimeRun {
             );
             o
         };
-        // Each PDE case was sized against the whole memory budget: side by side only while as
-        // many as the pool runs at once fit in it together, else one after another (each solve
-        // spreads over the pool itself, at about 1.6× the time for the default grids).
+        // Each PDE or Monte Carlo case was sized against the whole memory budget: side by side
+        // only while as many as the pool runs at once fit in it together, else one after
+        // another (each solve spreads over the pool itself; PDE cases take about 1.6× the time
+        // for the default grids).
         let largest = self
             .runners
             .iter()
             .map(|r| match r {
                 Runner::Pde(run) => run.memory_bytes(),
-                _ => 0,
+                Runner::MonteCarlo(run) => run.memory_bytes(),
+                Runner::Analytic => 0,
             })
             .max()
             .unwrap_or(0);

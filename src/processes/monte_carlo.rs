@@ -240,13 +240,13 @@ impl Process for MonteCarloProcess {
     fn outputs_schema(&self) -> Value {
         json_schema::<MonteCarloResults>()
     }
-    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        Ok(Box::new(self.prepare_run(inputs)?))
+    fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
+        Ok(Box::new(self.prepare_run(inputs, limits)?))
     }
 }
 
 impl MonteCarloProcess {
-    fn prepare_run(&self, inputs: &Value) -> Result<McRun, ProcessError> {
+    fn prepare_run(&self, inputs: &Value, limits: &Limits) -> Result<McRun, ProcessError> {
         let raw: MonteCarloInputs = parse(inputs)?;
         let mut checks = Checks::new();
         let d = &raw.discretisation;
@@ -380,7 +380,7 @@ impl MonteCarloProcess {
                 "too short: keep at least 16 steps after the transient",
             ));
         }
-        Ok(McRun {
+        let run = McRun {
             plan,
             structure: resolved(structure)?,
             force: force.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
@@ -395,7 +395,27 @@ impl MonteCarloProcess {
             std_range,
             segment: ((segment_s / dt).round() as usize).clamp(16, steps - skip),
             max_lag: ((max_lag_s / dt).round() as usize).clamp(1, steps - skip - 1),
-        })
+        };
+        // The records are held for the estimators: with sections, every superposed mode's
+        // too. Refused up front, with the budget named, rather than exhausting memory.
+        let bytes = run.memory_bytes();
+        let budget = u128::from(limits.memory_budget_bytes);
+        if bytes > budget {
+            return Err(ProcessError::LimitExceeded {
+                pointer: "/inputs/discretisation/duration_s".into(),
+                message: format!(
+                    "{} realisation(s) of {} kept steps{} would hold {:.2} GiB of samples, over the memory budget of {:.2} GiB: shorten the records, use fewer realisations or modes",
+                    run.realisations,
+                    run.steps - run.skip,
+                    run.plan.as_ref().map_or(String::new(), |p| format!(" with {} superposed mode(s)", p.modes.len())),
+                    bytes as f64 / (1u64 << 30) as f64,
+                    budget as f64 / (1u64 << 30) as f64
+                ),
+                limit: budget as f64,
+                requested: bytes as f64,
+            });
+        }
+        Ok(run)
     }
 }
 
@@ -417,9 +437,16 @@ impl Prepared for McRun {
 
 impl McRun {
     /// Parses and validates `inputs` of `monte-carlo` (for processes that run it per case).
-    pub fn prepare(inputs: &Value) -> Result<Self, ProcessError> {
-        let prepared = MonteCarloProcess.prepare_run(inputs)?;
-        Ok(prepared)
+    pub fn prepare(inputs: &Value, limits: &Limits) -> Result<Self, ProcessError> {
+        MonteCarloProcess.prepare_run(inputs, limits)
+    }
+
+    /// Bytes the samples hold at once: force, displacement and velocity of every step kept;
+    /// with sections, each superposed mode's η, η̇, η̈ and one section's σ, σ̇, σ̈ and pooled σ.
+    pub fn memory_bytes(&self) -> u128 {
+        let kept = ((self.steps - self.skip) * self.realisations) as u128;
+        let per_step = 3 + self.plan.as_ref().map_or(0, |p| 3 * p.modes.len() + 4) as u128;
+        8 * kept * per_step
     }
 
     /// The results document and, when sections were asked for, their typed outcome.

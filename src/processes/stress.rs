@@ -166,7 +166,6 @@ pub fn analytic_sections(
             std,
             nu0_hz: nu0,
         };
-        let per_moment = section.stress_mpa(1.0);
         let levels = if std > 0.0 && documents {
             linspace(
                 mean - PDF_STD_RANGE * std,
@@ -176,30 +175,18 @@ pub fn analytic_sections(
         } else {
             Vec::new()
         };
-        let document = SectionDocument {
-            height_m: *z,
-            diameter_m: section.diameter_m,
-            thickness_m: section.thickness_m,
-            stress_per_moment_mpa_per_n_m: per_moment,
-            moment: MomentDocument {
-                mean_n_m: mean / per_moment,
-                std_n_m: std / per_moment,
-            },
-            stress: StressDocument {
-                mean_mpa: mean,
-                std_mpa: std,
-                pdf: gaussian_pdf(mean, if documents { std } else { 0.0 }),
-                psd: documents.then(|| StressPsd {
-                    psd_mpa2_s_per_rad: omega
-                        .iter()
-                        .map(|w| combined_psd(&loads, &c, *w))
-                        .collect(),
-                    omega_rad_per_s: omega.clone(),
-                }),
-                upcrossing: tabulate(&crossing, levels),
-            },
-            fatigue: SectionFatigue::spectral(&m, &plan.fatigue, section.thickness_m, documents),
-            extremes: SectionExtremes {
+        let document = section_document(
+            &section,
+            mean,
+            std,
+            gaussian_pdf(mean, if documents { std } else { 0.0 }),
+            documents.then(|| StressPsd {
+                psd_mpa2_s_per_rad: omega.iter().map(|w| combined_psd(&loads, &c, *w)).collect(),
+                omega_rad_per_s: omega.clone(),
+            }),
+            tabulate(&crossing, levels),
+            SectionFatigue::spectral(&m, &plan.fatigue, section.thickness_m, documents),
+            SectionExtremes {
                 duration_s: e.duration_s,
                 stress_max_mpa: if documents {
                     crossing.max_distribution(e.duration_s, &e.quantiles)
@@ -207,7 +194,7 @@ pub fn analytic_sections(
                     crossing.max_distribution_without_mean(e.duration_s, &e.quantiles)
                 },
             },
-        };
+        );
         sections.push(SectionResult { document, crossing });
     }
     // The top displacement Σ φ_j η_j about the exact static mean F̄ f_top.
@@ -246,6 +233,94 @@ pub fn analytic_sections(
         top,
         warnings,
     })
+}
+
+/// A section whose stress is identically zero: empty densities and tables, no damage.
+fn zero_section(section: &Section, plan: &SectionPlan) -> SectionResult {
+    let e = &plan.extremes;
+    let crossing = CrossingModel::Gaussian {
+        mean: 0.0,
+        std: 0.0,
+        nu0_hz: 0.0,
+    };
+    let zero = Moments {
+        l0: 0.0,
+        l1: 0.0,
+        l2: 0.0,
+        l4: 0.0,
+    };
+    let document = section_document(
+        section,
+        0.0,
+        0.0,
+        StressPdf {
+            stress_mpa: Vec::new(),
+            density: Vec::new(),
+        },
+        None,
+        StressUpcrossing {
+            levels_mpa: Vec::new(),
+            rate_per_s: Vec::new(),
+        },
+        SectionFatigue::spectral(&zero, &plan.fatigue, section.thickness_m, false),
+        SectionExtremes {
+            duration_s: e.duration_s,
+            stress_max_mpa: crossing.max_distribution(e.duration_s, &e.quantiles),
+        },
+    );
+    SectionResult { document, crossing }
+}
+
+/// A section's document from its parts.
+#[allow(clippy::too_many_arguments)]
+fn section_document(
+    section: &Section,
+    mean_mpa: f64,
+    std_mpa: f64,
+    pdf: StressPdf,
+    psd: Option<StressPsd>,
+    upcrossing: StressUpcrossing,
+    fatigue: SectionFatigue,
+    extremes: SectionExtremes,
+) -> SectionDocument {
+    let per_moment = section.stress_mpa(1.0);
+    SectionDocument {
+        height_m: section.height_m,
+        diameter_m: section.diameter_m,
+        thickness_m: section.thickness_m,
+        stress_per_moment_mpa_per_n_m: per_moment,
+        moment: MomentDocument {
+            mean_n_m: mean_mpa / per_moment,
+            std_n_m: std_mpa / per_moment,
+        },
+        stress: StressDocument {
+            mean_mpa,
+            std_mpa,
+            pdf,
+            psd,
+            upcrossing,
+        },
+        fatigue,
+        extremes,
+    }
+}
+
+/// x, ẋ and ẍ of Σ_j c_j η_j(t) (+ offset on x) for every record.
+fn superposed(records: &[ModalRecord], c: &[f64], offset: f64) -> [Vec<Vec<f64>>; 3] {
+    [
+        records
+            .iter()
+            .map(|r| superpose(&r.eta, c, offset))
+            .collect(),
+        records
+            .iter()
+            .map(|r| superpose(&r.eta_dot, c, 0.0))
+            .collect(),
+        records
+            .iter()
+            .map(|r| superpose(&r.eta_ddot, c, 0.0))
+            .collect(),
+    ]
 }
 
 /// One realisation's modal coordinates η_j(t), their rates and accelerations, per mode of the
@@ -324,7 +399,13 @@ fn count_records(
         }
     }
     let levels = axis.centres();
-    let (pdf, _) = estimators::kde(&pooled, &axis);
+    // A section that carries no moment (the top, under the top load) has no spread: no density
+    // to estimate.
+    let (pdf_x, pdf) = if std > 0.0 {
+        (axis.centres(), estimators::kde(&pooled, &axis).0)
+    } else {
+        (Vec::new(), Vec::new())
+    };
     let crossing = CrossingModel::Tabulated {
         levels: levels.clone(),
         rates_hz: rates.clone(),
@@ -346,7 +427,7 @@ fn count_records(
         nu0,
         levels,
         rates,
-        pdf_x: axis.centres(),
+        pdf_x,
         pdf,
         crossing,
         maxima,
@@ -387,18 +468,7 @@ pub fn monte_carlo_sections(
             section.stress_mpa(f * (top - z).max(0.0))
                 - c.iter().zip(&static_eta).map(|(a, b)| a * b).sum::<f64>()
         });
-        let x: Vec<Vec<f64>> = records
-            .iter()
-            .map(|r| superpose(&r.eta, &c, offset))
-            .collect();
-        let xd: Vec<Vec<f64>> = records
-            .iter()
-            .map(|r| superpose(&r.eta_dot, &c, 0.0))
-            .collect();
-        let xdd: Vec<Vec<f64>> = records
-            .iter()
-            .map(|r| superpose(&r.eta_ddot, &c, 0.0))
-            .collect();
+        let [x, xd, xdd] = superposed(records, &c, offset);
         let mut own = Vec::new();
         let counted = count_records(&x, &xd, &xdd, dt, plan, &mut own, "stress");
         if k == 0 {
@@ -412,7 +482,6 @@ pub fn monte_carlo_sections(
             range_axis((10.0 * counted.std).max(largest)),
         );
         fatigue.add_rainflow(&cycles, duration, &plan.fatigue, section.thickness_m);
-        let per_moment = section.stress_mpa(1.0);
         let psd = x.first().filter(|r| r.len() >= 16).map(|r| {
             let (omega, psd) = estimators::welch_psd(r, dt, psd_segment.min(r.len()));
             StressPsd {
@@ -420,34 +489,25 @@ pub fn monte_carlo_sections(
                 psd_mpa2_s_per_rad: psd,
             }
         });
-        let document = SectionDocument {
-            height_m: *z,
-            diameter_m: section.diameter_m,
-            thickness_m: section.thickness_m,
-            stress_per_moment_mpa_per_n_m: per_moment,
-            moment: MomentDocument {
-                mean_n_m: counted.mean / per_moment,
-                std_n_m: counted.std / per_moment,
+        let document = section_document(
+            &section,
+            counted.mean,
+            counted.std,
+            StressPdf {
+                stress_mpa: counted.pdf_x,
+                density: counted.pdf,
             },
-            stress: StressDocument {
-                mean_mpa: counted.mean,
-                std_mpa: counted.std,
-                pdf: StressPdf {
-                    stress_mpa: counted.pdf_x,
-                    density: counted.pdf,
-                },
-                psd,
-                upcrossing: StressUpcrossing {
-                    levels_mpa: counted.levels,
-                    rate_per_s: counted.rates,
-                },
+            psd,
+            StressUpcrossing {
+                levels_mpa: counted.levels,
+                rate_per_s: counted.rates,
             },
             fatigue,
-            extremes: SectionExtremes {
+            SectionExtremes {
                 duration_s: e.duration_s,
                 stress_max_mpa: counted.maxima,
             },
-        };
+        );
         sections.push(SectionResult {
             document,
             crossing: counted.crossing,
@@ -458,18 +518,7 @@ pub fn monte_carlo_sections(
         f * analysis.top_flexibility_m_per_n
             - phi.iter().zip(&static_eta).map(|(a, b)| a * b).sum::<f64>()
     });
-    let x: Vec<Vec<f64>> = records
-        .iter()
-        .map(|r| superpose(&r.eta, &phi, offset))
-        .collect();
-    let xd: Vec<Vec<f64>> = records
-        .iter()
-        .map(|r| superpose(&r.eta_dot, &phi, 0.0))
-        .collect();
-    let xdd: Vec<Vec<f64>> = records
-        .iter()
-        .map(|r| superpose(&r.eta_ddot, &phi, 0.0))
-        .collect();
+    let [x, xd, xdd] = superposed(records, &phi, offset);
     let mut own = Vec::new();
     let counted = count_records(&x, &xd, &xdd, dt, plan, &mut own, "top displacement");
     let top = TopResult {
@@ -510,6 +559,11 @@ pub fn pde_sections(
     for z in &plan.heights_m {
         let section = Section::of(&model.params, *z);
         let k = modal_stress(analysis, &[m], &section)[0] / phi_top;
+        if k == 0.0 {
+            // No moment here (the top): zero stress, no density, no cycles.
+            sections.push(zero_section(&section, plan));
+            continue;
+        }
         // Stress levels ascending: a negative k mirrors the axis (down-crossings of x are
         // up-crossings of σ, and a stationary process has as many of each at every level).
         let mut pairs: Vec<(f64, f64, f64)> = x_m
@@ -545,35 +599,25 @@ pub fn pde_sections(
             levels: levels.clone(),
             rates_hz: rates.clone(),
         };
-        let per_moment = section.stress_mpa(1.0);
-        let document = SectionDocument {
-            height_m: *z,
-            diameter_m: section.diameter_m,
-            thickness_m: section.thickness_m,
-            stress_per_moment_mpa_per_n_m: per_moment,
-            moment: MomentDocument {
-                mean_n_m: mean / per_moment,
-                std_n_m: std / per_moment,
+        let document = section_document(
+            &section,
+            mean,
+            std,
+            StressPdf {
+                stress_mpa: levels.clone(),
+                density,
             },
-            stress: StressDocument {
-                mean_mpa: mean,
-                std_mpa: std,
-                pdf: StressPdf {
-                    stress_mpa: levels.clone(),
-                    density,
-                },
-                psd: None,
-                upcrossing: StressUpcrossing {
-                    levels_mpa: levels,
-                    rate_per_s: rates,
-                },
+            None,
+            StressUpcrossing {
+                levels_mpa: levels,
+                rate_per_s: rates,
             },
             fatigue,
-            extremes: SectionExtremes {
+            SectionExtremes {
                 duration_s: e.duration_s,
                 stress_max_mpa: crossing.max_distribution(e.duration_s, &e.quantiles),
             },
-        };
+        );
         sections.push(SectionResult { document, crossing });
     }
     let crossing = CrossingModel::Tabulated {
