@@ -448,6 +448,9 @@ function heatmap(joint) {
 }
 
 const METHODS = [["narrow_band", "narrow-band"], ["dirlik", "Dirlik"], ["tovo_benasciutti", "Tovo–Benasciutti"], ["rainflow", "rainflow"], ["level_crossing", "level crossing"]];
+// A log axis has no place for zero (the top section does no damage): a gap, not 1e-300, which
+// would stretch the axis over 300 decades.
+const positive = (v) => (v > 0 ? v : null);
 const present = (obj) => METHODS.filter(([k]) => obj && obj[k] != null);
 
 // Sections of one load case: stress σ and the 10-minute maximum along the tower, each method's
@@ -468,7 +471,7 @@ function sectionsView(r, box, plots) {
       { label: "mean", y: s.map((q) => q.stress.mean_mpa) }, { label: "std", y: s.map((q) => q.stress.std_mpa) },
       { label: `median ${base.extremes.duration_s} s max`, y: s.map((q) => q.extremes.stress_max_mpa.median) }]));
     plots.append(linePlot("Damage per hour along the tower", "height [m]", "damage / h", z,
-      methods.map(([k, name]) => ({ label: name, y: s.map((q) => Math.max(q.fatigue.damage_per_hour[k], 1e-300)) })), { logY: true }));
+      methods.map(([k, name]) => ({ label: name, y: s.map((q) => positive(q.fatigue.damage_per_hour[k])) })), { logY: true }));
   }
   const rp = base.fatigue.range_pdf;
   const withPdf = present(rp.density).filter(([k]) => rp.density[k].length === rp.range_mpa.length);
@@ -500,7 +503,7 @@ function lifetimeView(r, box, plots) {
     methods.map(([k, name]) => ({ label: name, y: shares.map(([, q]) => q[k] ?? 0) })), { bars: true }));
   const z = r.sections.map((q) => q.height_m);
   plots.append(linePlot("Lifetime damage along the tower", "height [m]", "damage", z,
-    methods.map(([k, name]) => ({ label: name, y: r.sections.map((q) => Math.max(q.lifetime_damage[k], 1e-300)) })), { logY: true }));
+    methods.map(([k, name]) => ({ label: name, y: r.sections.map((q) => positive(q.lifetime_damage[k])) })), { logY: true }));
   plots.append(linePlot(`${r.extremes.return_period_years}-year stress along the tower`, "height [m]", "σ [MPa]", z, [{ label: "return level", y: r.sections.map((q) => q.extreme_stress_mpa) }]));
   plots.append(linePlot("Long-term PDF of the top displacement", "x [m]", "f(x) [1/m]", r.long_term_pdf.x_m, [{ label: "mixture over the load cases", y: r.long_term_pdf.density }]));
 }
