@@ -16,7 +16,8 @@ use std::time::Instant;
 use serde_json::{json, Value};
 use stochtower::fatigue::rainflow;
 use stochtower::montecarlo::{stream, synthesis};
-use stochtower::processes::{run_to_completion, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::run_to_completion;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

@@ -12,8 +12,9 @@ use stochtower::model::oscillator::Oscillator;
 use stochtower::model::spectra::Kaimal;
 use stochtower::montecarlo::integrate::zoh;
 use stochtower::montecarlo::{estimators, stream, synthesis};
+use stochtower::observe::Silent;
 use stochtower::pde::grid::Axis;
-use stochtower::processes::{run_to_completion, Silent};
+use stochtower::processes::run_to_completion;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

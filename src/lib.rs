@@ -14,6 +14,7 @@ pub mod fatigue;
 pub mod http;
 pub mod jobs;
 pub mod model;
+pub mod observe;
 pub mod problem;
 pub mod processes;
 pub mod server;

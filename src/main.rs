@@ -6,8 +6,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use serde_json::Value;
 use stochtower::config::Config;
+use stochtower::observe::Silent;
 use stochtower::problem::Problem;
-use stochtower::processes::{self, ProcessError, Silent};
+use stochtower::processes::{self, ProcessError};
 
 #[derive(Parser)]
 #[command(

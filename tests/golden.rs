@@ -10,7 +10,8 @@
 use std::path::PathBuf;
 
 use serde_json::{json, Value};
-use stochtower::processes::{run_to_completion, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::run_to_completion;
 
 /// Relative tolerance of a number against its golden copy.
 const RELATIVE: f64 = 1e-12;
@@ -294,7 +295,7 @@ fn compare(
             let reference = b.abs().max(a.abs()).max(scale);
             let deviation = (a - b).abs() / reference;
             *worst = worst.max(deviation);
-            if !(deviation <= RELATIVE) {
+            if deviation.is_nan() || deviation > RELATIVE {
                 out.push(format!(
                     "{path}: {a:e} against {b:e} (relative {deviation:.2e})"
                 ));

@@ -5,7 +5,8 @@
 //! validation of the new inputs.
 
 use serde_json::{json, Value};
-use stochtower::processes::{run_to_completion, ProcessError, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::{run_to_completion, ProcessError};
 
 fn run(process: &str, inputs: Value) -> Value {
     run_to_completion(process, &inputs, &Silent)
@@ -508,9 +509,9 @@ fn pde_lifetime_recombines_its_cases_level_crossing_damage() {
 #[test]
 fn a_dismissed_lifetime_stops_within_and_between_load_cases() {
     use std::sync::atomic::{AtomicUsize, Ordering};
-    use stochtower::processes::{find, Limits, Progress};
+    use stochtower::processes::{find, Limits};
     struct CancelAfter(AtomicUsize, usize);
-    impl Progress for CancelAfter {
+    impl stochtower::observe::Observer for CancelAfter {
         fn report(&self, _fraction: f64, _message: &str) {
             self.0.fetch_add(1, Ordering::SeqCst);
         }

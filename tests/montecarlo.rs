@@ -7,7 +7,8 @@
 use serde_json::{json, Value};
 use stochtower::model::spectra::Kaimal;
 use stochtower::montecarlo::{estimators, stream, synthesis};
-use stochtower::processes::{run_to_completion, ProcessError, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::{run_to_completion, ProcessError};
 
 fn run(process: &str, inputs: Value) -> Value {
     run_to_completion(process, &inputs, &Silent).unwrap_or_else(|e| panic!("{:?}", e.to_problem()))
@@ -369,7 +370,7 @@ struct Recorder {
     cancel_after: usize,
 }
 
-impl stochtower::processes::Progress for Recorder {
+impl stochtower::observe::Observer for Recorder {
     fn report(&self, fraction: f64, message: &str) {
         self.reports
             .lock()

@@ -11,22 +11,15 @@ use stochtower::montecarlo::estimators::moments;
 use stochtower::montecarlo::integrate::zoh;
 use stochtower::montecarlo::stream;
 use stochtower::pde::four_d::{plan, Cells, ForceMap, ForceState, Spec};
-use stochtower::pde::solver::{solve, Criterion, Method, Observer, SolverConfig};
+use stochtower::pde::solver::{solve, Criterion, Method, SolverConfig};
 use stochtower::pde::Transition;
 
 /// σ of the linear 4-D case against the exact Lyapunov value: measured 8.3e-6 (the frame's
 /// clamp), from a start with σ halved.
 const TOL_LINEAR: f64 = 3e-5;
+use stochtower::observe::Silent;
 use stochtower::pde::stats;
-use stochtower::processes::{run_to_completion, ProcessError, Silent};
-
-struct Quiet;
-impl Observer for Quiet {
-    fn iteration(&self, _: usize, _: f64) {}
-    fn cancelled(&self) -> bool {
-        false
-    }
-}
+use stochtower::processes::{run_to_completion, ProcessError};
 
 fn sdof() -> Oscillator {
     Oscillator::from_damping_ratio(1.0, 10.0, 0.05)
@@ -97,7 +90,7 @@ fn linear_forces_give_the_exact_discrete_lyapunov_moments() {
         frame_limit: 1e-3,
     };
     let frame = |p: &[f64]| op.frame_fraction(p);
-    let (p, convergence) = solve(&op, start, &frame, &config, &Quiet).unwrap();
+    let (p, convergence) = solve(&op, start, &frame, &config, &Silent).unwrap();
     assert!(convergence.converged, "{convergence:?}");
     let [px, pv, pw, pz] = &op.marginals(&p);
     let (mean, std) = stats::moments(&xs, px);
@@ -129,10 +122,10 @@ fn linear_forces_give_the_exact_discrete_lyapunov_moments() {
     // ZOH response (the forces are independent), each from the 3-state Lyapunov equation.
     let (a, b) = sdof().zoh_map(0.05);
     let part = |phi: f64, std: f64| {
-        stochtower::model::analytic::zoh_stationary_covariance(
+        stochtower::model::lyapunov::zoh_stationary_covariance(
             &a,
             &b,
-            stochtower::model::analytic::SampledForce::Ar1 {
+            stochtower::model::lyapunov::SampledForce::Ar1 {
                 phi,
                 noise_variance: std * std * (1.0 - phi * phi),
             },
@@ -172,7 +165,7 @@ fn a_translated_drag_force_matches_a_monte_carlo_of_the_same_markov_model() {
         max_iterations: 5000,
     };
     let plan = plan(spec).unwrap();
-    let solution = plan.solve(&Quiet).unwrap();
+    let solution = plan.solve(&Silent).unwrap();
     let px = &solution.marginals[0];
     let xs = plan.x.centres();
     let (mean, std) = stats::moments(&xs, px);

@@ -257,7 +257,8 @@ fn the_oc3_monopile_first_frequency() {
 #[test]
 fn modal_analyses_monopiles_and_elastodyn_towers_and_refuses_bad_ones() {
     use serde_json::json;
-    use stochtower::processes::{run_to_completion, ProcessError, Silent};
+    use stochtower::observe::Silent;
+    use stochtower::processes::{run_to_completion, ProcessError};
     let doc = run_to_completion("modal", &json!({"structure": {"monopile": {}}}), &Silent).unwrap();
     let direct = Monopile::oc3().beam(20).modes(120, 1).unwrap()[0].frequency_hz;
     assert!((doc["modes"][0]["frequency_hz"].as_f64().unwrap() - direct).abs() < 1e-12);
@@ -341,7 +342,8 @@ fn modal_analyses_monopiles_and_elastodyn_towers_and_refuses_bad_ones() {
 fn the_offshore_process_superposes_wind_and_waves_and_refuses_breaking_seas() {
     use serde_json::json;
     use stochtower::model::oscillator::Oscillator;
-    use stochtower::processes::{run_to_completion, ProcessError, Silent};
+    use stochtower::observe::Silent;
+    use stochtower::processes::{run_to_completion, ProcessError};
     use stochtower::waves::loads::{monopile_wet_levels, ModalWaveForce};
     use stochtower::waves::morison::Morison;
     use stochtower::waves::spectrum::SeaState;
@@ -431,7 +433,8 @@ fn the_offshore_process_superposes_wind_and_waves_and_refuses_breaking_seas() {
 #[test]
 fn the_offshore_monte_carlo_route_reproduces_the_analytic_one_with_the_linearised_drag() {
     use serde_json::json;
-    use stochtower::processes::{run_to_completion, ProcessError, Silent};
+    use stochtower::observe::Silent;
+    use stochtower::processes::{run_to_completion, ProcessError};
     let run = |options: serde_json::Value| {
         run_to_completion(
             "offshore",
@@ -592,7 +595,8 @@ fn the_modal_moment_of_a_cantilever_is_its_bending_stiffness_times_curvature() {
 #[test]
 fn elastodyn_limits_hold_at_the_limit_and_one_past_it() {
     use serde_json::json;
-    use stochtower::processes::{run_to_completion, ProcessError, Silent};
+    use stochtower::observe::Silent;
+    use stochtower::processes::{run_to_completion, ProcessError};
     let good = std::fs::read_to_string("tests/data/nrel5mw_onshore_elastodyn_tower.dat").unwrap();
     let lines: Vec<&str> = good.lines().collect();
     let first = lines
@@ -646,4 +650,60 @@ fn elastodyn_limits_hold_at_the_limit_and_one_past_it() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+/// Records reports; asks to stop once a realisation has reported.
+struct StopInRealisation {
+    reports: std::sync::Mutex<Vec<(f64, String)>>,
+    asked: std::sync::Mutex<Option<std::time::Instant>>,
+}
+
+impl stochtower::observe::Observer for StopInRealisation {
+    fn report(&self, fraction: f64, message: &str) {
+        self.reports
+            .lock()
+            .unwrap()
+            .push((fraction, message.to_string()));
+        if message.contains("realisation") {
+            let mut asked = self.asked.lock().unwrap();
+            asked.get_or_insert_with(std::time::Instant::now);
+        }
+    }
+    fn is_cancelled(&self) -> bool {
+        self.asked.lock().unwrap().is_some()
+    }
+}
+
+#[test]
+fn the_offshore_monte_carlo_reports_its_realisations_and_stops_when_dismissed() {
+    use serde_json::json;
+    use stochtower::processes::{run_to_completion, ProcessError};
+    // 64 realisations of 6 h: about 20 s of work on two cores, were it not stopped.
+    let inputs = json!({"structure": {"monopile": {"preset": "oc3"}},
+        "load": {"waves": {"significant_wave_height_m": 6, "peak_period_s": 10},
+                 "wind": {"v_ref_m_per_s": 12}},
+        "options": {"route": "monte-carlo", "wheeler": true},
+        "discretisation": {"duration_s": 21600, "realisations": 64}});
+    let watch = StopInRealisation {
+        reports: Default::default(),
+        asked: Default::default(),
+    };
+    let err = run_to_completion("offshore", &inputs, &watch).unwrap_err();
+    let stopped = watch.asked.lock().unwrap().expect("a realisation reported");
+    assert!(matches!(err, ProcessError::Cancelled), "{err:?}");
+    let latency = stopped.elapsed();
+    assert!(
+        latency < std::time::Duration::from_secs(2),
+        "stopped {latency:?} after it was asked"
+    );
+    let reports = watch.reports.lock().unwrap();
+    let done = reports.iter().filter(|(_, m)| m.ends_with("done")).count();
+    assert!(done < 8, "{done} realisations finished after the dismissal");
+    assert!(
+        reports
+            .iter()
+            .any(|(f, m)| m.starts_with("realisation 1 of 64") && *f >= 0.7 && *f < 0.95),
+        "{:?}",
+        reports.iter().take(6).collect::<Vec<_>>()
+    );
 }

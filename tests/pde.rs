@@ -11,7 +11,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde_json::{json, Value};
-use stochtower::processes::{self, run_to_completion, Limits, ProcessError, Progress, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::{self, run_to_completion, Limits, ProcessError};
 
 fn run(inputs: Value) -> Value {
     run_to_completion("pde", &inputs, &Silent).unwrap_or_else(|e| panic!("{:?}", e.to_problem()))
@@ -316,7 +317,7 @@ fn non_gaussian_drag_force_moments_follow_the_linear_system_exactly_from_delta()
 
 struct CancelAfter(AtomicUsize);
 
-impl Progress for CancelAfter {
+impl stochtower::observe::Observer for CancelAfter {
     fn report(&self, _fraction: f64, _message: &str) {
         self.0.fetch_add(1, Ordering::SeqCst);
     }

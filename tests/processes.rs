@@ -2,7 +2,8 @@
 //! take), with golden values and the validation corpus.
 
 use serde_json::{json, Value};
-use stochtower::processes::{self, run_to_completion, ProcessError, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::{self, run_to_completion, ProcessError};
 
 fn run(process: &str, inputs: Value) -> Value {
     run_to_completion(process, &inputs, &Silent)

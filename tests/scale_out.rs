@@ -13,7 +13,8 @@ use std::time::{Duration, Instant};
 
 use common::*;
 use serde_json::{json, Value};
-use stochtower::processes::{run_to_completion, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::run_to_completion;
 
 /// Fast leases so that a killed worker's job is taken over within seconds.
 const FAST: &str =

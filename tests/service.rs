@@ -7,7 +7,8 @@ use std::time::Duration;
 use common::*;
 use serde_json::{json, Value};
 use stochtower::jobs::Store;
-use stochtower::processes::{run_to_completion, Silent};
+use stochtower::observe::Silent;
+use stochtower::processes::run_to_completion;
 
 fn sdof_white() -> Value {
     json!({"inputs": {"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},

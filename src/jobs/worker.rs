@@ -17,17 +17,18 @@ use tracing::{error, info, warn, Instrument};
 
 use super::record::{ClaimedJob, JobStatus};
 use super::service::{cancel, JobService};
+use crate::observe::Observer;
 use crate::problem::Problem;
-use crate::processes::{self, Limits, ProcessError, Progress};
+use crate::processes::{self, Limits, ProcessError};
 
-/// Progress shared between a solver thread and its worker.
+/// Observer shared between a solver thread and its worker.
 struct JobProgress {
     cancel: Arc<AtomicU8>,
     state: Mutex<(f64, String)>,
     dirty: AtomicBool,
 }
 
-impl Progress for JobProgress {
+impl Observer for JobProgress {
     fn report(&self, fraction: f64, message: &str) {
         if let Ok(mut s) = self.state.lock() {
             *s = (fraction.clamp(0.0, 1.0), message.to_string());

@@ -5,12 +5,12 @@
 //! σ² = φ_top⁴ ∫ ωⁿ |H|² S_F⁺ dω, evaluated by adaptive Gauss–Kronrod with breakpoints at the
 //! resonance ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and at the corner of the force spectrum.
 
-use nalgebra::{DMatrix, Matrix2, Vector2};
+use nalgebra::Matrix2;
 use serde::Serialize;
 
 use super::ar1::Ar1;
 use super::law::normal_pdf;
-use super::lyapunov::solve_discrete_lyapunov;
+use super::lyapunov::{zoh_stationary_covariance, SampledForce};
 use super::oscillator::Oscillator;
 use super::quadrature::{integrate, QuadratureConfig, Upper};
 use super::spectra::{nyquist_rad_per_s, white_noise_psd, Kaimal};
@@ -198,74 +198,6 @@ pub struct DiscreteMoments {
     pub correlation: f64,
 }
 
-/// A force sampled every step, as the discrete-time Lyapunov equation sees it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SampledForce {
-    /// A new independent sample every step.
-    White { variance: f64 },
-    /// F' = φF + Z, Var Z = `noise_variance`; the step to the next sample uses F'.
-    Ar1 { phi: f64, noise_variance: f64 },
-}
-
-/// The sampled state's one-step recursion s' = Φ s + g Z: (x, ẋ) with Φ = A, g = B for white
-/// forcing; the augmented (x, ẋ, F) with Φ = [[A, φB], [0, φ]], g = [B; 1] for AR(1) forcing
-/// (F' = φF + Z, the step using F').
-struct Recursion {
-    phi: DMatrix<f64>,
-    g: nalgebra::DVector<f64>,
-    noise_variance: f64,
-    /// E Z over the force mean: 1 for white forcing, 1 − φ for AR(1).
-    noise_mean_per_force: f64,
-}
-
-impl Recursion {
-    /// g gᵀ Var Z.
-    fn noise_covariance(&self) -> DMatrix<f64> {
-        &self.g * self.g.transpose() * self.noise_variance
-    }
-
-    fn new(a: &Matrix2<f64>, b: &Vector2<f64>, force: SampledForce) -> Self {
-        match force {
-            SampledForce::White { variance } => Self {
-                phi: DMatrix::from_fn(2, 2, |i, j| a[(i, j)]),
-                g: nalgebra::DVector::from_vec(vec![b[0], b[1]]),
-                noise_variance: variance,
-                noise_mean_per_force: 1.0,
-            },
-            SampledForce::Ar1 {
-                phi,
-                noise_variance,
-            } => {
-                let mut big = DMatrix::<f64>::zeros(3, 3);
-                for i in 0..2 {
-                    for j in 0..2 {
-                        big[(i, j)] = a[(i, j)];
-                    }
-                    big[(i, 2)] = phi * b[i];
-                }
-                big[(2, 2)] = phi;
-                Self {
-                    phi: big,
-                    g: nalgebra::DVector::from_vec(vec![b[0], b[1], 1.0]),
-                    noise_variance,
-                    noise_mean_per_force: 1.0 - phi,
-                }
-            }
-        }
-    }
-}
-
-/// Stationary covariance of the ZOH-sampled state s' = A s + B F: of (x, ẋ) for white forcing,
-/// of (x, ẋ, F) for AR(1) forcing, where x' = [[A, φB], [0, φ]] x + [B; 1] Z (MODEL.md §5, §8).
-pub fn zoh_stationary_covariance(
-    a: &Matrix2<f64>,
-    b: &Vector2<f64>,
-    force: SampledForce,
-) -> Result<DMatrix<f64>, ModelError> {
-    let r = Recursion::new(a, b, force);
-    solve_discrete_lyapunov(&r.phi, &r.noise_covariance())
-}
-
 /// The discrete-time truth for sampled forces; `None` for a continuous (Kaimal) spectrum.
 ///
 /// AR(1) convention (MODEL.md §8): F' = φF + Z, and the step to the next sample uses F'.
@@ -314,36 +246,6 @@ pub fn discrete_time_moments(load: &ModalLoad) -> Result<Option<DiscreteMoments>
         std_m_per_s: gain * var_v.sqrt(),
         correlation: p[(0, 1)] / (var_u * var_v).sqrt(),
     }))
-}
-
-/// The exact mean and covariance of the ZOH-sampled state at every step 0, 1, …, `last` from a
-/// start of mean `mean0` and covariance `cov0`, handed to `visit(step, mean, cov)` one step at a
-/// time: (x, ẋ) for white forcing of mean `mean_force`, (x, ẋ, F) for AR(1) forcing
-/// (F' = φF + Z, Z of mean (1 − φ)·`mean_force`, the step using F', as
-/// [`zoh_stationary_covariance`]).
-#[allow(clippy::too_many_arguments)]
-pub fn transient_path(
-    a: &Matrix2<f64>,
-    b: &Vector2<f64>,
-    force: SampledForce,
-    mean_force: f64,
-    mean0: &[f64],
-    cov0: &DMatrix<f64>,
-    last: usize,
-    mut visit: impl FnMut(usize, &[f64], &DMatrix<f64>),
-) {
-    let r = Recursion::new(a, b, force);
-    let (phi_m, gv) = (&r.phi, &r.g);
-    let noise_mean = r.noise_mean_per_force * mean_force;
-    let q = r.noise_covariance();
-    let mut m = nalgebra::DVector::from_column_slice(mean0);
-    let mut c = cov0.clone();
-    visit(0, m.as_slice(), &c);
-    for step in 1..=last {
-        m = phi_m * &m + gv * noise_mean;
-        c = phi_m * &c * phi_m.transpose() + &q;
-        visit(step, m.as_slice(), &c);
-    }
 }
 
 /// Spectral moments of several modes driven by the one top force, cross terms kept

@@ -181,10 +181,10 @@ pub fn fit_to_response(
     let (a, b) = oscillator.zoh_map(time_step_s);
     let ratio = |one_minus_phi: f64| -> Result<f64, ModelError> {
         let phi = 1.0 - one_minus_phi;
-        let c = super::analytic::zoh_stationary_covariance(
+        let c = super::lyapunov::zoh_stationary_covariance(
             &a,
             &b,
-            super::analytic::SampledForce::Ar1 {
+            super::lyapunov::SampledForce::Ar1 {
                 phi,
                 noise_variance: 1.0 - phi * phi,
             },

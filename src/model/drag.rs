@@ -3,7 +3,8 @@
 
 use serde::Serialize;
 
-use super::law::{normal_cdf, normal_pdf};
+use super::law::{normal_cdf, normal_interval, normal_pdf, Law};
+use super::quadrature::GAUSS_LEGENDRE_8;
 use super::tower::LumpedTower;
 
 /// Aerodynamic parameters of the drag load.
@@ -169,5 +170,80 @@ impl ModalDrag {
             previous = next;
         }
         (centres, densities, previous - first)
+    }
+}
+
+impl ModalDrag {
+    /// The v-intervals (at most two) where a < R(v) ≤ b.
+    fn preimage(&self, a: f64, b: f64) -> Vec<(f64, f64)> {
+        if self.a == 0.0 {
+            // R = B̂ v + Ĉ, monotone.
+            let (va, vb) = ((a - self.c) / self.b, (b - self.c) / self.b);
+            return vec![(va.min(vb), va.max(vb))];
+        }
+        let rc = self.critical_force_n();
+        let centre = -self.b / (2.0 * self.a);
+        // |R − r_c| = |Â| (v − v*)²: the interval of |R − r_c| that [a, b] covers.
+        let (da, db) = if self.a > 0.0 {
+            ((a - rc).max(0.0), (b - rc).max(0.0))
+        } else {
+            ((rc - b).max(0.0), (rc - a).max(0.0))
+        };
+        if db <= da {
+            return Vec::new();
+        }
+        let (sa, sb) = ((da / self.a.abs()).sqrt(), (db / self.a.abs()).sqrt());
+        if sa == 0.0 {
+            vec![(centre - sb, centre + sb)]
+        } else {
+            vec![(centre - sb, centre - sa), (centre + sa, centre + sb)]
+        }
+    }
+}
+
+impl Law for ModalDrag {
+    fn cdf(&self, y: f64) -> f64 {
+        ModalDrag::cdf(self, y)
+    }
+    fn survival(&self, y: f64) -> f64 {
+        // Above the largest value reachable on the bounded side, or in the unbounded tail.
+        let s = self.sigma_v_m_per_s;
+        self.preimage(y, f64::INFINITY)
+            .iter()
+            .map(|(lo, hi)| normal_interval(lo / s, hi / s))
+            .sum()
+    }
+    fn partial_moments(&self, a: f64, b: f64, c: f64) -> [f64; 3] {
+        let s = self.sigma_v_m_per_s;
+        let mut m = [0.0; 3];
+        for (lo, hi) in self.preimage(a, b) {
+            // Clip to ±40σ_v: beyond, the Gaussian weight is below 1e-340.
+            let (lo, hi) = (lo.max(-40.0 * s), hi.min(40.0 * s));
+            if lo >= hi {
+                continue;
+            }
+            m[0] += normal_interval(lo / s, hi / s);
+            // Split long intervals so 8-point Gauss–Legendre stays exact to rounding.
+            let pieces = ((hi - lo) / (0.25 * s)).ceil().clamp(1.0, 400.0) as usize;
+            let width = (hi - lo) / pieces as f64;
+            for k in 0..pieces {
+                let (p0, p1) = (lo + k as f64 * width, lo + (k + 1) as f64 * width);
+                let (mid, half) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
+                for (x, w) in GAUSS_LEGENDRE_8 {
+                    let v = mid + half * x;
+                    let weight = w * half * normal_pdf(v, 0.0, s);
+                    let d = self.a * v * v + self.b * v + self.c - c;
+                    m[1] += weight * d;
+                    m[2] += weight * d * d;
+                }
+            }
+        }
+        m
+    }
+    fn mean(&self) -> f64 {
+        self.mean_n()
+    }
+    fn variance(&self) -> f64 {
+        self.std_n().powi(2)
     }
 }

@@ -4,10 +4,6 @@
 
 use std::f64::consts::{PI, SQRT_2};
 
-use super::drag::ModalDrag;
-use super::quadrature::GAUSS_LEGENDRE_8;
-use super::tabulated::TabulatedPdf;
-
 /// A probability law on the real line.
 pub trait Law {
     /// P(Y ≤ y).
@@ -109,120 +105,11 @@ impl Law for Gaussian {
     }
 }
 
-impl Law for TabulatedPdf {
-    fn cdf(&self, y: f64) -> f64 {
-        TabulatedPdf::cdf(self, y)
-    }
-    fn partial_moments(&self, a: f64, b: f64, c: f64) -> [f64; 3] {
-        let mut m = [0.0; 3];
-        for (x0, x1, f0, f1) in self.segments() {
-            let (lo, hi) = (a.max(x0), b.min(x1));
-            if lo >= hi {
-                continue;
-            }
-            // f(y) = f0 + s (y − x0) = A + s u with u = y − c.
-            let s = (f1 - f0) / (x1 - x0);
-            let big_a = f0 + s * (c - x0);
-            let (ul, uh) = (lo - c, hi - c);
-            for (k, mk) in m.iter_mut().enumerate() {
-                let k = k as i32;
-                let p = |u: f64| {
-                    big_a * u.powi(k + 1) / f64::from(k + 1) + s * u.powi(k + 2) / f64::from(k + 2)
-                };
-                *mk += p(uh) - p(ul);
-            }
-        }
-        m
-    }
-    fn mean(&self) -> f64 {
-        TabulatedPdf::mean(self)
-    }
-    fn variance(&self) -> f64 {
-        TabulatedPdf::variance(self)
-    }
-    fn quantile(&self, u: f64) -> f64 {
-        TabulatedPdf::quantile(self, u)
-    }
-}
-
-impl ModalDrag {
-    /// The v-intervals (at most two) where a < R(v) ≤ b.
-    fn preimage(&self, a: f64, b: f64) -> Vec<(f64, f64)> {
-        if self.a == 0.0 {
-            // R = B̂ v + Ĉ, monotone.
-            let (va, vb) = ((a - self.c) / self.b, (b - self.c) / self.b);
-            return vec![(va.min(vb), va.max(vb))];
-        }
-        let rc = self.critical_force_n();
-        let centre = -self.b / (2.0 * self.a);
-        // |R − r_c| = |Â| (v − v*)²: the interval of |R − r_c| that [a, b] covers.
-        let (da, db) = if self.a > 0.0 {
-            ((a - rc).max(0.0), (b - rc).max(0.0))
-        } else {
-            ((rc - b).max(0.0), (rc - a).max(0.0))
-        };
-        if db <= da {
-            return Vec::new();
-        }
-        let (sa, sb) = ((da / self.a.abs()).sqrt(), (db / self.a.abs()).sqrt());
-        if sa == 0.0 {
-            vec![(centre - sb, centre + sb)]
-        } else {
-            vec![(centre - sb, centre - sa), (centre + sa, centre + sb)]
-        }
-    }
-}
-
-impl Law for ModalDrag {
-    fn cdf(&self, y: f64) -> f64 {
-        ModalDrag::cdf(self, y)
-    }
-    fn survival(&self, y: f64) -> f64 {
-        // Above the largest value reachable on the bounded side, or in the unbounded tail.
-        let s = self.sigma_v_m_per_s;
-        self.preimage(y, f64::INFINITY)
-            .iter()
-            .map(|(lo, hi)| normal_interval(lo / s, hi / s))
-            .sum()
-    }
-    fn partial_moments(&self, a: f64, b: f64, c: f64) -> [f64; 3] {
-        let s = self.sigma_v_m_per_s;
-        let mut m = [0.0; 3];
-        for (lo, hi) in self.preimage(a, b) {
-            // Clip to ±40σ_v: beyond, the Gaussian weight is below 1e-340.
-            let (lo, hi) = (lo.max(-40.0 * s), hi.min(40.0 * s));
-            if lo >= hi {
-                continue;
-            }
-            m[0] += normal_interval(lo / s, hi / s);
-            // Split long intervals so 8-point Gauss–Legendre stays exact to rounding.
-            let pieces = ((hi - lo) / (0.25 * s)).ceil().clamp(1.0, 400.0) as usize;
-            let width = (hi - lo) / pieces as f64;
-            for k in 0..pieces {
-                let (p0, p1) = (lo + k as f64 * width, lo + (k + 1) as f64 * width);
-                let (mid, half) = (0.5 * (p0 + p1), 0.5 * (p1 - p0));
-                for (x, w) in GAUSS_LEGENDRE_8 {
-                    let v = mid + half * x;
-                    let weight = w * half * normal_pdf(v, 0.0, s);
-                    let d = self.a * v * v + self.b * v + self.c - c;
-                    m[1] += weight * d;
-                    m[2] += weight * d * d;
-                }
-            }
-        }
-        m
-    }
-    fn mean(&self) -> f64 {
-        self.mean_n()
-    }
-    fn variance(&self) -> f64 {
-        self.std_n().powi(2)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::drag::ModalDrag;
+    use crate::model::tabulated::TabulatedPdf;
 
     /// Partial moments over a partition sum to the full moments, for every law.
     fn check(law: &dyn Law, edges: &[f64]) {

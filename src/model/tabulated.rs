@@ -2,6 +2,8 @@
 //! them (the `force_pdf` load). Exact CDF, moments and inverse CDF, so that the PDE's force
 //! cells hold exact cell integrals and Monte Carlo draws from the same law.
 
+use super::law::Law;
+
 /// A piecewise-linear density on increasing points, normalised to unit mass.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TabulatedPdf {
@@ -148,6 +150,42 @@ impl TabulatedPdf {
             2.0 * target / (f0 + disc.sqrt()).max(f64::MIN_POSITIVE)
         };
         x0 + s.clamp(0.0, h)
+    }
+}
+
+impl Law for TabulatedPdf {
+    fn cdf(&self, y: f64) -> f64 {
+        TabulatedPdf::cdf(self, y)
+    }
+    fn partial_moments(&self, a: f64, b: f64, c: f64) -> [f64; 3] {
+        let mut m = [0.0; 3];
+        for (x0, x1, f0, f1) in self.segments() {
+            let (lo, hi) = (a.max(x0), b.min(x1));
+            if lo >= hi {
+                continue;
+            }
+            // f(y) = f0 + s (y − x0) = A + s u with u = y − c.
+            let s = (f1 - f0) / (x1 - x0);
+            let big_a = f0 + s * (c - x0);
+            let (ul, uh) = (lo - c, hi - c);
+            for (k, mk) in m.iter_mut().enumerate() {
+                let k = k as i32;
+                let p = |u: f64| {
+                    big_a * u.powi(k + 1) / f64::from(k + 1) + s * u.powi(k + 2) / f64::from(k + 2)
+                };
+                *mk += p(uh) - p(ul);
+            }
+        }
+        m
+    }
+    fn mean(&self) -> f64 {
+        TabulatedPdf::mean(self)
+    }
+    fn variance(&self) -> f64 {
+        TabulatedPdf::variance(self)
+    }
+    fn quantile(&self, u: f64) -> f64 {
+        TabulatedPdf::quantile(self, u)
     }
 }
 

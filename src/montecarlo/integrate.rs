@@ -5,6 +5,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::oscillator::Oscillator;
 use crate::model::ModelError;
+use crate::observe::{Cancelled, Observer, Silent};
 
 /// Displacement and velocity samples of a response.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -17,21 +18,27 @@ pub struct Response {
 /// `force[k]` (for AR(1) forcing pass the series already advanced, F_{k+1}). Starts at the
 /// static mean of the first force, at rest. Samples after `skip` steps are kept.
 pub fn zoh(osc: &Oscillator, time_step_s: f64, force: &[f64], skip: usize) -> Response {
-    zoh_cancellable(osc, time_step_s, force, skip, &|_| false).unwrap_or_default()
+    zoh_observed(osc, time_step_s, force, skip, &Silent).unwrap_or_default()
 }
 
-/// Steps between two looks at the cancellation flag.
+/// Steps between two looks at the observer.
 const CHECK_EVERY: usize = 1 << 16;
 
-/// [`zoh`] that calls `check(steps_done)` every few thousand steps and stops (returning `None`)
-/// when it answers `true` (cancelled); the caller reports progress from it.
-pub fn zoh_cancellable(
+/// Reports step `k` of `n` and says whether to stop.
+fn look(observer: &dyn Observer, k: usize, n: usize) -> Result<(), Cancelled> {
+    observer.report(k as f64 / n.max(1) as f64, &format!("step {k} of {n}"));
+    crate::observe::check(observer)
+}
+
+/// [`zoh`] that reports its progress to `observer` every few ten thousand steps and stops
+/// when it is cancelled.
+pub fn zoh_observed(
     osc: &Oscillator,
     time_step_s: f64,
     force: &[f64],
     skip: usize,
-    check: &dyn Fn(usize) -> bool,
-) -> Option<Response> {
+    observer: &dyn Observer,
+) -> Result<Response, Cancelled> {
     let (a, b) = osc.zoh_map(time_step_s);
     let mut x = force.first().copied().unwrap_or(0.0) / osc.stiffness_n_per_m;
     let mut v = 0.0;
@@ -41,8 +48,8 @@ pub fn zoh_cancellable(
         velocity_m_per_s: Vec::with_capacity(kept),
     };
     for (k, f) in force.iter().enumerate() {
-        if k % CHECK_EVERY == 0 && check(k) {
-            return None;
+        if k % CHECK_EVERY == 0 {
+            look(observer, k, force.len())?;
         }
         let x2 = a[(0, 0)] * x + a[(0, 1)] * v + b[0] * f;
         let v2 = a[(1, 0)] * x + a[(1, 1)] * v + b[1] * f;
@@ -53,7 +60,7 @@ pub fn zoh_cancellable(
             out.velocity_m_per_s.push(v);
         }
     }
-    Some(out)
+    Ok(out)
 }
 
 /// The full tower: M ü + C u̇ + K u = e_top F(t), C with modal damping ζ in every mode.
@@ -102,14 +109,14 @@ impl Newmark {
     }
 
     /// Integrates from the static deflection under the first force; returns the top DOF's
-    /// displacement and velocity after `skip` steps. `check(steps_done)` as for
-    /// [`zoh_cancellable`].
+    /// displacement and velocity after `skip` steps, reporting to `observer` as
+    /// [`zoh_observed`].
     pub fn run(
         &self,
         top_force: &[f64],
         skip: usize,
-        check: &dyn Fn(usize) -> bool,
-    ) -> Option<Response> {
+        observer: &dyn Observer,
+    ) -> Result<Response, Cancelled> {
         let n = self.mass.len();
         let dt = self.dt;
         let load = |f: f64| {
@@ -132,8 +139,8 @@ impl Newmark {
             velocity_m_per_s: Vec::with_capacity(kept),
         };
         for (k, f) in top_force.iter().enumerate() {
-            if k % (CHECK_EVERY / 16) == 0 && check(k) {
-                return None;
+            if k % (CHECK_EVERY / 16) == 0 {
+                look(observer, k, top_force.len())?;
             }
             // p̂ = p + M(4/Δt² u + 4/Δt v + a) + C(2/Δt u + v)
             let mut rhs = load(*f);
@@ -153,6 +160,6 @@ impl Newmark {
                 out.velocity_m_per_s.push(v[n - 1]);
             }
         }
-        Some(out)
+        Ok(out)
     }
 }

@@ -12,21 +12,22 @@ use nalgebra::{DMatrix, Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::error::SolveError;
 use super::grid::{Axis, Discretised, Distribution};
 use super::moment::{MomentAr1, MomentWhite};
 use super::multilevel::{self, hierarchy, CycleConfig, LevelReport, MultilevelConfig};
+use super::progress::Iterations;
 use super::simple::{default_blocks, Dynamics, SimpleAr1, SimpleWhite};
-use super::solver::{
-    solve, solve_aggregated, Convergence, Criterion, Method, Observer, SolveError, SolverConfig,
-};
+use super::solver::{solve, solve_aggregated, Convergence, Criterion, Method, SolverConfig};
 use super::stats::StateGrid;
 use super::Transition;
-use crate::model::analytic::{transient_path, zoh_stationary_covariance, SampledForce};
 use crate::model::drag::ModalDrag;
 use crate::model::law::{Gaussian, Law};
+use crate::model::lyapunov::{transient_path, zoh_stationary_covariance, SampledForce};
 use crate::model::oscillator::Oscillator;
 use crate::model::tabulated::TabulatedPdf;
 use crate::model::ModelError;
+use crate::observe::Observer;
 
 /// Above this probability left off an input law's axis, the result carries a warning.
 pub const LOST_WARN: f64 = 1e-6;
@@ -974,7 +975,7 @@ impl Plan {
         if self.choice == SolverChoice::Multilevel {
             return self.solve_multilevel(observer);
         }
-        observer.stage(0.05, "building the transition operator");
+        observer.report(0.05, "building the transition operator");
         let op = self.operator();
         let start = self.start()?;
         let frame = |p: &[f64]| grid.frame_fraction(p);
@@ -1109,6 +1110,7 @@ impl Plan {
             .transient
             .as_ref()
             .expect("evolve is called for transients");
+        let observer = Iterations::new(observer, self.config.tolerance);
         observer.stage(0.05, "building the transition operator");
         let op: Box<dyn Transition> = match self.operator() {
             Operator::SimpleWhite(s) => Box::new(s),
@@ -1126,7 +1128,7 @@ impl Plan {
                 if observer.cancelled() {
                     return Err(EngineError::Cancelled);
                 }
-                observer.iteration(step, step as f64 / last.max(1) as f64);
+                observer.step(step, last);
             }
             while next < t.steps.len() && t.steps[next] == step {
                 let (m, c) = &self.transient_exact[next];
@@ -1163,7 +1165,7 @@ impl Plan {
             &warm,
             &self.multilevel,
             self.cycles.as_ref(),
-            observer,
+            &Iterations::new(observer, self.config.tolerance),
         )?;
         Ok(Solution {
             p,

@@ -17,12 +17,13 @@ use serde::Serialize;
 use super::engine::{EngineError, FRAME_LIMIT, LOST_REFUSE, LOST_WARN};
 use super::grid::{Axis, Distribution};
 use super::moment::{ar1_transfer, deposit, pushed_positions};
-use super::solver::{solve, Convergence, Criterion, Method, Observer, SolverConfig};
+use super::solver::{solve, Convergence, Criterion, Method, SolverConfig};
 use super::Transition;
 use crate::model::law::{normal_cdf, Gaussian};
 use crate::model::lyapunov::solve_discrete_lyapunov;
 use crate::model::morison_marginal::MorisonMarginal;
 use crate::model::oscillator::Oscillator;
+use crate::observe::Observer;
 
 /// The force as a function of its standard-normal state.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -412,7 +413,7 @@ impl Plan {
     /// Builds the operator and finds the stationary density by restarted GMRES from the warm
     /// start.
     pub fn solve(&self, observer: &dyn Observer) -> Result<Solution, EngineError> {
-        observer.stage(0.05, "building the 4-D transition operator");
+        observer.report(0.05, "building the 4-D transition operator");
         let op = self.operator();
         let start = self.warm_start()?;
         let config = SolverConfig {

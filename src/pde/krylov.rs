@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use super::solver::SolveError;
+use super::error::SolveError;
 
 /// Cells per parallel chunk.
 pub const CHUNK: usize = 8192;

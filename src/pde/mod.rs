@@ -12,11 +12,13 @@
 //! and honouring cancellation every iteration.
 
 pub mod engine;
+pub mod error;
 pub mod four_d;
 pub mod grid;
 pub mod krylov;
 pub mod moment;
 pub mod multilevel;
+pub mod progress;
 pub mod simple;
 pub mod solver;
 pub mod stats;

@@ -16,9 +16,11 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::error::SolveError;
 use super::grid::Axis;
 use super::krylov::{axpy, dot, gmres_cycle, l1, normalise, CHUNK};
-use super::solver::{Convergence, Observer, Settling, SolveError};
+use super::progress::Iterations;
+use super::solver::{Convergence, Settling};
 use super::stats::StateGrid;
 use super::Transition;
 
@@ -341,7 +343,7 @@ pub fn solve(
     warm: &dyn Fn(&StateGrid) -> Vec<f64>,
     config: &MultilevelConfig,
     cycles: Option<&CycleConfig>,
-    observer: &dyn Observer,
+    observer: &Iterations,
 ) -> Result<(Vec<f64>, Convergence, Vec<LevelReport>), SolveError> {
     let mut reports = Vec::with_capacity(levels.len());
     let mut ops: Vec<Box<dyn Transition>> = Vec::with_capacity(levels.len());

@@ -6,7 +6,10 @@
 
 use rayon::prelude::*;
 
+use super::error::SolveError;
 use super::krylov::{axpy, chunked_sum, gmres_cycle, normalise, sum};
+use super::progress::Iterations;
+use crate::observe::Observer;
 use serde::Serialize;
 
 use super::Transition;
@@ -107,30 +110,6 @@ impl Convergence {
     }
 }
 
-/// Failures of a solve.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SolveError {
-    #[error("cancelled")]
-    Cancelled,
-    #[error("the probability on the domain's frame reached {frame_fraction:.3e} of the interior at iteration {iteration} (limit {limit:e}): widen the grid")]
-    OutOfDomain {
-        frame_fraction: f64,
-        limit: f64,
-        iteration: usize,
-    },
-    #[error("the iteration diverged (non-finite values) at iteration {iteration}")]
-    Diverged { iteration: usize },
-}
-
-/// Receives progress and says whether to stop.
-pub trait Observer {
-    /// A stage of the work before or after the iteration (fraction of the whole, 0–1).
-    fn stage(&self, _fraction: f64, _message: &str) {}
-    /// Called after every operator application with the current residual estimate.
-    fn iteration(&self, iteration: usize, residual: f64);
-    fn cancelled(&self) -> bool;
-}
-
 fn change(criterion: Criterion, p: &[f64], q: &[f64]) -> f64 {
     match criterion {
         Criterion::L1 => chunked_sum(p, q, |a, b| (a - b).abs()),
@@ -166,10 +145,11 @@ pub fn solve(
     config: &SolverConfig,
     observer: &dyn Observer,
 ) -> Result<(Vec<f64>, Convergence), SolveError> {
+    let progress = Iterations::new(observer, config.tolerance);
     match config.method {
-        Method::Power => power(op, start, frame_fraction, config, observer),
+        Method::Power => power(op, start, frame_fraction, config, &progress),
         Method::Gmres { restart } => {
-            gmres(op, start, frame_fraction, config, restart.max(2), observer)
+            gmres(op, start, frame_fraction, config, restart.max(2), &progress)
         }
     }
 }
@@ -196,7 +176,7 @@ fn power(
     mut p: Vec<f64>,
     frame_fraction: &dyn Fn(&[f64]) -> f64,
     config: &SolverConfig,
-    observer: &dyn Observer,
+    observer: &Iterations,
 ) -> Result<(Vec<f64>, Convergence), SolveError> {
     normalise(&mut p).ok_or(SolveError::Diverged { iteration: 0 })?;
     let mut q = vec![0.0; p.len()];
@@ -231,7 +211,7 @@ fn gmres(
     frame_fraction: &dyn Fn(&[f64]) -> f64,
     config: &SolverConfig,
     restart: usize,
-    observer: &dyn Observer,
+    observer: &Iterations,
 ) -> Result<(Vec<f64>, Convergence), SolveError> {
     let n = x.len();
     normalise(&mut x).ok_or(SolveError::Diverged { iteration: 0 })?;
@@ -453,6 +433,7 @@ pub fn solve_aggregated(
     smoothing: usize,
     observer: &dyn Observer,
 ) -> Result<(Vec<f64>, Convergence), SolveError> {
+    let observer = &Iterations::new(observer, config.tolerance);
     normalise(&mut p).ok_or(SolveError::Diverged { iteration: 0 })?;
     let mut q = vec![0.0; p.len()];
     let mut history = History::new(config.max_iterations);

@@ -18,7 +18,7 @@ use super::sections::{
 };
 use super::stress::analytic_sections;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::analytic::{
     discrete_time_moments, response_moments, DiscreteMoments, ForceSpectrum, ModalLoad,
     ResponseMoments,
@@ -445,7 +445,7 @@ pub fn gaussian_documents(
 }
 
 impl Prepared for AnalyticRun {
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "modal model");
         let (oscillator, participation, warnings, structure_settings) =
             oscillator_of(&self.structure)?;

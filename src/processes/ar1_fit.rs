@@ -13,7 +13,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::ar1::{fit_to_spectrum, yule_walker, Ar1, SpectralFitConfig};
 
 /// Inputs of `ar1-fit`.
@@ -182,7 +182,7 @@ impl Process for Ar1FitProcess {
 }
 
 impl Prepared for Ar1FitRun {
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "fitting");
         let omega_max = self.fit.band_fraction * std::f64::consts::PI / self.time_step_s;
         let omega = linspace(0.0, omega_max, self.spectrum_points);

@@ -27,7 +27,7 @@ use super::sections::{
 };
 use super::stress::analytic_sections;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::fatigue::assess::{MethodValues, HOURS_PER_YEAR};
 use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::lifetime::{lifetime_damage, lifetime_del, mixture_pdf, return_level};
@@ -717,13 +717,13 @@ fn remap_case_error(e: ProcessError, k: usize, given: bool) -> ProcessError {
 
 /// A case's progress as a share of the whole job.
 struct CaseProgress<'a> {
-    parent: &'a dyn Progress,
+    parent: &'a dyn Observer,
     done: &'a AtomicUsize,
     total: usize,
     label: String,
 }
 
-impl Progress for CaseProgress<'_> {
+impl Observer for CaseProgress<'_> {
     fn report(&self, fraction: f64, message: &str) {
         let done = self.done.load(Ordering::Relaxed) as f64;
         self.parent.report(
@@ -741,7 +741,7 @@ impl LifetimeRun {
         &self,
         k: usize,
         analysis: Option<&TowerAnalysis>,
-        progress: &dyn Progress,
+        progress: &dyn Observer,
     ) -> Result<SectionsOutcome, ProcessError> {
         let case = &self.cases[k];
         match &self.runners[k] {
@@ -786,7 +786,7 @@ impl Prepared for LifetimeRun {
             && cases * self.plan.heights_m.len() <= 3_150
     }
 
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         let operating: Vec<usize> = (0..self.cases.len())
             .filter(|k| self.cases[*k].operating)
             .collect();

@@ -5,7 +5,7 @@
 
 use serde_json::{json, Map, Value};
 
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 
 /// Whether `inputs` are a monopile's lifetime.
 pub fn applies(inputs: &Value) -> bool {
@@ -133,7 +133,7 @@ impl Prepared for Labelled {
     fn is_quick(&self) -> bool {
         self.0.is_quick()
     }
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         let mut doc = self.0.run(progress).map_err(remap)?;
         doc["process"] = json!("lifetime");
         Ok(doc)

@@ -25,25 +25,8 @@ pub mod validate;
 use serde_json::Value;
 
 use crate::model::ModelError;
+pub use crate::observe::Observer;
 use crate::problem::{FieldError, Problem};
-
-/// How a process reports progress and learns of cancellation. Solvers call it every iteration.
-pub trait Progress: Sync {
-    /// Fraction done in [0, 1] and a short message.
-    fn report(&self, fraction: f64, message: &str);
-    /// Whether the job was dismissed; a solver that sees `true` returns `ProcessError::Cancelled`.
-    fn is_cancelled(&self) -> bool;
-}
-
-/// Progress that goes nowhere (the CLI's foreground runs).
-pub struct Silent;
-
-impl Progress for Silent {
-    fn report(&self, _fraction: f64, _message: &str) {}
-    fn is_cancelled(&self) -> bool {
-        false
-    }
-}
 
 /// Why a process did not produce a result.
 #[derive(Debug, thiserror::Error)]
@@ -193,7 +176,7 @@ pub trait Prepared: Send {
         true
     }
     /// Runs the solver and returns the results document.
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError>;
+    fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError>;
 }
 
 /// One solver of the service.
@@ -239,7 +222,7 @@ pub fn find(id: &str) -> Result<&'static dyn Process, ProcessError> {
 pub fn run_to_completion(
     id: &str,
     inputs: &Value,
-    progress: &dyn Progress,
+    observer: &dyn Observer,
 ) -> Result<Value, ProcessError> {
-    find(id)?.prepare(inputs, &Limits::default())?.run(progress)
+    find(id)?.prepare(inputs, &Limits::default())?.run(observer)
 }

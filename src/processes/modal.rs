@@ -10,7 +10,7 @@ use super::inputs::{
 use super::offshore::{resolve_elastodyn, resolve_monopile, BeamStructure};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 
 /// Inputs of `modal`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -188,7 +188,7 @@ fn prepare_beam(raw: &ModalInputs) -> Result<Box<dyn Prepared>, ProcessError> {
 }
 
 impl Prepared for BeamModalRun {
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "modal analysis of the beam");
         let beam = &self.structure.beam;
         let modes = beam.modes(self.elements, self.max_modes)?;
@@ -246,7 +246,7 @@ impl Prepared for BeamModalRun {
 }
 
 impl Prepared for ModalRun {
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "modal analysis");
         let analysis = self.tower.analyse()?;
         let zeta = self.tower.params.damping_ratio;

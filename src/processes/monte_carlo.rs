@@ -1,7 +1,5 @@
 //! Process `monte-carlo`: the time-domain route that checks the others (MODEL.md §9).
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -22,7 +20,7 @@ use super::sections::{
 };
 use super::stress::{monte_carlo_sections, ModalRecord};
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::analytic::{discrete_time_moments, response_moments, ForceSpectrum, ModalLoad};
 use crate::model::ar1::{fit_to_spectrum, Ar1, SpectralFitConfig};
 use crate::model::drag::{DragParams, ModalDrag};
@@ -30,8 +28,9 @@ use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
 use crate::model::tabulated::TabulatedPdf;
 use crate::montecarlo::estimators::{self, Moments};
-use crate::montecarlo::integrate::{zoh_cancellable, Newmark, Response};
+use crate::montecarlo::integrate::{zoh_observed, Newmark, Response};
 use crate::montecarlo::{stream, synthesis};
+use crate::observe::Shares;
 use crate::pde::grid::Axis;
 
 /// Most time steps of all realisations together (the samples are kept for the estimators).
@@ -429,7 +428,7 @@ impl Prepared for McRun {
         (self.steps * self.realisations) < 500_000 && self.integration == Integration::ModalZoh
     }
 
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         let (results, _) = self.solve(progress)?;
         Ok(serde_json::to_value(results).expect("results serialise"))
     }
@@ -452,7 +451,7 @@ impl McRun {
     /// The results document and, when sections were asked for, their typed outcome.
     pub fn solve(
         &self,
-        progress: &dyn Progress,
+        progress: &dyn Observer,
     ) -> Result<(MonteCarloResults, Option<SectionsOutcome>), ProcessError> {
         progress.report(0.0, "structure");
         let (osc, phi_top, mut warnings, structure_settings) = oscillator_of(&self.structure)?;
@@ -655,8 +654,8 @@ impl McRun {
             }
             rec
         };
-        let done = AtomicUsize::new(0);
         let total = self.realisations;
+        let shares = Shares::new(progress, 0.9, total);
         let one = |r: usize| -> Option<(Vec<f64>, Response, ModalRecord)> {
             if progress.is_cancelled() {
                 return None;
@@ -698,24 +697,13 @@ impl McRun {
                         .collect()
                 }
             };
-            let check = |k: usize| {
-                let finished = done.load(Ordering::Relaxed) as f64;
-                let fraction = (finished + k as f64 / n as f64) / total as f64;
-                progress.report(
-                    0.9 * fraction,
-                    &format!("realisation {} of {total}, step {k} of {n}", r + 1),
-                );
-                progress.is_cancelled()
-            };
+            let part = shares.part(format!("realisation {} of {total}", r + 1));
             let response = match &integrator {
-                Integrator::Modal(o) => zoh_cancellable(o, dt, &forces, self.skip, &check)?,
-                Integrator::Full(nm) => nm.run(&forces, self.skip, &check)?,
+                Integrator::Modal(o) => zoh_observed(o, dt, &forces, self.skip, &part).ok()?,
+                Integrator::Full(nm) => nm.run(&forces, self.skip, &part).ok()?,
             };
-            let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-            progress.report(
-                0.9 * k as f64 / total as f64,
-                &format!("realisation {k} of {total}"),
-            );
+            let k = shares.finish(&format!("realisation {} of {total} done", r + 1));
+            let _ = k;
             let record = modal_record(&forces);
             Some((forces[self.skip..].to_vec(), response, record))
         };

@@ -15,7 +15,7 @@ use super::offshore::{resolve_monopile, BeamStructure, MonopileInput};
 use super::offshore_climate::{self, Climate, ClimateInput, StressSection};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
@@ -663,6 +663,7 @@ impl OffshoreRun {
         osc: &Oscillator,
         top: f64,
         waves: ModalWaveForce,
+        observer: &dyn Observer,
     ) -> Result<Value, ProcessError> {
         use crate::waves::simulate::{summary, Simulation, TopWind};
         let dt = m.time_step_s.expect("resolved in prepare");
@@ -683,7 +684,7 @@ impl OffshoreRun {
             quadratic_drag: m.quadratic_drag,
             wheeler: m.wheeler,
         };
-        let records = sim.run();
+        let records = sim.run(observer).map_err(|_| ProcessError::Cancelled)?;
         let block = |pick: fn(&crate::waves::simulate::Records) -> &Vec<f64>| {
             let (mo, q) = summary(
                 records.iter().map(|r| pick(r).as_slice()),
@@ -729,7 +730,7 @@ impl OffshoreRun {
         top: f64,
         force: &ModalWaveForce,
         wind: Option<&(&WindLoad, crate::model::analytic::ResponseMoments)>,
-        progress: &dyn Progress,
+        progress: &dyn Observer,
     ) -> Result<Value, ProcessError> {
         use crate::model::ar1::fit_to_response;
         use crate::pde::stats::{moments, quantile, shape};
@@ -773,9 +774,8 @@ impl OffshoreRun {
             max_iterations: 20_000,
         };
         let plan = four_d::plan(spec).map_err(super::pde::engine_error)?;
-        let observer = super::pde::ProgressObserver::new(progress, p.tolerance);
         let started = std::time::Instant::now();
-        let solution = plan.solve(&observer).map_err(super::pde::engine_error)?;
+        let solution = plan.solve(progress).map_err(super::pde::engine_error)?;
         let seconds = started.elapsed().as_secs_f64();
         let [px, pv, pw1, pw2] = &solution.marginals;
         // Top displacement = top·η (the mode is normalised to 1 at its largest value).
@@ -911,7 +911,7 @@ impl OffshoreRun {
         osc: &Oscillator,
         top: f64,
         levels: &[crate::waves::loads::WetLevel],
-        progress: &dyn Progress,
+        progress: &dyn Observer,
     ) -> Result<Value, ProcessError> {
         use rayon::prelude::*;
         let monopile = self.structure.monopile.as_ref().expect("a monopile");
@@ -1077,7 +1077,7 @@ impl Prepared for OffshoreRun {
         self.monte_carlo.is_none() && self.pde.is_none()
     }
 
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "modal analysis");
         let beam = &self.structure.beam;
         let monopile = self.structure.monopile.as_ref().expect("a monopile");
@@ -1179,7 +1179,13 @@ impl Prepared for OffshoreRun {
                 } else {
                     force.clone()
                 };
-                Some(self.simulate(m, &osc, top, waves)?)
+                Some(self.simulate(
+                    m,
+                    &osc,
+                    top,
+                    waves,
+                    &crate::observe::Stage::new(progress, 0.7, 0.25, ""),
+                )?)
             }
         };
         let pde = match &self.pde {

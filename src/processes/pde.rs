@@ -23,7 +23,7 @@ use super::sections::{
 };
 use super::stress::pde_sections;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::ar1::{fit_to_spectrum, SpectralFitConfig};
 use crate::model::drag::{DragParams, ModalDrag};
 use crate::model::law::Gaussian;
@@ -35,7 +35,6 @@ use crate::pde::engine::{
 };
 pub use crate::pde::engine::{CriterionChoice, Scheme, SolverChoice, WarmStart, MAX_AXIS_CELLS};
 use crate::pde::grid::Axis;
-use crate::pde::solver::Observer;
 use crate::pde::stats::{exceedance, moments, quantile, shape};
 
 /// Inputs of `pde`.
@@ -832,47 +831,6 @@ pub struct PdeRun {
     force_settings: Value,
 }
 
-/// Adapts job progress to the solver's observer.
-pub(super) struct ProgressObserver<'a> {
-    progress: &'a dyn Progress,
-    tolerance: f64,
-    first: std::cell::Cell<f64>,
-}
-
-impl<'a> ProgressObserver<'a> {
-    pub(super) fn new(progress: &'a dyn Progress, tolerance: f64) -> Self {
-        Self {
-            progress,
-            tolerance,
-            first: std::cell::Cell::new(f64::NAN),
-        }
-    }
-}
-
-impl Observer for ProgressObserver<'_> {
-    fn stage(&self, fraction: f64, message: &str) {
-        self.progress.report(fraction, message);
-    }
-    fn iteration(&self, iteration: usize, residual: f64) {
-        if self.first.get().is_nan() && residual.is_finite() && residual > 0.0 {
-            self.first.set(residual);
-        }
-        let r0 = self.first.get();
-        let fraction = if residual > 0.0 && r0 > self.tolerance {
-            ((r0 / residual).ln() / (r0 / self.tolerance).ln()).clamp(0.0, 0.99)
-        } else {
-            0.0
-        };
-        self.progress.report(
-            0.1 + 0.85 * fraction,
-            &format!("iteration {iteration}, residual {residual:.2e}"),
-        );
-    }
-    fn cancelled(&self) -> bool {
-        self.progress.is_cancelled()
-    }
-}
-
 fn density_document(axis: &Axis, probabilities: &[f64]) -> Vec<f64> {
     let h = axis.spacing();
     probabilities.iter().map(|p| p.max(0.0) / h).collect()
@@ -883,7 +841,7 @@ impl Prepared for PdeRun {
         false
     }
 
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         let (results, _) = self.solve(progress)?;
         Ok(serde_json::to_value(results).expect("results serialise"))
     }
@@ -898,21 +856,16 @@ impl PdeRun {
     /// The results document and, when sections were asked for, their typed outcome.
     pub fn solve(
         &self,
-        progress: &dyn Progress,
+        progress: &dyn Observer,
     ) -> Result<(PdeResults, Option<SectionsOutcome>), ProcessError> {
         let t0 = Instant::now();
         let plan = &self.plan;
         let mut warnings = self.warnings.clone();
         warnings.extend(plan.warnings.iter().cloned());
         let tolerance = plan.config.tolerance;
-        let observer = ProgressObserver {
-            progress,
-            tolerance,
-            first: std::cell::Cell::new(f64::NAN),
-        };
         let mut transient_doc = None;
         let solution = if plan.problem().transient.is_some() {
-            let (snapshots, last_p) = plan.evolve(&observer).map_err(engine_error)?;
+            let (snapshots, last_p) = plan.evolve(progress).map_err(engine_error)?;
             let grid = plan.grid;
             let (xs, vs) = (grid.x.centres(), grid.v.centres());
             let dt = plan.problem().time_step_s;
@@ -973,7 +926,7 @@ impl PdeRun {
                 levels: Vec::new(),
             }
         } else {
-            plan.solve(&observer).map_err(engine_error)?
+            plan.solve(progress).map_err(engine_error)?
         };
         let convergence = &solution.convergence;
         if !convergence.converged {

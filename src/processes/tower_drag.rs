@@ -11,7 +11,7 @@ use super::inputs::{
 };
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Prepared, Process, ProcessError, Progress};
+use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::drag::{DragParams, ModalDrag};
 
 /// Inputs of `tower-drag`.
@@ -141,7 +141,7 @@ impl Process for TowerDragProcess {
 }
 
 impl Prepared for TowerDragRun {
-    fn run(&self, progress: &dyn Progress) -> Result<Value, ProcessError> {
+    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
         progress.report(0.0, "modal analysis");
         let analysis = self.tower.analyse()?;
         let mode = analysis.mode(self.mode)?;

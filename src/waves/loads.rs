@@ -296,10 +296,7 @@ impl ModalWaveForce {
             );
             let d = self.depth_m;
             for (level, (lo, hi)) in all {
-                let (inertia, drag) = (
-                    level.morison.inertia_kg_per_m(),
-                    level.morison.drag_kg_per_m2(),
-                );
+                let morison = level.morison.per_length();
                 for t in 0..n {
                     let top = hi.min(eta[t]);
                     if top <= lo {
@@ -320,7 +317,7 @@ impl ModalWaveForce {
                             (1.0 - w) * kinematics[j - 1].1[t] + w * kinematics[j].1[t],
                         )
                     };
-                    force[t] += level.mode_shape * (top - lo) * (inertia * du + drag * u * u.abs());
+                    force[t] += level.mode_shape * (top - lo) * morison.force_n_per_m(u, du);
                 }
             }
             return force;
@@ -328,12 +325,9 @@ impl ModalWaveForce {
         for (j, level) in self.levels.iter().enumerate() {
             let (u, du) = (&kinematics[j].0, &kinematics[j].1);
             let weight = level.mode_shape * level.length_m;
-            let (inertia, drag) = (
-                level.morison.inertia_kg_per_m(),
-                level.morison.drag_kg_per_m2(),
-            );
+            let morison = level.morison.per_length();
             for t in 0..n {
-                force[t] += weight * (inertia * du[t] + drag * u[t] * u[t].abs());
+                force[t] += weight * morison.force_n_per_m(u[t], du[t]);
             }
         }
         force

@@ -16,6 +16,26 @@ pub struct Morison {
     pub drag_coefficient: f64,
 }
 
+/// Morison's equation per unit length with its coefficients precomputed: the one place the
+/// force f = ρ C_M A u̇ + ½ ρ C_D D u_r |u_r| is written ([`Morison::force_per_m`] and every
+/// time series of the wave load use it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MorisonPerLength {
+    /// ρ C_M πD²/4.
+    pub inertia_kg_per_m: f64,
+    /// ½ ρ C_D D.
+    pub drag_kg_per_m2: f64,
+}
+
+impl MorisonPerLength {
+    /// The force per unit length, N/m, at relative flow velocity `u_rel` and flow acceleration
+    /// `du`.
+    #[inline]
+    pub fn force_n_per_m(&self, u_rel: f64, du: f64) -> f64 {
+        self.inertia_kg_per_m * du + self.drag_kg_per_m2 * u_rel * u_rel.abs()
+    }
+}
+
 /// √(8/π): Borgman's equivalent linear coefficient of u|u| for a zero-mean Gaussian u, per σ_u.
 pub const BORGMAN_FACTOR: f64 = 1.595_769_121_605_730_7;
 
@@ -39,8 +59,15 @@ impl Morison {
     /// structure moving with velocity `structure_velocity` (0 for a fixed cylinder; the
     /// structure's added mass ρ C_a A ẍ belongs to its mass matrix).
     pub fn force_per_m(&self, u: f64, du: f64, structure_velocity: f64) -> f64 {
-        let ur = u - structure_velocity;
-        self.inertia_kg_per_m() * du + self.drag_kg_per_m2() * ur * ur.abs()
+        self.per_length().force_n_per_m(u - structure_velocity, du)
+    }
+
+    /// The coefficients per unit length, computed once for a loop over time steps.
+    pub fn per_length(&self) -> MorisonPerLength {
+        MorisonPerLength {
+            inertia_kg_per_m: self.inertia_kg_per_m(),
+            drag_kg_per_m2: self.drag_kg_per_m2(),
+        }
     }
 
     /// Borgman's linearised drag coefficient √(8/π) σ_u ½ρC_D D, kg/(m·s): the c minimising

@@ -14,6 +14,7 @@ use crate::model::spectra::Kaimal;
 use crate::montecarlo::integrate::zoh;
 use crate::montecarlo::stream;
 use crate::montecarlo::synthesis::kaimal_series;
+use crate::observe::{check, Cancelled, Observer, Shares};
 
 /// The wind load at the top of the mode: mean thrust, gain from turbulence, its spectrum, and
 /// the mode's value at the top.
@@ -61,16 +62,22 @@ pub struct Records {
 }
 
 impl Simulation {
-    /// One realisation (index `k`).
-    pub fn realisation(&self, k: usize) -> Records {
+    /// One realisation (index `k`), looking at `observer` between its stages (the waves, their
+    /// force, each response).
+    pub fn realisation(&self, k: usize, observer: &dyn Observer) -> Result<Records, Cancelled> {
         let n = self.steps + self.transient_steps;
         let mut wave_rng = stream(self.seed, 2 * k as u64);
+        observer.report(0.0, "waves");
         let random = RandomWaves::new(&mut wave_rng, &self.waves.sea, self.time_step_s, n);
+        check(observer)?;
+        observer.report(0.3, "wave force");
         let wave_force: Vec<f64> = if self.quadratic_drag {
             self.waves.nonlinear_series(&random, self.wheeler)
         } else {
             random.series(|w| self.waves.transfer(w))
         };
+        check(observer)?;
+        observer.report(0.6, "response");
         let top = self.top_shape;
         let respond = |force: &[f64]| -> Vec<f64> {
             let r = zoh(
@@ -99,18 +106,28 @@ impl Simulation {
             }
             None => (Vec::new(), waves_m.clone()),
         };
-        Records {
+        check(observer)?;
+        Ok(Records {
             waves_m,
             wind_m,
             combined_m,
-        }
+        })
     }
 
-    /// Every realisation, in order (in parallel).
-    pub fn run(&self) -> Vec<Records> {
+    /// Every realisation, in order (in parallel), each a share of `observer`'s progress; stops
+    /// within one realisation's stage when it is cancelled.
+    pub fn run(&self, observer: &dyn Observer) -> Result<Vec<Records>, Cancelled> {
+        let shares = Shares::new(observer, 1.0, self.realisations);
         (0..self.realisations)
             .into_par_iter()
-            .map(|k| self.realisation(k))
+            .map(|k| {
+                check(observer)?;
+                let n = self.realisations;
+                let records =
+                    self.realisation(k, &shares.part(format!("realisation {} of {n}", k + 1)))?;
+                shares.finish(&format!("realisation {} of {n} done", k + 1));
+                Ok(records)
+            })
             .collect()
     }
 }
