@@ -18,6 +18,7 @@ pub mod observe;
 pub mod problem;
 pub mod processes;
 pub mod server;
+pub mod study;
 
 pub use http::{router as app, AppState};
 pub mod montecarlo;

@@ -235,7 +235,7 @@ fn main() -> ExitCode {
                 Err(
                     e @ (ProcessError::InvalidInputs(_)
                     | ProcessError::LimitExceeded { .. }
-                    | ProcessError::UnknownProcess(_)),
+                    | ProcessError::UnknownProcess { .. }),
                 ) => fail(&e.to_problem(), 2),
                 Err(e) => fail(&e.to_problem(), 1),
             }

@@ -103,11 +103,12 @@ impl<'a> Shares<'a> {
         }
     }
 
-    /// Records one part as finished and reports it; returns how many are.
-    pub fn finish(&self, message: &str) -> usize {
+    /// Records one part as finished and reports `message(parts finished)`; returns how many
+    /// are.
+    pub fn finish(&self, message: impl FnOnce(usize) -> String) -> usize {
         let n = self.done.fetch_add(1, Ordering::SeqCst) + 1;
         self.parent
-            .report(self.span * n as f64 / self.total as f64, message);
+            .report(self.span * n as f64 / self.total as f64, &message(n));
         n
     }
 
@@ -175,7 +176,7 @@ mod tests {
         Stage::new(&r, 0.0, 1.0, "").report(2.0, "clamped");
         let shares = Shares::new(&r, 0.9, 4);
         shares.part("case 1").report(0.5, "going");
-        assert_eq!(shares.finish("case 1 done"), 1);
+        assert_eq!(shares.finish(|n| format!("{n} done")), 1);
         shares.part("case 2").report(0.5, "going");
         let seen = r.seen.lock().unwrap().clone();
         let fractions: Vec<f64> = seen.iter().map(|s| s.0).collect();

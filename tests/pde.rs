@@ -423,7 +423,9 @@ fn a_grid_too_narrow_for_the_response_fails_with_the_frame_probability() {
     let inputs = json!({"structure": sdof(), "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
                         "discretisation": {"grid": {"x": {"min": 2.8, "max": 3.2, "cells": 21}}}});
     match run_to_completion("pde", &inputs, &Silent) {
-        Err(ProcessError::DomainTooSmall(detail)) => assert!(detail.contains("frame"), "{detail}"),
+        Err(ProcessError::DomainTooSmall { detail, .. }) => {
+            assert!(detail.contains("frame"), "{detail}")
+        }
         other => panic!("{other:?}"),
     }
 }

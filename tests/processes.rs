@@ -449,7 +449,7 @@ fn validation_corpus_names_each_field() {
     }
     assert!(matches!(
         run_to_completion("nope", &json!({}), &Silent),
-        Err(ProcessError::UnknownProcess(_))
+        Err(ProcessError::UnknownProcess { .. })
     ));
 }
 

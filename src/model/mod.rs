@@ -19,6 +19,7 @@ pub mod quadrature;
 pub mod sections;
 pub mod spectra;
 pub mod stiffness;
+pub mod structure;
 pub mod tabulated;
 pub mod thrust;
 pub mod tower;

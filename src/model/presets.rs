@@ -124,6 +124,12 @@ pub fn nrel5mw_thesis_tower() -> TowerParams {
     tables().tower.clone()
 }
 
+/// The thesis' hub height, 90.55 m: where a wind load on an SDOF, or on a structure not yet
+/// resolved, takes its turbulence length scale.
+pub fn thesis_hub_height_m() -> f64 {
+    nrel5mw_thesis_tower().hub_height_m
+}
+
 /// Thesis table 11: the 20 × 20 flexibility matrix in m/N, as printed (rounded).
 pub fn nrel5mw_thesis_flexibility() -> &'static [Vec<f64>] {
     &tables().flexibility

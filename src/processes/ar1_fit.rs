@@ -6,15 +6,16 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use utoipa::ToSchema;
 
-use super::documents::linspace;
 use super::inputs::{
     resolve_time_step, resolve_wind, DiscretisationInput, LoadInput, WindLoad, MAX_SERIES_LEN,
     MAX_TIME_STEP_S,
 };
+use super::process::{Limits, Prepared, Process, ProcessError};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::ar1::{fit_to_spectrum, yule_walker, Ar1, SpectralFitConfig};
+use crate::observe::Observer;
+use crate::study::documents::linspace;
 
 /// Inputs of `ar1-fit`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -126,7 +127,11 @@ impl Process for Ar1FitProcess {
         let mut checks = Checks::new();
         let mut time_step_s = resolve_time_step(&raw.discretisation, &mut checks);
         let target = match &raw.load {
-            LoadInput::Wind(w) => Some(Target::Wind(resolve_wind(w, 90.55, &mut checks))),
+            LoadInput::Wind(w) => Some(Target::Wind(resolve_wind(
+                w,
+                crate::model::presets::thesis_hub_height_m(),
+                &mut checks,
+            ))),
             LoadInput::Series(s) => {
                 let p = "/inputs/load/series";
                 if s.values.len() < 3 {

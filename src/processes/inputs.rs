@@ -2,27 +2,24 @@
 //! resolution into model parameters.
 
 use std::fmt;
-use std::sync::OnceLock;
 
 use serde::de::{self, MapAccess, Visitor};
-use serde::{Deserialize, Deserializer, Serialize};
+use serde::{Deserialize, Deserializer};
 use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Type};
 use utoipa::openapi::{Ref, RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
+use super::process::ProcessError;
 use super::validate::Checks;
-use super::ProcessError;
-use crate::model::modal::{modal_analysis, ModalAnalysis, Mode};
 use crate::model::oscillator::Oscillator;
 use crate::model::presets::{self, TOWER_PRESETS};
 use crate::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
-use crate::model::stiffness::{
-    beam_flexibility, flexibility_from_rows, stiffness_from_flexibility,
-};
+use crate::model::structure::flexibility_matrix_mode_count;
+pub use crate::model::structure::{StiffnessRoute, Structure, TowerModel};
 use crate::model::tabulated::TabulatedPdf;
-use crate::model::thrust::ThrustRegime;
-use crate::model::tower::{LumpedTower, TowerParams};
+use crate::model::tower::TowerParams;
 use crate::model::ModelError;
+pub use crate::study::load::{Forcing, Load, SigmaSource, WindLoad};
 
 /// Most lateral DOFs a tower may have (a dense eigenproblem of this size takes milliseconds).
 pub const MAX_DOFS: u64 = 200;
@@ -141,17 +138,6 @@ pub struct SdofInput {
     pub damping_ratio: f64,
 }
 
-/// How the lateral stiffness is obtained (MODEL.md §1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "kebab-case")]
-pub enum StiffnessRoute {
-    /// Euler–Bernoulli beam elements condensed to the DOFs (default).
-    #[default]
-    BeamFe,
-    /// The thesis' table 11 inverted (preset `nrel5mw-thesis`, 20 DOFs only).
-    FlexibilityMatrix,
-}
-
 /// `discretisation` for the structural processes.
 #[derive(Debug, Clone, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -165,114 +151,6 @@ pub struct DiscretisationInput {
     pub elements: Option<u64>,
     /// Sampling step of white/AR(1) forces and of the AR(1) fit, s (default 0.05).
     pub time_step_s: Option<f64>,
-}
-
-/// A tower ready for modal analysis.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TowerModel {
-    /// The preset's name, or `"custom"`.
-    pub name: String,
-    pub params: TowerParams,
-    pub dofs: usize,
-    pub stiffness: StiffnessRoute,
-    /// Beam elements (beam-fe route only).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub elements: Option<usize>,
-}
-
-/// A tower after modal analysis.
-#[derive(Debug, Clone)]
-pub struct TowerAnalysis {
-    pub lumped: LumpedTower,
-    /// The condensed lateral stiffness, N/m.
-    pub stiffness: nalgebra::DMatrix<f64>,
-    pub modal: ModalAnalysis,
-    pub top_flexibility_m_per_n: f64,
-    pub warnings: Vec<String>,
-}
-
-impl TowerModel {
-    /// Physical modes this model has (the thesis flexibility matrix: 18 of its 20).
-    pub fn available_modes(&self) -> usize {
-        match self.stiffness {
-            StiffnessRoute::BeamFe => self.dofs,
-            StiffnessRoute::FlexibilityMatrix => flexibility_matrix_mode_count(),
-        }
-    }
-
-    /// Discretises, builds the stiffness and solves the eigenproblem.
-    pub fn analyse(&self) -> Result<TowerAnalysis, ModelError> {
-        let lumped = self.params.discretise(self.dofs);
-        let flex = match self.stiffness {
-            StiffnessRoute::BeamFe => beam_flexibility(
-                &self.params,
-                self.dofs,
-                self.elements.unwrap_or(2 * self.dofs),
-            )?,
-            StiffnessRoute::FlexibilityMatrix => {
-                flexibility_from_rows(presets::nrel5mw_thesis_flexibility())
-            }
-        };
-        let k = stiffness_from_flexibility(&flex)?;
-        let modal = modal_analysis(&k, &lumped.lumped_masses_kg, self.params.damping_ratio)?;
-        let mut warnings = Vec::new();
-        if !modal.discarded_eigenvalues.is_empty() {
-            warnings.push(format!(
-                "the stiffness matrix is not positive definite: {} non-positive eigenvalue(s) \
-                 ω² = [{}] rad²/s² were discarded and are not reported as modes",
-                modal.discarded_eigenvalues.len(),
-                modal
-                    .discarded_eigenvalues
-                    .iter()
-                    .map(|l| format!("{l:.6e}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-        let n = self.dofs;
-        Ok(TowerAnalysis {
-            lumped,
-            stiffness: k,
-            modal,
-            top_flexibility_m_per_n: flex[(n - 1, n - 1)],
-            warnings,
-        })
-    }
-}
-
-impl TowerAnalysis {
-    /// The 1-based physical mode `mode`.
-    pub fn mode(&self, mode: usize) -> Result<&Mode, ModelError> {
-        self.modal
-            .modes
-            .get(mode.wrapping_sub(1))
-            .ok_or(ModelError::ModeOutOfRange {
-                requested: mode,
-                available: self.modal.modes.len(),
-            })
-    }
-}
-
-/// The resolved `structure`.
-#[derive(Debug, Clone)]
-pub enum ResolvedStructure {
-    Tower { model: TowerModel, mode: usize },
-    Sdof(Oscillator),
-}
-
-/// Physical modes of the thesis flexibility matrix (18 of 20; computed once).
-fn flexibility_matrix_mode_count() -> usize {
-    static COUNT: OnceLock<usize> = OnceLock::new();
-    *COUNT.get_or_init(|| {
-        let model = TowerModel {
-            name: presets::NREL5MW_THESIS.into(),
-            params: presets::nrel5mw_thesis_tower(),
-            dofs: 20,
-            stiffness: StiffnessRoute::FlexibilityMatrix,
-            elements: None,
-        };
-        model.analyse().map(|a| a.modal.modes.len()).unwrap_or(0)
-    })
 }
 
 fn check_custom_tower(t: &CustomTowerInput, checks: &mut Checks) {
@@ -312,7 +190,7 @@ pub fn resolve_structure(
     structure: &StructureInput,
     disc: &DiscretisationInput,
     checks: &mut Checks,
-) -> Option<ResolvedStructure> {
+) -> Option<Structure> {
     let p = "/inputs/structure";
     for (given, name) in [
         (structure.monopile.is_some(), "monopile"),
@@ -356,7 +234,7 @@ pub fn resolve_structure(
                 }
             }
             checks.is_empty().then(|| {
-                ResolvedStructure::Sdof(Oscillator::from_damping_ratio(
+                Structure::Sdof(Oscillator::from_damping_ratio(
                     sdof.mass_kg,
                     sdof.stiffness_n_per_m,
                     sdof.damping_ratio,
@@ -461,7 +339,7 @@ pub fn resolve_structure(
                     format!("must be between 1 and {available} (the physical modes of this model), got {mode}"),
                 );
             }
-            checks.is_empty().then_some(ResolvedStructure::Tower {
+            checks.is_empty().then_some(Structure::Tower {
                 model: TowerModel {
                     name,
                     params,
@@ -476,7 +354,7 @@ pub fn resolve_structure(
 }
 
 /// The structure once `checks` came back empty (`resolve_structure` returns `Some` then).
-pub fn resolved(structure: Option<ResolvedStructure>) -> Result<ResolvedStructure, ProcessError> {
+pub fn resolved(structure: Option<Structure>) -> Result<Structure, ProcessError> {
     structure.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid structure"))
 }
 
@@ -489,20 +367,6 @@ pub fn resolve_time_step(disc: &DiscretisationInput, checks: &mut Checks) -> f64
         }
         None => DEFAULT_TIME_STEP_S,
     }
-}
-
-/// How a wind load's turbulence enters the force (analytic: the spectrum used; PDE: the
-/// forcing model).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum Forcing {
-    /// The Kaimal spectrum itself (default for the analytic response).
-    #[default]
-    Kaimal,
-    /// A new Gaussian sample of the same variance every time step.
-    White,
-    /// The AR(1) process fitted to the Kaimal spectrum (MODEL.md §6).
-    Ar1,
 }
 
 /// Overrides of the thesis thrust model's parameters for the regime in force.
@@ -532,6 +396,21 @@ pub struct WindInput {
     pub length_scale_m: Option<f64>,
     pub thrust: Option<ThrustInput>,
     pub forcing: Option<Forcing>,
+}
+
+impl WindInput {
+    /// A wind load of mean `v_ref_m_per_s` and turbulence `sigma_v_m_per_s`, the rest default.
+    pub fn explicit(v_ref_m_per_s: f64, sigma_v_m_per_s: f64) -> Self {
+        Self {
+            v_ref_m_per_s,
+            turbulence_class: None,
+            sigma_v_m_per_s: Some(sigma_v_m_per_s),
+            hub_height_m: None,
+            length_scale_m: None,
+            thrust: None,
+            forcing: None,
+        }
+    }
 }
 
 /// A new Gaussian force every time step.
@@ -619,27 +498,6 @@ impl LoadInput {
     }
 }
 
-/// Where σ_v came from.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum SigmaSource {
-    TurbulenceClass(TurbulenceClass),
-    Explicit,
-}
-
-/// A resolved wind load.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct WindLoad {
-    pub v_ref_m_per_s: f64,
-    pub sigma_v_m_per_s: f64,
-    pub sigma_v_source: SigmaSource,
-    pub hub_height_m: f64,
-    pub kaimal: Kaimal,
-    /// The thrust regime in force at v_ref, overrides applied.
-    pub thrust: ThrustRegime,
-    pub forcing: Forcing,
-}
-
 /// Resolves σ_v from an explicit value or an IEC class (default B).
 pub fn resolve_sigma_v(
     v_ref: f64,
@@ -677,6 +535,17 @@ pub fn resolve_wind_at(
     wind: &WindInput,
     default_hub_height_m: f64,
     p: &str,
+    checks: &mut Checks,
+) -> WindLoad {
+    resolve_wind_forced(wind, default_hub_height_m, p, Forcing::Kaimal, checks)
+}
+
+/// [`resolve_wind_at`] with the route's default forcing (the PDE's is AR(1)).
+pub fn resolve_wind_forced(
+    wind: &WindInput,
+    default_hub_height_m: f64,
+    p: &str,
+    default_forcing: Forcing,
     checks: &mut Checks,
 ) -> WindLoad {
     checks.positive_at_most(
@@ -730,7 +599,7 @@ pub fn resolve_wind_at(
             length_scale_m: length,
         },
         thrust: regime,
-        forcing: wind.forcing.unwrap_or_default(),
+        forcing: wind.forcing.unwrap_or(default_forcing),
     }
 }
 
@@ -803,7 +672,7 @@ pub fn check_ar1(a: &Ar1Input, checks: &mut Checks) -> f64 {
 /// height), recording every problem; an SDOF is refused.
 pub fn resolve_drag(
     t: &TowerDragInput,
-    structure: Option<&ResolvedStructure>,
+    structure: Option<&Structure>,
     checks: &mut Checks,
 ) -> crate::model::drag::DragParams {
     let q = "/inputs/load/tower_drag";
@@ -826,11 +695,11 @@ pub fn resolve_drag(
     let alpha = t.shear_exponent.unwrap_or(0.14);
     checks.open_range(&format!("{q}/shear_exponent"), alpha, -1.0, 1.0);
     let z_ref = t.z_ref_m.unwrap_or(match structure {
-        Some(ResolvedStructure::Tower { model, .. }) => model.params.height_m,
+        Some(Structure::Tower { model, .. }) => model.params.height_m,
         _ => 87.6,
     });
     checks.positive_at_most(&format!("{q}/z_ref_m"), z_ref, 1000.0);
-    if matches!(structure, Some(ResolvedStructure::Sdof(_))) {
+    if matches!(structure, Some(Structure::Sdof(_))) {
         checks.error(
             "/inputs/structure/sdof",
             "drag along the tower needs a tower",
@@ -846,18 +715,65 @@ pub fn resolve_drag(
     }
 }
 
-/// Hub height used for a wind load on `structure` (the thesis' 90.55 m for an SDOF).
-pub fn hub_height_of(structure: &ResolvedStructure) -> f64 {
-    match structure {
-        ResolvedStructure::Tower { model, .. } => model.params.hub_height_m,
-        ResolvedStructure::Sdof(_) => presets::nrel5mw_thesis_tower().hub_height_m,
-    }
-}
-
 /// Maps a model error raised while preparing into a field error where it has one.
 pub fn model_error_at(pointer: &str, err: ModelError) -> ProcessError {
     match err {
         ModelError::ModeOutOfRange { .. } => ProcessError::field(pointer, err.to_string()),
         other => ProcessError::Solver(other),
+    }
+}
+
+/// The loads a route takes.
+pub struct LoadRoute {
+    /// The members of `load` it accepts (`white_noise`, `ar1`, `wind`, `tower_drag`, `force_pdf`).
+    pub accepts: &'static [&'static str],
+    /// Why it refuses the others.
+    pub refusal: &'static str,
+    /// The forcing of a wind load that does not name one.
+    pub default_forcing: Forcing,
+    /// Why it refuses a wind load's Kaimal forcing, if it does (the PDE needs a sampled force).
+    pub kaimal_refusal: Option<&'static str>,
+}
+
+/// Resolves `load` for a route on `structure`, recording every problem by pointer.
+pub fn resolve_load(
+    load: &LoadInput,
+    structure: Option<&Structure>,
+    route: &LoadRoute,
+    checks: &mut Checks,
+) -> Option<Load> {
+    let p = "/inputs/load";
+    if !route.accepts.contains(&load.kind()) {
+        checks.error(format!("{p}/{}", load.kind()), route.refusal);
+        return None;
+    }
+    match load {
+        LoadInput::WhiteNoise(w) => {
+            check_white_noise(w, checks);
+            Some(Load::WhiteNoise {
+                mean_n: w.mean_n,
+                std_n: w.std_n,
+            })
+        }
+        LoadInput::Ar1(a) => {
+            let noise_std_n = check_ar1(a, checks);
+            Some(Load::Ar1 {
+                mean_n: a.mean_n,
+                phi: a.phi,
+                noise_std_n,
+            })
+        }
+        LoadInput::Wind(w) => {
+            let hub = structure.map_or_else(presets::thesis_hub_height_m, Structure::hub_height_m);
+            let wind =
+                resolve_wind_forced(w, hub, "/inputs/load/wind", route.default_forcing, checks);
+            if let (Some(message), Forcing::Kaimal) = (route.kaimal_refusal, wind.forcing) {
+                checks.error(format!("{p}/wind/forcing"), message);
+            }
+            Some(Load::Wind(wind))
+        }
+        LoadInput::TowerDrag(t) => Some(Load::TowerDrag(resolve_drag(t, structure, checks))),
+        LoadInput::ForcePdf(t) => resolve_force_pdf(t, checks).map(Load::Tabulated),
+        LoadInput::Series(_) => None,
     }
 }

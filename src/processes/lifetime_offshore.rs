@@ -5,7 +5,8 @@
 
 use serde_json::{json, Map, Value};
 
-use super::{Limits, Observer, Prepared, Process, ProcessError};
+use super::process::{Limits, Prepared, Process, ProcessError};
+use crate::observe::Observer;
 
 /// Whether `inputs` are a monopile's lifetime.
 pub fn applies(inputs: &Value) -> bool {

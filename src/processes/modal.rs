@@ -5,12 +5,13 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::inputs::{
-    resolve_structure, DiscretisationInput, ResolvedStructure, StructureInput, TowerModel,
+    resolve_structure, DiscretisationInput, Structure, StructureInput, TowerModel,
 };
 use super::offshore::{resolve_elastodyn, resolve_monopile, BeamStructure};
+use super::process::{Limits, Prepared, Process, ProcessError};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Observer, Prepared, Process, ProcessError};
+use crate::observe::Observer;
 
 /// Inputs of `modal`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -110,11 +111,11 @@ impl Process for ModalProcess {
         }
         checks.finish()?;
         match super::inputs::resolved(structure)? {
-            ResolvedStructure::Tower { model, .. } => Ok(Box::new(ModalRun {
+            Structure::Tower { model, .. } => Ok(Box::new(ModalRun {
                 tower: model,
                 max_modes: raw.options.modes.map(|m| m as usize),
             })),
-            ResolvedStructure::Sdof(_) => Err(ProcessError::field(
+            Structure::Sdof(_) => Err(ProcessError::field(
                 "/inputs/structure/sdof",
                 "modal analysis needs a tower; an SDOF's frequency is √(k/m)/(2π)",
             )),

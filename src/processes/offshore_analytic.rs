@@ -13,12 +13,13 @@ use utoipa::ToSchema;
 use super::inputs::{resolve_wind, WindInput, WindLoad};
 use super::offshore::{resolve_monopile, BeamStructure, MonopileInput};
 use super::offshore_climate::{self, Climate, ClimateInput, StressSection};
+use super::process::{Limits, Prepared, Process, ProcessError};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
+use crate::observe::Observer;
 use crate::pde::four_d::{self, Cells, ForceMap, ForceState};
 use crate::waves::loads::{monopile_wet_levels, ModalWaveForce};
 use crate::waves::markov::WaveMarkov;
@@ -773,9 +774,9 @@ impl OffshoreRun {
             tolerance: p.tolerance,
             max_iterations: 20_000,
         };
-        let plan = four_d::plan(spec).map_err(super::pde::engine_error)?;
+        let plan = four_d::plan(spec).map_err(engine_error)?;
         let started = std::time::Instant::now();
-        let solution = plan.solve(progress).map_err(super::pde::engine_error)?;
+        let solution = plan.solve(progress).map_err(engine_error)?;
         let seconds = started.elapsed().as_secs_f64();
         let [px, pv, pw1, pw2] = &solution.marginals;
         // Top displacement = top·η (the mode is normalised to 1 at its largest value).
@@ -1273,4 +1274,13 @@ impl Prepared for OffshoreRun {
         progress.report(1.0, "done");
         Ok(serde_json::to_value(results).expect("results serialise"))
     }
+}
+
+fn engine_error(e: crate::pde::engine::EngineError) -> ProcessError {
+    ProcessError::from_study(e.into(), |locus| match locus {
+        super::process::Locus::Grid | super::process::Locus::Axis(_) => {
+            "/inputs/discretisation/cells".into()
+        }
+        other => super::process::onshore_pointer(other),
+    })
 }

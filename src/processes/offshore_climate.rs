@@ -11,8 +11,8 @@ use serde::Deserialize;
 use serde_json::{json, Value};
 use utoipa::ToSchema;
 
+use super::process::ProcessError;
 use super::validate::Checks;
-use super::ProcessError;
 use crate::fatigue::sn::{
     thickness_factor, SnCurve, REFERENCE_THICKNESS_M, THICKNESS_EXPONENT_D_E,
 };

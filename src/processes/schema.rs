@@ -24,7 +24,39 @@ pub fn json_schema<T: ToSchema>() -> Value {
         );
     }
     rewrite_refs(&mut root);
+    merge_all_of(&mut root);
     root
+}
+
+/// A root `allOf` of objects (a results document that flattens its study's outcome) merged
+/// into one object schema, so that the root lists its properties.
+fn merge_all_of(root: &mut Value) {
+    let Some(Value::Array(parts)) = root.as_object_mut().and_then(|m| m.remove("allOf")) else {
+        return;
+    };
+    let defs = root["$defs"].as_object().cloned().unwrap_or_default();
+    let mut properties = Map::new();
+    let mut required: Vec<Value> = Vec::new();
+    for part in parts {
+        let part = match part["$ref"]
+            .as_str()
+            .and_then(|r| r.strip_prefix("#/$defs/"))
+        {
+            Some(name) => defs.get(name).cloned().unwrap_or(Value::Null),
+            None => part,
+        };
+        if let Some(p) = part["properties"].as_object() {
+            properties.extend(p.clone());
+        }
+        if let Some(r) = part["required"].as_array() {
+            required.extend(r.iter().cloned());
+        }
+    }
+    if let Value::Object(map) = root {
+        map.insert("type".into(), Value::String("object".into()));
+        map.insert("properties".into(), Value::Object(properties));
+        map.insert("required".into(), Value::Array(required));
+    }
 }
 
 fn rewrite_refs(value: &mut Value) {

@@ -6,16 +6,17 @@
 use std::fmt;
 
 use serde::de::{self, Deserializer, MapAccess, Visitor};
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Schema, Type};
 use utoipa::openapi::{Ref, RefOr};
 use utoipa::{PartialSchema, ToSchema};
 
-use super::inputs::{ResolvedStructure, StructureInput, TowerModel};
+use super::inputs::StructureInput;
 use super::validate::Checks;
-use crate::fatigue::assess::{FatigueSettings, SectionFatigue};
-use crate::fatigue::extremes::{CrossingModel, MaxDistribution};
+use crate::fatigue::assess::FatigueSettings;
 use crate::fatigue::sn::{SnCurve, THICKNESS_EXPONENT_D_E};
+use crate::model::structure::{Structure, TowerModel};
+pub use crate::study::sections::{ExtremesSettings, SectionPlan};
 
 /// Most sections one result may hold.
 pub const MAX_SECTIONS: usize = 201;
@@ -143,24 +144,6 @@ pub struct ExtremesInput {
     pub return_period_years: Option<f64>,
 }
 
-/// The extremes settings in force.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ExtremesSettings {
-    pub duration_s: f64,
-    pub quantiles: Vec<f64>,
-    pub return_period_years: f64,
-}
-
-/// What sections, fatigue and extremes a run computes.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SectionPlan {
-    pub heights_m: Vec<f64>,
-    pub modes: Vec<usize>,
-    pub fatigue: FatigueSettings,
-    pub sn_curve: String,
-    pub extremes: ExtremesSettings,
-}
-
 /// The inputs a process passes to [`resolve_plan`].
 pub struct PlanInputs<'a> {
     pub structure: &'a StructureInput,
@@ -179,7 +162,7 @@ pub struct PlanInputs<'a> {
 /// `None` when none of them was given (and the route is not `lifetime`) or an error was recorded.
 pub fn resolve_plan(
     inputs: &PlanInputs,
-    structure: Option<&ResolvedStructure>,
+    structure: Option<&Structure>,
     checks: &mut Checks,
 ) -> Option<SectionPlan> {
     let asked = inputs.sections.is_some()
@@ -191,8 +174,8 @@ pub fn resolve_plan(
     }
     let before = checks.len();
     let tower = match structure {
-        Some(ResolvedStructure::Tower { model, .. }) => Some(model),
-        Some(ResolvedStructure::Sdof(_)) => {
+        Some(Structure::Tower { model, .. }) => Some(model),
+        Some(Structure::Sdof(_)) => {
             checks.error(
                 "/inputs/structure/sdof",
                 "sections, fatigue and extremes need a tower (an SDOF has no sections)",
@@ -439,116 +422,4 @@ fn resolve_extremes(
         quantiles,
         return_period_years: period,
     }
-}
-
-/// Bending moment at a section.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct MomentDocument {
-    pub mean_n_m: f64,
-    pub std_n_m: f64,
-}
-
-/// A stress density.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct StressPdf {
-    pub stress_mpa: Vec<f64>,
-    /// 1/MPa.
-    pub density: Vec<f64>,
-}
-
-/// One-sided stress PSD on angular frequency.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct StressPsd {
-    pub omega_rad_per_s: Vec<f64>,
-    /// MPa²·s/rad.
-    pub psd_mpa2_s_per_rad: Vec<f64>,
-}
-
-/// Up-crossing rates of the stress.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct StressUpcrossing {
-    pub levels_mpa: Vec<f64>,
-    pub rate_per_s: Vec<f64>,
-}
-
-/// The outer-fibre fore-aft bending stress at a section (self-weight not included).
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct StressDocument {
-    pub mean_mpa: f64,
-    pub std_mpa: f64,
-    pub pdf: StressPdf,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub psd: Option<StressPsd>,
-    pub upcrossing: StressUpcrossing,
-}
-
-/// The maximum stress in the short-term period.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct SectionExtremes {
-    pub duration_s: f64,
-    pub stress_max_mpa: MaxDistribution,
-}
-
-/// One section's results.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct SectionDocument {
-    pub height_m: f64,
-    pub diameter_m: f64,
-    pub thickness_m: f64,
-    /// (D/2)/I × 10⁻⁶: MPa per N·m of moment.
-    pub stress_per_moment_mpa_per_n_m: f64,
-    pub moment: MomentDocument,
-    pub stress: StressDocument,
-    pub fatigue: SectionFatigue,
-    pub extremes: SectionExtremes,
-}
-
-/// The maximum of the top displacement in the short-term period.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct ExtremesDocument {
-    pub duration_s: f64,
-    pub displacement_max_m: MaxDistribution,
-}
-
-/// A section's results with its stress' crossing model (for the lifetime's long-term extremes).
-#[derive(Debug, Clone)]
-pub struct SectionResult {
-    pub document: SectionDocument,
-    pub crossing: CrossingModel,
-}
-
-/// The top displacement behind the long-term PDF and the displacement extremes.
-#[derive(Debug, Clone)]
-pub struct TopResult {
-    pub x_m: Vec<f64>,
-    pub density: Vec<f64>,
-    pub crossing: CrossingModel,
-    pub extremes: ExtremesDocument,
-}
-
-/// Everything one load case gives the sections.
-#[derive(Debug, Clone)]
-pub struct SectionsOutcome {
-    pub sections: Vec<SectionResult>,
-    pub top: TopResult,
-    pub warnings: Vec<String>,
-}
-
-/// The settings block results carry for sections.
-pub fn plan_settings(plan: &SectionPlan) -> serde_json::Value {
-    serde_json::json!({
-        "heights_m": plan.heights_m,
-        "modes": plan.modes,
-        "sn_curve": plan.sn_curve,
-        "curve": plan.fatigue.curve,
-        "scf": plan.fatigue.scf,
-        "thickness_exponent": plan.fatigue.thickness_exponent,
-        "thickness_reference_m": crate::fatigue::sn::REFERENCE_THICKNESS_M,
-        "wohler_exponent": plan.fatigue.wohler_exponent,
-        "reference_cycles": plan.fatigue.reference_cycles,
-        "del": "nominal stress range (no SCF, no thickness factor), 1 Hz convention: N_eq = T cycles per T seconds",
-        "damage": "Palmgren-Miner on nominal range x SCF x thickness factor",
-        "stress": "outer-fibre fore-aft bending stress M (D/2)/I; self-weight axial stress not included",
-        "extremes": plan.extremes,
-    })
 }

@@ -6,13 +6,14 @@ use serde_json::{json, Value};
 use utoipa::ToSchema;
 
 use super::inputs::{
-    resolve_drag, resolve_structure, resolved, DiscretisationInput, LoadInput, ResolvedStructure,
+    resolve_drag, resolve_structure, resolved, DiscretisationInput, LoadInput, Structure,
     StructureInput, TowerModel,
 };
+use super::process::{Limits, Prepared, Process, ProcessError};
 use super::schema::json_schema;
 use super::validate::{parse, Checks};
-use super::{Limits, Observer, Prepared, Process, ProcessError};
 use crate::model::drag::{DragParams, ModalDrag};
+use crate::observe::Observer;
 
 /// Inputs of `tower-drag`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -122,8 +123,8 @@ impl Process for TowerDragProcess {
         }
         checks.finish()?;
         let (tower, mode) = match resolved(structure)? {
-            ResolvedStructure::Tower { model, mode } => (model, mode),
-            ResolvedStructure::Sdof(_) => {
+            Structure::Tower { model, mode } => (model, mode),
+            Structure::Sdof(_) => {
                 return Err(ProcessError::field(
                     "/inputs/structure/sdof",
                     "drag along the tower needs a tower",

@@ -4,7 +4,7 @@
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use super::ProcessError;
+use super::process::ProcessError;
 use crate::problem::FieldError;
 
 /// Escapes one JSON-pointer reference token (RFC 6901).

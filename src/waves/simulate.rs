@@ -125,7 +125,7 @@ impl Simulation {
                 let n = self.realisations;
                 let records =
                     self.realisation(k, &shares.part(format!("realisation {} of {n}", k + 1)))?;
-                shares.finish(&format!("realisation {} of {n} done", k + 1));
+                shares.finish(|_| format!("realisation {} of {n} done", k + 1));
                 Ok(records)
             })
             .collect()

@@ -1,0 +1,283 @@
+//! The analytic route (MODEL.md §5, §6, §10): the linear Gaussian response of an SDOF or of a
+//! tower mode to a Gaussian load — moments by adaptive spectral integration, the exact
+//! zero-order-hold answer for sampled forces, Gaussian marginal and joint PDFs, Rice's
+//! up-crossing rates — and, on a tower, the sections of the superposed modes.
+
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use super::documents::{linspace, Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
+use super::error::{Part, StudyError};
+use super::load::{ForceSummary, Load, WindLoad};
+use super::sections::analytic::analytic_sections;
+use super::sections::{ExtremesDocument, SectionDocument, SectionPlan, SectionsSettings};
+use super::Needs;
+use crate::model::analytic::{
+    discrete_time_moments, response_moments, DiscreteMoments, ModalLoad, ResponseMoments,
+};
+use crate::model::oscillator::Oscillator;
+use crate::model::quadrature::QuadratureConfig;
+use crate::model::structure::{Structure, StructureSettings};
+use crate::observe::Observer;
+
+/// The output grids of a Gaussian response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GridSettings {
+    /// Points of each marginal PDF.
+    pub grid_points: usize,
+    /// Points per axis of the joint PDF.
+    pub joint_grid_points: usize,
+    /// Half-width of the grids in standard deviations about the mean.
+    pub std_range: f64,
+}
+
+/// An analytic problem.
+#[derive(Debug, Clone)]
+pub struct AnalyticProblem {
+    pub structure: Structure,
+    /// A Gaussian load (white noise, AR(1) or wind).
+    pub load: Load,
+    /// The sampling step of white and AR(1) forces.
+    pub time_step_s: f64,
+    pub grid: GridSettings,
+    /// Sections of the superposed modes (a tower).
+    pub sections: Option<SectionPlan>,
+}
+
+/// Acceleration of the tower top (or SDOF).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Acceleration {
+    pub mean_m_per_s2: f64,
+    pub std_m_per_s2: f64,
+}
+
+/// Rice's up-crossing rates of the Gaussian displacement (MODEL.md §10).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct Upcrossing {
+    /// ν₀⁺ = σ_u̇/(2πσ_u), the rate of up-crossings of the mean.
+    pub mean_upcrossing_rate_hz: f64,
+    /// Vanmarcke's α₂ = λ₂/√(λ₀λ₄).
+    pub irregularity_factor: f64,
+    pub levels_m: Vec<f64>,
+    /// ν⁺(a) at each level, 1/s.
+    pub rate_per_s: Vec<f64>,
+}
+
+/// Exact moments of the sampled response (zero-order hold, discrete Lyapunov equation).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct DiscreteTime {
+    pub mean_m: f64,
+    pub std_m: f64,
+    pub std_m_per_s: f64,
+    pub correlation_x_v: f64,
+    pub time_step_s: f64,
+}
+
+/// The oscillator whose response is computed (the modal equation for a tower).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct OscillatorSummary {
+    pub mass_kg: f64,
+    pub stiffness_n_per_m: f64,
+    pub damping_kg_per_s: f64,
+    pub natural_frequency_hz: f64,
+    pub damping_ratio: f64,
+    /// φ_top: 1 for an SDOF.
+    pub participation: f64,
+}
+
+impl OscillatorSummary {
+    fn of(oscillator: &Oscillator, participation: f64) -> Self {
+        Self {
+            mass_kg: oscillator.mass_kg,
+            stiffness_n_per_m: oscillator.stiffness_n_per_m,
+            damping_kg_per_s: oscillator.damping_kg_per_s,
+            natural_frequency_hz: oscillator.natural_frequency_rad_per_s()
+                / (2.0 * std::f64::consts::PI),
+            damping_ratio: oscillator.damping_ratio(),
+            participation,
+        }
+    }
+}
+
+/// How the spectral integrals were evaluated.
+#[derive(Debug, Clone, Serialize)]
+pub struct IntegrationSettings {
+    pub method: &'static str,
+    pub relative_tolerance: f64,
+    pub relative_error_estimate: f64,
+    pub evaluations: usize,
+}
+
+/// What produced an analytic outcome.
+#[derive(Debug, Clone, Serialize)]
+pub struct AnalyticSettings {
+    pub sections: Option<SectionsSettings>,
+    pub structure: StructureSettings,
+    pub wind: Option<WindLoad>,
+    pub time_step_s: f64,
+    pub grid: GridSettings,
+    pub integration: IntegrationSettings,
+}
+
+/// The outcome of an analytic problem.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct AnalyticOutcome {
+    pub displacement: Displacement,
+    pub velocity: Velocity,
+    pub acceleration: Acceleration,
+    pub joint_pdf: JointPdf,
+    pub upcrossing: Upcrossing,
+    /// Present for sampled forces (white noise, AR(1)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub discrete_time: Option<DiscreteTime>,
+    pub force: ForceSummary,
+    pub oscillator: OscillatorSummary,
+    /// Section stresses, fatigue and extremes of the superposed `modes` (when asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<SectionDocument>>,
+    /// The maximum of the top displacement of the superposed modes (with `sections`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<ExtremesDocument>,
+    pub warnings: Vec<String>,
+    /// The structure, load, grids and integration that produced these numbers.
+    #[schema(value_type = Object)]
+    pub settings: AnalyticSettings,
+}
+
+/// The Gaussian parts of an outcome from the response moments.
+pub fn gaussian_documents(
+    m: &ResponseMoments,
+    grid: &GridSettings,
+) -> (Displacement, Velocity, JointPdf, Upcrossing) {
+    let r = grid.std_range;
+    let (lo, hi) = (m.mean_m - r * m.std_m, m.mean_m + r * m.std_m);
+    let x = linspace(lo, hi, grid.grid_points);
+    let v = linspace(-r * m.std_m_per_s, r * m.std_m_per_s, grid.grid_points);
+    let xj = linspace(lo, hi, grid.joint_grid_points);
+    let vj = linspace(
+        -r * m.std_m_per_s,
+        r * m.std_m_per_s,
+        grid.joint_grid_points,
+    );
+    let fx = m.displacement_pdf(&xj);
+    let fv = m.velocity_pdf(&vj);
+    let joint = fx
+        .iter()
+        .map(|a| fv.iter().map(|b| a * b).collect())
+        .collect();
+    let rates = x.iter().map(|a| m.upcrossing_rate_per_s(*a)).collect();
+    (
+        Displacement {
+            mean_m: m.mean_m,
+            std_m: m.std_m,
+            pdf: DisplacementPdf {
+                density: m.displacement_pdf(&x),
+                x_m: x.clone(),
+            },
+        },
+        Velocity {
+            mean_m_per_s: 0.0,
+            std_m_per_s: m.std_m_per_s,
+            pdf: VelocityPdf {
+                density: m.velocity_pdf(&v),
+                v_m_per_s: v,
+            },
+        },
+        JointPdf {
+            x_m: xj,
+            v_m_per_s: vj,
+            density: joint,
+        },
+        Upcrossing {
+            mean_upcrossing_rate_hz: m.mean_upcrossing_rate_hz(),
+            irregularity_factor: m.irregularity_factor(),
+            levels_m: x,
+            rate_per_s: rates,
+        },
+    )
+}
+
+impl AnalyticProblem {
+    /// The grids it fills and the spectral integrals' work (a few hundred thousand evaluations
+    /// at most): milliseconds.
+    pub fn needs(&self) -> Needs {
+        let g = &self.grid;
+        let points = 4 * g.grid_points + 2 * g.joint_grid_points + g.joint_grid_points.pow(2);
+        Needs {
+            memory_bytes: 8 * points as u128,
+            work: points as u128,
+        }
+    }
+
+    /// Solves the problem.
+    pub fn solve(&self, observer: &dyn Observer) -> Result<AnalyticOutcome, StudyError> {
+        observer.report(0.0, "modal model");
+        let system = self.structure.modal()?;
+        observer.report(0.3, "force spectrum");
+        let load = self
+            .load
+            .sampled(&system, self.structure.mode(), self.time_step_s)?;
+        let (Some(spectrum), Some(force)) = (load.spectrum(), load.summary()) else {
+            return Err(StudyError::invalid(Part::Load, "not a Gaussian load"));
+        };
+        let modal_load = ModalLoad {
+            oscillator: system.oscillator,
+            participation: system.participation,
+            mean_force_n: load.mean_n(),
+            spectrum,
+        };
+        observer.report(0.6, "spectral integrals");
+        let quadrature = QuadratureConfig::default();
+        let moments = response_moments(&modal_load, quadrature)?;
+        let discrete: Option<DiscreteMoments> = discrete_time_moments(&modal_load)?;
+        let (displacement, velocity, joint_pdf, upcrossing) =
+            gaussian_documents(&moments, &self.grid);
+        let mut warnings = system.warnings.clone();
+        let sections = match (&self.sections, &self.structure, &system.analysis) {
+            (Some(plan), Structure::Tower { model, .. }, Some(analysis)) => {
+                observer.report(0.8, "sections");
+                let outcome =
+                    analytic_sections(model, analysis, plan, load.mean_n(), spectrum, true)?;
+                warnings.extend(outcome.warnings.iter().cloned());
+                Some(outcome)
+            }
+            _ => None,
+        };
+        observer.report(1.0, "done");
+        Ok(AnalyticOutcome {
+            displacement,
+            velocity,
+            acceleration: Acceleration {
+                mean_m_per_s2: 0.0,
+                std_m_per_s2: moments.std_m_per_s2,
+            },
+            joint_pdf,
+            upcrossing,
+            discrete_time: discrete.map(|d| DiscreteTime {
+                mean_m: d.mean_m,
+                std_m: d.std_m,
+                std_m_per_s: d.std_m_per_s,
+                correlation_x_v: d.correlation,
+                time_step_s: self.time_step_s,
+            }),
+            force,
+            oscillator: OscillatorSummary::of(&system.oscillator, system.participation),
+            extremes: sections.as_ref().map(|o| o.top.extremes.clone()),
+            sections: sections.map(|o| o.sections.into_iter().map(|s| s.document).collect()),
+            warnings,
+            settings: AnalyticSettings {
+                sections: self.sections.as_ref().map(SectionPlan::settings),
+                structure: system.settings,
+                wind: self.load.wind().copied(),
+                time_step_s: self.time_step_s,
+                grid: self.grid,
+                integration: IntegrationSettings {
+                    method: "adaptive Gauss-Kronrod (7, 15), breakpoints at ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and the spectrum's corner; Kaimal to ∞ (mapped tail), sampled forces to Nyquist π/Δt",
+                    relative_tolerance: quadrature.relative_tolerance,
+                    relative_error_estimate: moments.relative_error_estimate,
+                    evaluations: moments.evaluations,
+                },
+            },
+        })
+    }
+}
