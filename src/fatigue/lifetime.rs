@@ -30,6 +30,40 @@ pub fn lifetime_damage(
     weighted_sum(probabilities, d_per_hour).map(|d| Some(d * hours))
 }
 
+/// Σ_k w_k x_k in the order of the cases, as [`weighted_sum`] for one method.
+fn weighted(weights: &[f64], values: &[f64]) -> f64 {
+    let mut out = 0.0;
+    for (k, (w, x)) in weights.iter().zip(values).enumerate() {
+        out = if k == 0 { w * x } else { w * x + out };
+    }
+    out
+}
+
+/// Lifetime damage of one method from each case's damage per hour.
+pub fn damage_over_life(
+    design_life_years: f64,
+    availability: f64,
+    probabilities: &[f64],
+    d_per_hour: &[f64],
+) -> f64 {
+    let hours = design_life_years * SECONDS_PER_YEAR / 3600.0 * availability;
+    weighted(probabilities, d_per_hour) * hours
+}
+
+/// Lifetime DEL of one method from each case's range-moment rate per second (the 1 Hz DEL^m),
+/// for N_eq = `reference_cycles`.
+pub fn del_over_life(
+    design_life_years: f64,
+    availability: f64,
+    probabilities: &[f64],
+    rates_per_s: &[f64],
+    wohler_exponent: f64,
+    reference_cycles: f64,
+) -> f64 {
+    let seconds = design_life_years * SECONDS_PER_YEAR * availability;
+    (seconds * weighted(probabilities, rates_per_s) / reference_cycles).powf(1.0 / wohler_exponent)
+}
+
 /// Lifetime DEL per method from each case's 1 Hz DEL (DEL^m = range-moment rate per second).
 pub fn lifetime_del(
     design_life_years: f64,

@@ -7,6 +7,9 @@ use serde::{Deserialize, Serialize};
 
 use super::beam::{tube_properties, Base, Beam, Station};
 
+/// The NREL 5-MW hub above its tower top, m.
+pub const HUB_ABOVE_TOWER_TOP_M: f64 = 2.4;
+
 /// The support structure.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Monopile {
@@ -57,7 +60,13 @@ impl Monopile {
         }
     }
 
-    /// Total length from the mudline to the tower top.
+    /// The hub's height above the still water level: the NREL 5-MW hub 2.4 m above its tower
+    /// top (90 m over the 87.6 m tower).
+    pub fn hub_height_m(&self) -> f64 {
+        self.tower_top_height_m + HUB_ABOVE_TOWER_TOP_M
+    }
+
+    /// The structure's length from the mudline to the tower top, m.
     pub fn length_m(&self) -> f64 {
         self.water_depth_m + self.tower_top_height_m
     }

@@ -8,8 +8,10 @@ use std::sync::OnceLock;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
+use super::beam::Beam;
 use super::drag::{DragParams, ModalDrag};
 use super::modal::{modal_analysis, ModalAnalysis, Mode};
+use super::monopile::Monopile;
 use super::oscillator::Oscillator;
 use super::presets;
 use super::stiffness::{beam_flexibility, flexibility_from_rows, stiffness_from_flexibility};
@@ -249,4 +251,17 @@ impl ModalSystem {
             stiffness_n_per_m: self.oscillator.stiffness_n_per_m / scale,
         })
     }
+}
+
+/// A resolved beam structure and what produced it.
+#[derive(Debug, Clone, Serialize)]
+pub struct BeamStructure {
+    pub name: String,
+    pub beam: Beam,
+    pub damping_ratio: f64,
+    /// Elevation of the beam's base relative to the still water level (−depth for a monopile,
+    /// 0 for a tower), m.
+    pub base_elevation_m: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monopile: Option<Monopile>,
 }

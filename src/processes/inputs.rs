@@ -399,6 +399,19 @@ pub struct WindInput {
 }
 
 impl WindInput {
+    /// A wind load of mean `v_ref_m_per_s` with the default turbulence (IEC class B).
+    pub fn at(v_ref_m_per_s: f64) -> Self {
+        Self {
+            v_ref_m_per_s,
+            turbulence_class: None,
+            sigma_v_m_per_s: None,
+            hub_height_m: None,
+            length_scale_m: None,
+            thrust: None,
+            forcing: None,
+        }
+    }
+
     /// A wind load of mean `v_ref_m_per_s` and turbulence `sigma_v_m_per_s`, the rest default.
     pub fn explicit(v_ref_m_per_s: f64, sigma_v_m_per_s: f64) -> Self {
         Self {

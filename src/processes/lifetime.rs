@@ -149,10 +149,10 @@ impl Process for LifetimeProcess {
         components_of::<LifetimeInputs, LifetimeResults>()
     }
     fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        if super::lifetime_offshore::applies(inputs) {
-            return super::lifetime_offshore::prepare(inputs, limits);
-        }
         let raw: LifetimeInputs = parse(inputs)?;
+        if super::lifetime_offshore::applies(inputs) {
+            return super::lifetime_offshore::prepare(&raw, limits);
+        }
         Ok(Box::new(prepare(&raw, limits)?))
     }
 }

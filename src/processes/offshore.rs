@@ -6,9 +6,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::validate::Checks;
-use crate::model::beam::Beam;
 use crate::model::elastodyn::parse_tower;
 use crate::model::monopile::Monopile;
+pub use crate::model::structure::BeamStructure;
 
 /// Stations per part of a monopile beam (submerged pile, dry pile, tower).
 pub const MONOPILE_STATIONS_PER_PART: usize = 20;
@@ -64,19 +64,6 @@ pub struct ElastoDynInput {
     pub top_mass_kg: f64,
     /// Damping ratio of every mode (default: the file's TwrFADmp(1), else 0.01).
     pub damping_ratio: Option<f64>,
-}
-
-/// A resolved beam structure and what produced it.
-#[derive(Debug, Clone, Serialize)]
-pub struct BeamStructure {
-    pub name: String,
-    pub beam: Beam,
-    pub damping_ratio: f64,
-    /// Elevation of the beam's base relative to the still water level (−depth for a monopile,
-    /// 0 for a tower), m.
-    pub base_elevation_m: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub monopile: Option<Monopile>,
 }
 
 /// Resolves `structure.monopile`, recording problems by pointer.

@@ -186,7 +186,11 @@ pub fn resolve_plan(
     };
     let heights = resolve_heights(inputs.sections, tower, checks);
     let modes = resolve_modes(inputs, tower, checks);
-    let (fatigue, sn_curve) = resolve_fatigue(inputs.fatigue, checks);
+    let (fatigue, sn_curve) = resolve_fatigue(
+        inputs.fatigue.unwrap_or(&FatigueInput::default()),
+        "/inputs/fatigue",
+        checks,
+    );
     let extremes = resolve_extremes(inputs.extremes, inputs.lifetime, checks);
     (checks.len() == before && tower.is_some()).then_some(SectionPlan {
         heights_m: heights,
@@ -287,10 +291,13 @@ fn resolve_modes(
     }
 }
 
-fn resolve_fatigue(input: Option<&FatigueInput>, checks: &mut Checks) -> (FatigueSettings, String) {
-    let p = "/inputs/fatigue";
-    let default = FatigueInput::default();
-    let f = input.unwrap_or(&default);
+/// Checks a fatigue input whose members sit at `p` and returns its settings and the S–N
+/// curve's name (defaults: DNV D, SCF 1, thickness correction, m 4, N_eq 10⁷).
+pub fn resolve_fatigue(
+    f: &FatigueInput,
+    p: &str,
+    checks: &mut Checks,
+) -> (FatigueSettings, String) {
     let (curve, name, exponent) = match &f.sn_curve {
         None | Some(SnCurveInput::Named(SnCurveName::DnvD)) => (
             SnCurve::dnv_d(),
@@ -303,7 +310,7 @@ fn resolve_fatigue(input: Option<&FatigueInput>, checks: &mut Checks) -> (Fatigu
             THICKNESS_EXPONENT_D_E,
         ),
         Some(SnCurveInput::Custom(c)) => {
-            let (curve, k) = check_custom_curve(c, checks);
+            let (curve, k) = check_custom_curve(c, &format!("{p}/sn_curve"), checks);
             (curve, "custom".to_string(), k)
         }
     };
@@ -325,8 +332,7 @@ fn resolve_fatigue(input: Option<&FatigueInput>, checks: &mut Checks) -> (Fatigu
     )
 }
 
-fn check_custom_curve(c: &CustomSnCurve, checks: &mut Checks) -> (SnCurve, f64) {
-    let p = "/inputs/fatigue/sn_curve";
+fn check_custom_curve(c: &CustomSnCurve, p: &str, checks: &mut Checks) -> (SnCurve, f64) {
     checks.positive_at_most(&format!("{p}/m1"), c.m1, 20.0);
     checks.positive_at_most(&format!("{p}/log10_a1"), c.log10_a1, 40.0);
     let knee = c.knee_cycles.unwrap_or(1e7);

@@ -17,6 +17,7 @@ pub mod error;
 pub mod lifetime;
 pub mod load;
 pub mod monte_carlo;
+pub mod offshore;
 pub mod pde;
 pub mod sections;
 

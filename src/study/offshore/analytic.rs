@@ -1,0 +1,364 @@
+//! One load case on a monopile: Morison's wave force with the drag linearised (Borgman) and the
+//! thrust with Kaimal turbulence, independent and superposed — the analytic moments and the
+//! spectra every route reports — then the sampled route's own block.
+
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use super::monte_carlo::{simulate, MonteCarloBlock};
+use super::pde::{density, PdeBlock};
+use super::{ModeBlock, OffshoreProblem, Route, WindSettings};
+use crate::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
+use crate::model::oscillator::Oscillator;
+use crate::model::quadrature::QuadratureConfig;
+use crate::model::structure::BeamStructure;
+use crate::observe::{Observer, Stage};
+use crate::study::error::StudyError;
+use crate::study::offshore::climate::{ClimateBlock, SeaClimateSettings};
+use crate::waves::loads::{monopile_splash_levels, ModalWaveForce};
+use crate::waves::spectrum::{SeaState, SpectrumKind};
+
+/// The sea state and the flow it makes.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SeaStateBlock {
+    pub significant_wave_height_m: f64,
+    pub peak_period_s: f64,
+    #[schema(value_type = String)]
+    pub spectrum: SpectrumKind,
+    pub peak_enhancement: f64,
+    /// The factor that makes the spectrum's area H_s²/16.
+    pub normalisation: f64,
+    pub elevation_std_m: f64,
+    pub peak_wavelength_m: f64,
+    /// H_s/λ_p (breaking above 1/7).
+    pub steepness: f64,
+    pub flow_std_at_still_water_level_m_per_s: f64,
+    pub flow_std_at_mudline_m_per_s: f64,
+}
+
+/// The top displacement from the waves alone.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct WavesBlock {
+    pub modal_force_std_n: f64,
+    pub std_m: f64,
+}
+
+/// The top displacement from the wind alone.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct WindBlock {
+    pub v_ref_m_per_s: f64,
+    pub sigma_v_m_per_s: f64,
+    pub mean_thrust_n: f64,
+    pub mean_m: f64,
+    pub std_m: f64,
+}
+
+/// Wind and waves together (independent, superposed).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct CombinedBlock {
+    pub mean_m: f64,
+    pub std_m: f64,
+    pub wave_share_of_variance: f64,
+}
+
+/// ω and the one-sided spectra.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct SpectraBlock {
+    pub omega_rad_per_s: Vec<f64>,
+    pub elevation_m2_s_per_rad: Vec<f64>,
+    pub modal_wave_force_n2_s_per_rad: Vec<f64>,
+    pub top_displacement_waves_m2_s_per_rad: Vec<f64>,
+    /// Absent (null) without wind.
+    pub top_displacement_wind_m2_s_per_rad: Option<Vec<f64>>,
+}
+
+/// 20 minutes of synthesised elevation.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ElevationSample {
+    pub time_step_s: f64,
+    pub elevation_m: Vec<f64>,
+    pub sample_std_m: f64,
+    pub seed: u64,
+    pub method: String,
+}
+
+/// Morison's coefficients of a load case, as its settings state them.
+#[derive(Debug, Clone, Serialize)]
+pub struct MorisonSettings {
+    pub inertia_coefficient: f64,
+    pub drag_coefficient: f64,
+    pub water_density_kg_per_m3: f64,
+    pub diameter_m: f64,
+    pub drag: &'static str,
+    pub relative_velocity: &'static str,
+    pub kinematics: &'static str,
+}
+
+/// What produced a load case's numbers.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseSettings {
+    pub structure: BeamStructure,
+    pub elements: usize,
+    pub morison: MorisonSettings,
+    pub superposition: &'static str,
+    pub wind: Option<WindSettings>,
+}
+
+/// The settings of an offshore outcome: one load case's or a climate's.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum OffshoreSettings {
+    Case(CaseSettings),
+    Climate(SeaClimateSettings),
+}
+
+/// The outcome of an offshore problem: one load case's blocks, or a climate's.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct OffshoreOutcome {
+    pub mode: ModeBlock,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sea_state: Option<SeaStateBlock>,
+    /// Top displacement from the waves alone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub waves: Option<WavesBlock>,
+    /// Top displacement from the wind alone (absent without wind).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindBlock>,
+    /// Wind and waves together (independent, superposed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub combined: Option<CombinedBlock>,
+    /// ω and the one-sided spectra: elevation, modal wave force, top displacement by waves and
+    /// by wind.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spectra: Option<SpectraBlock>,
+    /// The `monte-carlo` route's moments and quantiles of the top displacement.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<MonteCarloBlock>,
+    /// The `pde` route's density of the top displacement (wind and waves together), its
+    /// moments and quantiles, the force states and how the grid holds them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pde: Option<PdeBlock>,
+    /// 20 minutes of synthesised elevation (random phases, seed 1) at T_p/20, for a look at the
+    /// sea state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elevation_sample: Option<ElevationSample>,
+    /// A climate's cases and its lifetime fatigue (instead of the one case's blocks).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub climate: Option<ClimateBlock>,
+    /// The structure, Morison's coefficients and the wind that produced these numbers.
+    #[schema(value_type = Object)]
+    pub settings: OffshoreSettings,
+}
+
+/// The spectra on a grid covering the sea state and the mode.
+fn spectra(
+    sea: &SeaState,
+    force: &ModalWaveForce,
+    (osc, omega): (&Oscillator, f64),
+    top: f64,
+    wind: Option<&crate::study::load::WindLoad>,
+) -> SpectraBlock {
+    let (lo, hi) = sea.band_rad_per_s();
+    let w_max = hi.max(3.0 * omega);
+    let n = 400;
+    let omegas: Vec<f64> = (0..n)
+        .map(|i| lo * (w_max / lo).powf(i as f64 / (n - 1) as f64))
+        .collect();
+    let s_eta: Vec<f64> = omegas.iter().map(|w| sea.psd_per_rad_per_s(*w)).collect();
+    let s_force: Vec<f64> = omegas.iter().map(|w| force.psd(*w)).collect();
+    let s_wave_x: Vec<f64> = omegas
+        .iter()
+        .zip(&s_force)
+        .map(|(w, s)| top * top * osc.transfer_squared(*w) * s)
+        .collect();
+    let s_wind_x: Option<Vec<f64>> = wind.map(|w| {
+        let gain = w.thrust_gain_n_per_m_per_s();
+        omegas
+            .iter()
+            .map(|om| {
+                top.powi(4)
+                    * osc.transfer_squared(*om)
+                    * gain
+                    * gain
+                    * w.kaimal.psd_per_rad_per_s(*om)
+            })
+            .collect()
+    });
+    SpectraBlock {
+        omega_rad_per_s: omegas,
+        elevation_m2_s_per_rad: s_eta,
+        modal_wave_force_n2_s_per_rad: s_force,
+        top_displacement_waves_m2_s_per_rad: s_wave_x,
+        top_displacement_wind_m2_s_per_rad: s_wind_x,
+    }
+}
+
+/// 1 200 s of η(t) by the FFT synthesis at Δt = T_p/20 (stream (1, 0)), rounded to 1e-4 m.
+fn elevation_sample(sea: &SeaState) -> ElevationSample {
+    let dt = sea.peak_period_s / 20.0;
+    let n = (1200.0 / dt).ceil() as usize;
+    let mut rng = crate::montecarlo::stream(1, 0);
+    let waves = crate::waves::synthesis::RandomWaves::new(&mut rng, sea, dt, n);
+    let eta: Vec<f64> = waves
+        .elevation_m()
+        .iter()
+        .map(|e| (e * 1e4).round() / 1e4)
+        .collect();
+    let std = (eta.iter().map(|e| e * e).sum::<f64>() / eta.len() as f64).sqrt();
+    ElevationSample {
+        time_step_s: dt,
+        elevation_m: eta,
+        sample_std_m: std,
+        seed: 1,
+        method: "random phases on the FFT grid (waves::synthesis), the sea state's band 0.4 to 12 omega_p".into(),
+    }
+}
+
+/// Solves one load case on its route.
+pub fn solve(
+    problem: &OffshoreProblem,
+    observer: &dyn Observer,
+) -> Result<OffshoreOutcome, StudyError> {
+    observer.report(0.0, "modal analysis");
+    let support = &problem.support;
+    let monopile = support.monopile()?;
+    let modal = support.analyse()?;
+    let (mode, top) = (&modal.mode, modal.top);
+    let depth = monopile.water_depth_m;
+    let sea = problem.sea.sea;
+    observer.report(0.3, "wave load");
+    let force = ModalWaveForce::new(sea, depth, modal.levels.clone());
+    // Relative velocity: Morison's drag on u − φη̇, linearised, adds the hydrodynamic damping
+    // Σ φ² L c_lin to the mode (c_lin from the flow's σ_u).
+    let hydrodynamic_damping = if support.relative_velocity {
+        force.hydrodynamic_damping_kg_per_s()
+    } else {
+        0.0
+    };
+    let osc = Oscillator {
+        damping_kg_per_s: modal.oscillator.damping_kg_per_s + hydrodynamic_damping,
+        ..modal.oscillator
+    };
+    let wave_var = force.response_variance_m2(&osc) * top * top;
+    observer.report(0.6, "wind load");
+    let wind = match &problem.wind {
+        Some(w) => {
+            let load = ModalLoad {
+                oscillator: osc,
+                participation: top,
+                mean_force_n: w.mean_thrust_n(),
+                spectrum: ForceSpectrum::Kaimal {
+                    spectrum: w.kaimal,
+                    gain: w.thrust_gain_n_per_m_per_s(),
+                },
+            };
+            Some((w, response_moments(&load, QuadratureConfig::default())?))
+        }
+        None => None,
+    };
+    let wind_var = wind.as_ref().map_or(0.0, |(_, m)| m.std_m * m.std_m);
+    let wind_mean = wind.as_ref().map_or(0.0, |(_, m)| m.mean_m);
+    let total_var = wave_var + wind_var;
+    let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+    let spectra = spectra(&sea, &force, (&osc, omega), top, problem.wind.as_ref());
+    let (monte_carlo, pde) = match &problem.route {
+        Route::Analytic => (None, None),
+        Route::MonteCarlo(m) => {
+            observer.report(0.7, "monte carlo");
+            let waves = if m.wheeler {
+                force.clone().with_splash_levels(monopile_splash_levels(
+                    &modal.heights_m,
+                    &mode.shape,
+                    depth,
+                    monopile.transition_height_m,
+                    support.morison,
+                ))
+            } else {
+                force.clone()
+            };
+            let stage = Stage::new(observer, 0.7, 0.25, "");
+            let block = simulate(m, &osc, top, waves, problem.wind.as_ref(), &stage)?;
+            (Some(block), None)
+        }
+        Route::Pde(p) => {
+            observer.report(0.65, "4-D density");
+            let moments = wind.as_ref().map(|(w, m)| (*w, m));
+            (
+                None,
+                Some(density(p, &osc, top, &force, moments, observer)?),
+            )
+        }
+    };
+    let wet_top = force.flow_std_m_per_s.last().copied().unwrap_or(f64::NAN);
+    let wet_bottom = force.flow_std_m_per_s.first().copied().unwrap_or(f64::NAN);
+    let morison = support.morison;
+    observer.report(1.0, "done");
+    Ok(OffshoreOutcome {
+        mode: ModeBlock {
+            mode: support.mode,
+            frequency_hz: mode.frequency_hz,
+            modal_mass_kg: mode.modal_mass_kg,
+            modal_stiffness_n_per_m: osc.stiffness_n_per_m,
+            damping_ratio: osc.damping_ratio(),
+            structural_damping_ratio: Some(support.structure.damping_ratio),
+            hydrodynamic_damping_kg_per_s: Some(hydrodynamic_damping),
+            shape_top: top,
+        },
+        sea_state: Some(SeaStateBlock {
+            significant_wave_height_m: sea.significant_wave_height_m,
+            peak_period_s: sea.peak_period_s,
+            spectrum: sea.kind,
+            peak_enhancement: sea.peak_enhancement,
+            normalisation: sea.normalisation(),
+            elevation_std_m: sea.elevation_variance_m2().sqrt(),
+            peak_wavelength_m: sea.peak_wavelength_m(depth),
+            steepness: sea.steepness(depth),
+            flow_std_at_still_water_level_m_per_s: wet_top,
+            flow_std_at_mudline_m_per_s: wet_bottom,
+        }),
+        waves: Some(WavesBlock {
+            modal_force_std_n: force.variance_n2().sqrt(),
+            std_m: wave_var.sqrt(),
+        }),
+        wind: wind.as_ref().map(|(w, m)| WindBlock {
+            v_ref_m_per_s: w.v_ref_m_per_s,
+            sigma_v_m_per_s: w.sigma_v_m_per_s,
+            mean_thrust_n: w.mean_thrust_n(),
+            mean_m: m.mean_m,
+            std_m: m.std_m,
+        }),
+        combined: Some(CombinedBlock {
+            mean_m: wind_mean,
+            std_m: total_var.sqrt(),
+            wave_share_of_variance: if total_var > 0.0 {
+                wave_var / total_var
+            } else {
+                0.0
+            },
+        }),
+        spectra: Some(spectra),
+        elevation_sample: Some(elevation_sample(&sea)),
+        monte_carlo,
+        pde,
+        climate: None,
+        settings: OffshoreSettings::Case(CaseSettings {
+            structure: support.structure.clone(),
+            elements: modal.heights_m.len() - 1,
+            morison: MorisonSettings {
+                inertia_coefficient: morison.inertia_coefficient,
+                drag_coefficient: morison.drag_coefficient,
+                water_density_kg_per_m3: morison.density_kg_per_m3,
+                diameter_m: morison.diameter_m,
+                drag: "linearised (Borgman): sqrt(8/pi) sigma_u u with sigma_u of the undisturbed flow at each level",
+                relative_velocity: if support.relative_velocity {
+                    "the drag on u − φη̇, linearised: hydrodynamic damping Σ φ² L c_lin added to the mode (every route)"
+                } else {
+                    "no: the drag on the undisturbed flow"
+                },
+                kinematics: "linear (Airy) up to the still water level",
+            },
+            superposition: "wind and waves aligned and independent: variances add",
+            wind: problem.wind.as_ref().map(WindSettings::of),
+        }),
+    })
+}
