@@ -10,7 +10,7 @@ use utoipa::ToSchema;
 
 use super::landing::Link;
 use super::problem::{problem_response, ApiError};
-use super::AppState;
+use super::state::AppState;
 use crate::jobs::record::rfc3339;
 use crate::jobs::{JobRecord, JobStatus, ListFilter};
 use crate::problem::{FieldError, Problem};

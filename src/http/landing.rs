@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::{IntoParams, ToSchema};
 
 use super::problem::ApiError;
-use super::AppState;
+use super::state::AppState;
 use crate::problem::Problem;
 
 /// A link of an OGC resource.

@@ -15,7 +15,7 @@ use utoipa::ToSchema;
 use super::jobs::{results_response, StatusInfo};
 use super::landing::Link;
 use super::problem::ApiError;
-use super::AppState;
+use super::state::AppState;
 use crate::jobs::JobStatus;
 use crate::problem::{FieldError, Problem};
 use crate::processes::schema::inline_refs;

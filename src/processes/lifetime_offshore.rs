@@ -118,10 +118,7 @@ pub fn prepare(raw: &LifetimeInputs, _limits: &Limits) -> Result<Box<dyn Prepare
         ),
         design_life_years: (raw.design_life_years, "/inputs/design_life_years"),
         availability: (raw.availability, "/inputs/availability"),
-        fatigue: (
-            raw.fatigue.clone().unwrap_or_default(),
-            "/inputs/fatigue",
-        ),
+        fatigue: (raw.fatigue.clone().unwrap_or_default(), "/inputs/fatigue"),
     };
     let climate = resolve_climate(&fields, &mut checks);
     checks.finish()?;

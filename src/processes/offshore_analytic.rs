@@ -20,10 +20,12 @@ use crate::observe::Observer;
 use crate::pde::four_d::Cells;
 use crate::study::error::{Part, Size};
 use crate::study::load::SeaLoad;
-use crate::study::offshore::analytic::OffshoreOutcome;
 use crate::study::offshore::climate::{climate_sea, ClimateProblem};
-pub use crate::study::offshore::OffshoreRoute;
-use crate::study::offshore::{DensitySettings, OffshoreProblem, RecordSettings, Route, Support};
+use crate::study::offshore::outcome::OffshoreOutcome;
+pub use crate::study::offshore::problem::OffshoreRoute;
+use crate::study::offshore::problem::{
+    DensitySettings, OffshoreProblem, RecordSettings, Route, Support,
+};
 use crate::waves::morison::Morison;
 use crate::waves::spectrum::{SeaState, SpectrumKind, BREAKING_STEEPNESS};
 
@@ -152,7 +154,7 @@ pub struct OffshoreResults {
 /// Limits of the `monte-carlo` route.
 pub const MAX_DURATION_S: f64 = 21_600.0;
 pub const MAX_REALISATIONS: u64 = 64;
-pub use crate::study::offshore::MAX_TOTAL_STEPS as MAX_OFFSHORE_STEPS;
+pub use crate::study::offshore::problem::MAX_TOTAL_STEPS as MAX_OFFSHORE_STEPS;
 /// Limits of the `pde` route.
 pub const MAX_PDE_STATE_AXIS: u64 = 201;
 pub const MAX_PDE_FORCE_AXIS: u64 = 101;

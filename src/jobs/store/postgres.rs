@@ -12,7 +12,7 @@ use std::time::Duration;
 use sqlx::postgres::{PgConnectOptions, PgListener, PgPool, PgPoolOptions, PgRow};
 use sqlx::Row;
 
-use super::{list_where, parse_status, ListFilter, StoreError};
+use super::common::{list_where, parse_status, ListFilter, StoreError};
 use crate::jobs::record::{ClaimedJob, JobRecord, JobStatus};
 
 /// Longest wait for a pooled connection.

@@ -12,7 +12,7 @@ use sqlx::sqlite::{
 };
 use sqlx::Row;
 
-use super::{list_where, parse_status, ListFilter, StoreError};
+use super::common::{list_where, parse_status, ListFilter, StoreError};
 use crate::jobs::record::{now_ms, ClaimedJob, JobRecord, JobStatus};
 
 /// The SQLite job store.

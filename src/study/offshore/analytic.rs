@@ -1,21 +1,19 @@
 //! One load case on a monopile: Morison's wave force with the drag linearised (Borgman) and the
 //! thrust with Kaimal turbulence, independent and superposed — the analytic moments and the
-//! spectra every route reports — then the sampled route's own block.
+//! spectra every route reports.
 
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use super::monte_carlo::{simulate, MonteCarloBlock};
-use super::pde::{density, PdeBlock};
-use super::{ModeBlock, OffshoreProblem, Route, WindSettings};
-use crate::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
+use super::problem::{ModalSupport, ModeBlock, OffshoreProblem, WindSettings};
+use crate::model::analytic::{response_moments, ForceSpectrum, ModalLoad, ResponseMoments};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
 use crate::model::structure::BeamStructure;
-use crate::observe::{Observer, Stage};
+use crate::observe::Observer;
 use crate::study::error::StudyError;
-use crate::study::offshore::climate::{ClimateBlock, SeaClimateSettings};
-use crate::waves::loads::{monopile_splash_levels, ModalWaveForce};
+use crate::study::load::WindLoad;
+use crate::waves::loads::ModalWaveForce;
 use crate::waves::spectrum::{SeaState, SpectrumKind};
 
 /// The sea state and the flow it makes.
@@ -104,52 +102,6 @@ pub struct CaseSettings {
     pub wind: Option<WindSettings>,
 }
 
-/// The settings of an offshore outcome: one load case's or a climate's.
-#[derive(Debug, Clone, Serialize)]
-#[serde(untagged)]
-pub enum OffshoreSettings {
-    Case(CaseSettings),
-    Climate(SeaClimateSettings),
-}
-
-/// The outcome of an offshore problem: one load case's blocks, or a climate's.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct OffshoreOutcome {
-    pub mode: ModeBlock,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub sea_state: Option<SeaStateBlock>,
-    /// Top displacement from the waves alone.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub waves: Option<WavesBlock>,
-    /// Top displacement from the wind alone (absent without wind).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wind: Option<WindBlock>,
-    /// Wind and waves together (independent, superposed).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub combined: Option<CombinedBlock>,
-    /// ω and the one-sided spectra: elevation, modal wave force, top displacement by waves and
-    /// by wind.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub spectra: Option<SpectraBlock>,
-    /// The `monte-carlo` route's moments and quantiles of the top displacement.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub monte_carlo: Option<MonteCarloBlock>,
-    /// The `pde` route's density of the top displacement (wind and waves together), its
-    /// moments and quantiles, the force states and how the grid holds them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub pde: Option<PdeBlock>,
-    /// 20 minutes of synthesised elevation (random phases, seed 1) at T_p/20, for a look at the
-    /// sea state.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub elevation_sample: Option<ElevationSample>,
-    /// A climate's cases and its lifetime fatigue (instead of the one case's blocks).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub climate: Option<ClimateBlock>,
-    /// The structure, Morison's coefficients and the wind that produced these numbers.
-    #[schema(value_type = Object)]
-    pub settings: OffshoreSettings,
-}
-
 /// The spectra on a grid covering the sea state and the mode.
 fn spectra(
     sea: &SeaState,
@@ -214,29 +166,50 @@ fn elevation_sample(sea: &SeaState) -> ElevationSample {
     }
 }
 
-/// Solves one load case on its route.
-pub fn solve(
+/// One load case analysed: the mode, its wave force and oscillator (with the hydrodynamic
+/// damping of the relative velocity), the wind's analytic moments.
+pub struct CaseAnalysis {
+    pub modal: ModalSupport,
+    pub force: ModalWaveForce,
+    pub oscillator: Oscillator,
+    pub hydrodynamic_damping_kg_per_s: f64,
+    pub wave_variance_m2: f64,
+    pub wind: Option<(WindLoad, ResponseMoments)>,
+}
+
+/// The blocks every route reports of a load case.
+pub struct CaseBlocks {
+    pub mode: ModeBlock,
+    pub sea_state: SeaStateBlock,
+    pub waves: WavesBlock,
+    pub wind: Option<WindBlock>,
+    pub combined: CombinedBlock,
+    pub spectra: SpectraBlock,
+    pub elevation_sample: ElevationSample,
+    pub settings: CaseSettings,
+}
+
+/// The mode, the wave force and the wind's moments of a load case.
+pub fn analyse(
     problem: &OffshoreProblem,
     observer: &dyn Observer,
-) -> Result<OffshoreOutcome, StudyError> {
+) -> Result<CaseAnalysis, StudyError> {
     observer.report(0.0, "modal analysis");
     let support = &problem.support;
-    let monopile = support.monopile()?;
     let modal = support.analyse()?;
-    let (mode, top) = (&modal.mode, modal.top);
-    let depth = monopile.water_depth_m;
-    let sea = problem.sea.sea;
+    let depth = support.monopile()?.water_depth_m;
+    let top = modal.top;
     observer.report(0.3, "wave load");
-    let force = ModalWaveForce::new(sea, depth, modal.levels.clone());
+    let force = ModalWaveForce::new(problem.sea.sea, depth, modal.levels.clone());
     // Relative velocity: Morison's drag on u − φη̇, linearised, adds the hydrodynamic damping
     // Σ φ² L c_lin to the mode (c_lin from the flow's σ_u).
-    let hydrodynamic_damping = if support.relative_velocity {
+    let hydrodynamic = if support.relative_velocity {
         force.hydrodynamic_damping_kg_per_s()
     } else {
         0.0
     };
     let osc = Oscillator {
-        damping_kg_per_s: modal.oscillator.damping_kg_per_s + hydrodynamic_damping,
+        damping_kg_per_s: modal.oscillator.damping_kg_per_s + hydrodynamic,
         ..modal.oscillator
     };
     let wave_var = force.response_variance_m2(&osc) * top * top;
@@ -252,48 +225,36 @@ pub fn solve(
                     gain: w.thrust_gain_n_per_m_per_s(),
                 },
             };
-            Some((w, response_moments(&load, QuadratureConfig::default())?))
+            Some((*w, response_moments(&load, QuadratureConfig::default())?))
         }
         None => None,
     };
-    let wind_var = wind.as_ref().map_or(0.0, |(_, m)| m.std_m * m.std_m);
-    let wind_mean = wind.as_ref().map_or(0.0, |(_, m)| m.mean_m);
+    Ok(CaseAnalysis {
+        modal,
+        force,
+        oscillator: osc,
+        hydrodynamic_damping_kg_per_s: hydrodynamic,
+        wave_variance_m2: wave_var,
+        wind,
+    })
+}
+
+/// The blocks of an analysed load case.
+pub fn blocks(problem: &OffshoreProblem, case: &CaseAnalysis) -> Result<CaseBlocks, StudyError> {
+    let support = &problem.support;
+    let depth = support.monopile()?.water_depth_m;
+    let (mode, top) = (&case.modal.mode, case.modal.top);
+    let (force, osc, sea) = (&case.force, &case.oscillator, problem.sea.sea);
+    let wave_var = case.wave_variance_m2;
+    let wind_var = case.wind.as_ref().map_or(0.0, |(_, m)| m.std_m * m.std_m);
+    let wind_mean = case.wind.as_ref().map_or(0.0, |(_, m)| m.mean_m);
     let total_var = wave_var + wind_var;
     let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
-    let spectra = spectra(&sea, &force, (&osc, omega), top, problem.wind.as_ref());
-    let (monte_carlo, pde) = match &problem.route {
-        Route::Analytic => (None, None),
-        Route::MonteCarlo(m) => {
-            observer.report(0.7, "monte carlo");
-            let waves = if m.wheeler {
-                force.clone().with_splash_levels(monopile_splash_levels(
-                    &modal.heights_m,
-                    &mode.shape,
-                    depth,
-                    monopile.transition_height_m,
-                    support.morison,
-                ))
-            } else {
-                force.clone()
-            };
-            let stage = Stage::new(observer, 0.7, 0.25, "");
-            let block = simulate(m, &osc, top, waves, problem.wind.as_ref(), &stage)?;
-            (Some(block), None)
-        }
-        Route::Pde(p) => {
-            observer.report(0.65, "4-D density");
-            let moments = wind.as_ref().map(|(w, m)| (*w, m));
-            (
-                None,
-                Some(density(p, &osc, top, &force, moments, observer)?),
-            )
-        }
-    };
+    let spectra = spectra(&sea, force, (osc, omega), top, problem.wind.as_ref());
     let wet_top = force.flow_std_m_per_s.last().copied().unwrap_or(f64::NAN);
     let wet_bottom = force.flow_std_m_per_s.first().copied().unwrap_or(f64::NAN);
     let morison = support.morison;
-    observer.report(1.0, "done");
-    Ok(OffshoreOutcome {
+    Ok(CaseBlocks {
         mode: ModeBlock {
             mode: support.mode,
             frequency_hz: mode.frequency_hz,
@@ -301,10 +262,10 @@ pub fn solve(
             modal_stiffness_n_per_m: osc.stiffness_n_per_m,
             damping_ratio: osc.damping_ratio(),
             structural_damping_ratio: Some(support.structure.damping_ratio),
-            hydrodynamic_damping_kg_per_s: Some(hydrodynamic_damping),
+            hydrodynamic_damping_kg_per_s: Some(case.hydrodynamic_damping_kg_per_s),
             shape_top: top,
         },
-        sea_state: Some(SeaStateBlock {
+        sea_state: SeaStateBlock {
             significant_wave_height_m: sea.significant_wave_height_m,
             peak_period_s: sea.peak_period_s,
             spectrum: sea.kind,
@@ -315,19 +276,19 @@ pub fn solve(
             steepness: sea.steepness(depth),
             flow_std_at_still_water_level_m_per_s: wet_top,
             flow_std_at_mudline_m_per_s: wet_bottom,
-        }),
-        waves: Some(WavesBlock {
+        },
+        waves: WavesBlock {
             modal_force_std_n: force.variance_n2().sqrt(),
             std_m: wave_var.sqrt(),
-        }),
-        wind: wind.as_ref().map(|(w, m)| WindBlock {
+        },
+        wind: case.wind.as_ref().map(|(w, m)| WindBlock {
             v_ref_m_per_s: w.v_ref_m_per_s,
             sigma_v_m_per_s: w.sigma_v_m_per_s,
             mean_thrust_n: w.mean_thrust_n(),
             mean_m: m.mean_m,
             std_m: m.std_m,
         }),
-        combined: Some(CombinedBlock {
+        combined: CombinedBlock {
             mean_m: wind_mean,
             std_m: total_var.sqrt(),
             wave_share_of_variance: if total_var > 0.0 {
@@ -335,15 +296,12 @@ pub fn solve(
             } else {
                 0.0
             },
-        }),
-        spectra: Some(spectra),
-        elevation_sample: Some(elevation_sample(&sea)),
-        monte_carlo,
-        pde,
-        climate: None,
-        settings: OffshoreSettings::Case(CaseSettings {
+        },
+        spectra,
+        elevation_sample: elevation_sample(&sea),
+        settings: CaseSettings {
             structure: support.structure.clone(),
-            elements: modal.heights_m.len() - 1,
+            elements: case.modal.heights_m.len() - 1,
             morison: MorisonSettings {
                 inertia_coefficient: morison.inertia_coefficient,
                 drag_coefficient: morison.drag_coefficient,
@@ -359,6 +317,6 @@ pub fn solve(
             },
             superposition: "wind and waves aligned and independent: variances add",
             wind: problem.wind.as_ref().map(WindSettings::of),
-        }),
+        },
     })
 }

@@ -8,8 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use super::analytic::{OffshoreOutcome, OffshoreSettings};
-use super::{ModeBlock, Support};
+use super::problem::{ModeBlock, Support};
 use crate::fatigue::assess::FatigueSettings;
 use crate::fatigue::lifetime::{damage_over_life, del_over_life};
 use crate::fatigue::spectral::{damage_rate, range_moment_rate, Method, Moments};
@@ -341,8 +340,12 @@ impl ClimateProblem {
         }
     }
 
-    /// Every case by the analytic route, in parallel, then the lifetime's fatigue.
-    pub fn solve(&self, observer: &dyn Observer) -> Result<OffshoreOutcome, StudyError> {
+    /// Every case by the analytic route, in parallel, then the lifetime's fatigue: the mode,
+    /// the cases and the lifetime, the settings.
+    pub fn cases_and_lifetime(
+        &self,
+        observer: &dyn Observer,
+    ) -> Result<(ModeBlock, ClimateBlock, SeaClimateSettings), StudyError> {
         observer.report(0.0, "modal analysis");
         let modal = self.support.analyse()?;
         let (osc, top) = (&modal.oscillator, modal.top);
@@ -374,8 +377,8 @@ impl ClimateProblem {
         observer.report(1.0, "done");
         let mode = &modal.mode;
         let morison = self.support.morison;
-        Ok(OffshoreOutcome {
-            mode: ModeBlock {
+        Ok((
+            ModeBlock {
                 mode: self.support.mode,
                 frequency_hz: mode.frequency_hz,
                 modal_mass_kg: mode.modal_mass_kg,
@@ -385,16 +388,8 @@ impl ClimateProblem {
                 hydrodynamic_damping_kg_per_s: None,
                 shape_top: top,
             },
-            sea_state: None,
-            waves: None,
-            wind: None,
-            combined: None,
-            spectra: None,
-            monte_carlo: None,
-            pde: None,
-            elevation_sample: None,
-            climate: Some(ClimateBlock { cases, lifetime }),
-            settings: OffshoreSettings::Climate(SeaClimateSettings {
+            ClimateBlock { cases, lifetime },
+            SeaClimateSettings {
                 structure: self.support.structure.clone(),
                 elements: self.support.elements,
                 morison: ClimateMorison {
@@ -405,7 +400,7 @@ impl ClimateProblem {
                 sea_states: "JONSWAP, gamma from DNV-RP-C205 (T_p/sqrt(H_s)); wind and waves aligned, independent",
                 wind: "IEC class B turbulence, Kaimal, the thrust model at each case's speed",
                 stress: "mode-displacement method: M(z) = omega^2 sum m_i phi_i (z_i - z) per unit modal displacement, sigma = M (D/2)/I",
-            }),
-        })
+            },
+        ))
     }
 }

@@ -6,7 +6,7 @@
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use super::RecordSettings;
+use super::problem::RecordSettings;
 use crate::model::oscillator::Oscillator;
 use crate::observe::Observer;
 use crate::study::error::StudyError;

@@ -6,7 +6,7 @@ use serde::Serialize;
 use utoipa::ToSchema;
 
 use super::monte_carlo::Quantiles;
-use super::DensitySettings;
+use super::problem::DensitySettings;
 use crate::model::analytic::ResponseMoments;
 use crate::model::ar1::fit_to_response;
 use crate::model::oscillator::Oscillator;

@@ -1,0 +1,100 @@
+//! The service's routes and their middleware: one router for the API and the dashboard, one
+//! for a worker node's health port.
+
+use std::time::Duration;
+
+use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::http::{header, Method};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use axum::Router;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::trace::TraceLayer;
+use utoipa_swagger_ui::SwaggerUi;
+
+use super::state::AppState;
+use super::{jobs, landing, openapi, problem, processes};
+use crate::problem::Problem;
+
+/// Requires `Authorization: Bearer <token>` on POST and DELETE when a token is configured.
+async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    let guarded = matches!(*request.method(), Method::POST | Method::DELETE);
+    if let (true, Some(token)) = (guarded, state.service.config.auth_token.as_deref()) {
+        let given = request
+            .headers()
+            .get(header::AUTHORIZATION)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.strip_prefix("Bearer "))
+            .map(str::trim);
+        // Constant-time comparison: the token is a shared secret.
+        let ok = given.is_some_and(|g| {
+            g.len() == token.len()
+                && g.bytes()
+                    .zip(token.bytes())
+                    .fold(0u8, |acc, (a, b)| acc | (a ^ b))
+                    == 0
+        });
+        if !ok {
+            return problem::ApiError::from(
+                Problem::new("unauthorized", "Unauthorized", 401)
+                    .with_detail("POST and DELETE need Authorization: Bearer <token>"),
+            )
+            .into_response();
+        }
+    }
+    next.run(request).await
+}
+
+/// A worker node's health port: `GET /healthz` only.
+pub fn health_router(state: AppState) -> Router {
+    Router::new()
+        .route("/healthz", get(landing::healthz))
+        .fallback(problem::not_found)
+        .with_state(state)
+}
+
+/// The whole service as a router, so tests drive it in-process or on a real port.
+pub fn router(state: AppState) -> Router {
+    let api = Router::new()
+        .route("/", get(landing::landing))
+        .route("/conformance", get(landing::conformance))
+        .route("/healthz", get(landing::healthz))
+        .route("/presets", get(landing::presets))
+        .route("/processes", get(processes::list_processes))
+        .route("/processes/{process_id}", get(processes::get_process))
+        .route(
+            "/processes/{process_id}/execution",
+            axum::routing::post(processes::execute).layer(DefaultBodyLimit::disable()),
+        )
+        .route("/jobs", get(jobs::list_jobs))
+        .route(
+            "/jobs/{job_id}",
+            get(jobs::get_job).delete(jobs::dismiss_job),
+        )
+        .route("/jobs/{job_id}/results", get(jobs::get_results))
+        .route("/jobs/{job_id}/inputs", get(jobs::get_inputs))
+        .route("/jobs/{job_id}/events", get(jobs::job_events))
+        .method_not_allowed_fallback(problem::method_not_allowed)
+        .route_layer(middleware::from_fn_with_state(state.clone(), require_token))
+        .with_state(state);
+    api.merge(crate::dashboard::router())
+        .merge(SwaggerUi::new("/api-docs").url("/openapi.json", openapi::document()))
+        .fallback(problem::not_found)
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|req: &Request| {
+                let request_id = req
+                    .headers()
+                    .get("x-request-id")
+                    .and_then(|v| v.to_str().ok())
+                    .unwrap_or("");
+                tracing::info_span!("request", method = %req.method(), path = %req.uri().path(), request_id)
+            }),
+        )
+        .layer(PropagateRequestIdLayer::x_request_id())
+        .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
+        .layer(tower_http::timeout::TimeoutLayer::with_status_code(
+            axum::http::StatusCode::REQUEST_TIMEOUT,
+            Duration::from_secs(120),
+        ))
+}
