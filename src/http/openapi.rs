@@ -142,8 +142,8 @@ impl Modify for ExecuteLink {
         crate::processes::pde::PdeResults,
         crate::processes::monte_carlo::MonteCarloInputs,
         crate::processes::monte_carlo::MonteCarloResults,
-        crate::processes::offshore_analytic::OffshoreInputs,
-        crate::processes::offshore_analytic::OffshoreResults,
+        crate::processes::offshore::OffshoreInputs,
+        crate::processes::offshore::OffshoreResults,
     )),
     modifiers(&BearerAuth, &JobLinks, &ExecuteLink),
     tags(

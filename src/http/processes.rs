@@ -18,7 +18,7 @@ use super::problem::ApiError;
 use super::state::AppState;
 use crate::jobs::JobStatus;
 use crate::problem::{FieldError, Problem};
-use crate::processes::schema::inline_refs;
+use crate::processes::input::inline_refs;
 use crate::processes::{self, Limits, Process};
 
 /// One entry of `GET /processes`.
@@ -297,7 +297,7 @@ async fn read_execute_body(
             "inputs" | "outputs" | "response" | "subscriber"
         ) {
             errors.push(FieldError::new(
-                format!("/{}", crate::processes::validate::escape_token(key)),
+                format!("/{}", crate::processes::input::escape_token(key)),
                 "unknown member; an execute request has inputs, outputs, response, subscriber",
             ));
         }

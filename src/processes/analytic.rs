@@ -5,16 +5,16 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::inputs::{
+use super::input::json_schema;
+use super::input::{parse, Checks};
+use super::input::{
     resolve_load, resolve_structure, resolve_time_step, resolved, DiscretisationInput, LoadInput,
     LoadRoute, StructureInput,
 };
+use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
 use super::process::{
     components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
 };
-use super::schema::json_schema;
-use super::sections::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
-use super::validate::{parse, Checks};
 use crate::observe::Observer;
 use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings};
 use crate::study::load::Forcing;

@@ -7,21 +7,21 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::climate::{
+use super::input::json_schema;
+use super::input::{check_forcing, resolve_grid, resolve_options, GridInput, PdeOptions, Scheme};
+use super::input::{parse, Checks};
+use super::input::{
     resolve_life, resolve_operating_range, resolve_wind_climate, WindDistributionInput,
 };
-use super::inputs::{
+use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
+use super::input::{
     resolve_structure, resolve_time_step, resolve_wind_forced, resolved, DiscretisationInput,
     StiffnessRoute, StructureInput, WindInput,
 };
 use super::monte_carlo::{check_records, record_steps, EstimatorOptions, MonteCarloOptions};
-use super::pde::{check_forcing, resolve_grid, resolve_options, GridInput, PdeOptions, Scheme};
 use super::process::{
     components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
 };
-use super::schema::json_schema;
-use super::sections::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
-use super::validate::{parse, Checks};
 use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
@@ -49,9 +49,9 @@ pub struct LifetimeInputs {
     pub structure: StructureInput,
     /// On a monopile: sea states conditional on the wind speed (a speed's probabilities sum to
     /// 1), weighted by `wind_distribution`'s bins.
-    pub sea_states: Option<Vec<super::offshore_climate::SeaStateRowInput>>,
+    pub sea_states: Option<Vec<super::input::SeaStateRowInput>>,
     /// On a monopile: wind-and-wave cases with their shares of all time.
-    pub wind_and_wave_cases: Option<Vec<super::offshore_climate::SeaStateRowInput>>,
+    pub wind_and_wave_cases: Option<Vec<super::input::SeaStateRowInput>>,
     /// `wind` loads at increasing `v_ref_m_per_s` (default the 15 IEC class-B cases of thesis
     /// table 3, 2 … 30 m/s).
     pub load_cases: Option<Vec<WindInput>>,
@@ -150,8 +150,8 @@ impl Process for LifetimeProcess {
     }
     fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: LifetimeInputs = parse(inputs)?;
-        if super::lifetime_offshore::applies(inputs) {
-            return super::lifetime_offshore::prepare(&raw, limits);
+        if super::lifetime_monopile::applies(inputs) {
+            return super::lifetime_monopile::prepare(&raw, limits);
         }
         Ok(Box::new(prepare(&raw, limits)?))
     }

@@ -8,22 +8,16 @@
 
 pub mod analytic;
 pub mod ar1_fit;
-pub mod climate;
-pub mod inputs;
+pub mod input;
 pub mod lifetime;
-pub mod lifetime_offshore;
+pub mod lifetime_monopile;
 pub mod modal;
 pub mod monte_carlo;
 pub mod offshore;
-pub mod offshore_analytic;
-pub mod offshore_climate;
 pub mod pde;
 pub mod process;
 pub mod registry;
-pub mod schema;
-pub mod sections;
 pub mod tower_drag;
-pub mod validate;
 
 pub use process::{Limits, Locus, Prepared, Process, ProcessError};
 pub use registry::{find, registry, run_to_completion};

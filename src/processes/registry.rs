@@ -14,7 +14,7 @@ static PROCESSES: &[&dyn Process] = &[
     &super::pde::PdeProcess,
     &super::monte_carlo::MonteCarloProcess,
     &super::lifetime::LifetimeProcess,
-    &super::offshore_analytic::OffshoreProcess,
+    &super::offshore::OffshoreProcess,
 ];
 
 /// All processes, in the order `GET /processes` lists them.

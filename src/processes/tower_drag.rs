@@ -2,18 +2,20 @@
 //! tower and its non-Gaussian PDF (MODEL.md §7, eq. 111).
 
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::inputs::{
+use super::input::json_schema;
+use super::input::{parse, Checks};
+use super::input::{
     resolve_drag, resolve_structure, resolved, DiscretisationInput, LoadInput, Structure,
-    StructureInput, TowerModel,
+    StructureInput,
 };
-use super::process::{Limits, Prepared, Process, ProcessError};
-use super::schema::json_schema;
-use super::validate::{parse, Checks};
-use crate::model::drag::{DragParams, ModalDrag};
+use super::process::{
+    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
+};
 use crate::observe::Observer;
+use crate::study::tower_drag::{TowerDragOutcome, TowerDragProblem};
 
 /// Inputs of `tower-drag`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -40,47 +42,15 @@ pub struct TowerDragOptions {
     pub std_range: Option<f64>,
 }
 
-/// The PDF of R as cell averages on equal cells (finite at the r_c singularity).
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct ForcePdf {
-    /// Cell centres, N.
-    pub r_n: Vec<f64>,
-    /// Probability of each cell over its width, 1/N.
-    pub density: Vec<f64>,
-    pub cell_width_n: f64,
-}
-
 /// Results document of `tower-drag`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct TowerDragResults {
     pub process: String,
-    /// Â, N/(m/s)².
-    pub a: f64,
-    /// B̂, N/(m/s).
-    pub b: f64,
-    /// Ĉ, N.
-    pub c: f64,
-    /// r_c = Ĉ − B̂²/(4Â): the bound of R's support.
-    pub r_c_n: f64,
-    pub mean_n: f64,
-    pub std_n: f64,
-    pub pdf: ForcePdf,
-    /// Probability the grid holds (the rest lies beyond ±std_range σ_v).
-    pub probability_on_grid: f64,
-    pub warnings: Vec<String>,
-    #[schema(value_type = Object)]
-    pub settings: Value,
+    #[serde(flatten)]
+    pub outcome: TowerDragOutcome,
 }
 
 pub struct TowerDragProcess;
-
-struct TowerDragRun {
-    tower: TowerModel,
-    mode: usize,
-    params: DragParams,
-    grid_points: usize,
-    std_range: f64,
-}
 
 impl Process for TowerDragProcess {
     fn id(&self) -> &'static str {
@@ -99,6 +69,9 @@ impl Process for TowerDragProcess {
     }
     fn outputs_schema(&self) -> Value {
         json_schema::<TowerDragResults>()
+    }
+    fn components(&self) -> Components {
+        components_of::<TowerDragInputs, TowerDragResults>()
     }
     fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
         let raw: TowerDragInputs = parse(inputs)?;
@@ -131,7 +104,7 @@ impl Process for TowerDragProcess {
                 ))
             }
         };
-        Ok(Box::new(TowerDragRun {
+        Ok(Box::new(TowerDragProblem {
             tower,
             mode,
             params: params.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
@@ -141,51 +114,14 @@ impl Process for TowerDragProcess {
     }
 }
 
-impl Prepared for TowerDragRun {
-    fn run(&self, progress: &dyn Observer) -> Result<Value, ProcessError> {
-        progress.report(0.0, "modal analysis");
-        let analysis = self.tower.analyse()?;
-        let mode = analysis.mode(self.mode)?;
-        let drag = ModalDrag::project(&analysis.lumped, &mode.shape, &self.params);
-        let mut warnings = analysis.warnings.clone();
-        if drag.a == 0.0 && drag.b == 0.0 {
-            return Err(ProcessError::field(
-                "/inputs/structure/mode",
-                "this mode takes no drag force (its projection vanishes)",
-            ));
-        }
-        if drag.a < 0.0 {
-            warnings.push(
-                "Â < 0 for this mode: R is bounded above by r_c and its PDF extends downwards"
-                    .into(),
-            );
-        }
-        let (lo, hi) = drag.support(self.std_range);
-        let (centres, density, held) = drag.cell_densities(lo, hi, self.grid_points);
-        let results = TowerDragResults {
+impl Prepared for TowerDragProblem {
+    fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError> {
+        let outcome = self
+            .solve(observer)
+            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
+        Ok(document(&TowerDragResults {
             process: "tower-drag".into(),
-            a: drag.a,
-            b: drag.b,
-            c: drag.c,
-            r_c_n: drag.critical_force_n(),
-            mean_n: drag.mean_n(),
-            std_n: drag.std_n(),
-            pdf: ForcePdf {
-                cell_width_n: (hi - lo) / self.grid_points as f64,
-                r_n: centres,
-                density,
-            },
-            probability_on_grid: held,
-            warnings,
-            settings: json!({
-                "tower": self.tower,
-                "mode": self.mode,
-                "drag": self.params,
-                "grid_points": self.grid_points,
-                "std_range": self.std_range,
-            }),
-        };
-        progress.report(1.0, "done");
-        Ok(serde_json::to_value(results).expect("results serialise"))
+            outcome,
+        }))
     }
 }

@@ -8,18 +8,22 @@
 //! - [`sections`]: stresses, fatigue and extremes along the tower, per route;
 //! - [`lifetime`]: a wind climate's load cases by one route, weighted into a design life;
 //! - [`climate`]: the long-term wind at hub height and its bins;
-//! - [`offshore`]: a tower on a monopile under wind and waves, and its climate.
+//! - [`offshore`]: a tower on a monopile under wind and waves, and its climate;
+//! - [`modal`], [`ar1_fit`], [`tower_drag`]: the modes, an AR(1) description, drag's modal force.
 
 pub mod analytic;
+pub mod ar1_fit;
 pub mod climate;
 pub mod documents;
 pub mod error;
 pub mod lifetime;
 pub mod load;
+pub mod modal;
 pub mod monte_carlo;
 pub mod offshore;
 pub mod pde;
 pub mod sections;
+pub mod tower_drag;
 
 pub use error::StudyError;
 

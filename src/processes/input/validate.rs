@@ -4,8 +4,8 @@
 use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use super::process::ProcessError;
 use crate::problem::FieldError;
+use crate::processes::process::ProcessError;
 
 /// Escapes one JSON-pointer reference token (RFC 6901).
 pub fn escape_token(token: &str) -> String {

@@ -5,13 +5,13 @@
 
 use serde_json::Value;
 
+use super::input::Checks;
+use super::input::{resolve_climate, ClimateFields};
 use super::lifetime::{LifetimeInputs, LifetimeMethod};
-use super::offshore_analytic::{
+use super::offshore::{
     climate_problem, offshore_pointer, resolve_support, OffshoreResults, SupportInputs,
 };
-use super::offshore_climate::{resolve_climate, ClimateFields};
 use super::process::{document, Limits, Prepared, ProcessError};
-use super::validate::Checks;
 use crate::observe::Observer;
 use crate::study::offshore::climate::ClimateProblem;
 

@@ -11,7 +11,7 @@ use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Schema, Type};
 use utoipa::openapi::{Ref, RefOr};
 use utoipa::{PartialSchema, ToSchema};
 
-use super::inputs::StructureInput;
+use super::structure::StructureInput;
 use super::validate::Checks;
 use crate::fatigue::assess::FatigueSettings;
 use crate::fatigue::sn::{SnCurve, THICKNESS_EXPONENT_D_E};

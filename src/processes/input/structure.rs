@@ -1,0 +1,415 @@
+//! `structure` and `discretisation` (API.md "Process ids and their inputs"): a tower (preset or
+//! custom) in one of its modes, or an SDOF, resolved by pointer into the model's structure.
+
+use std::fmt;
+
+use serde::de::{self, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
+use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Type};
+use utoipa::openapi::{Ref, RefOr, Schema};
+use utoipa::{PartialSchema, ToSchema};
+
+use super::validate::Checks;
+use crate::model::oscillator::Oscillator;
+use crate::model::presets::{self, TOWER_PRESETS};
+use crate::model::structure::flexibility_matrix_mode_count;
+pub use crate::model::structure::{StiffnessRoute, Structure, TowerModel};
+use crate::model::tower::TowerParams;
+use crate::processes::process::ProcessError;
+
+/// Most lateral DOFs a tower may have (a dense eigenproblem of this size takes milliseconds).
+pub const MAX_DOFS: u64 = 200;
+/// Most beam elements (the beam stiffness is factorised densely: 1 600² at this limit).
+pub const MAX_ELEMENTS: u64 = 800;
+/// Most samples a series may carry.
+pub const MAX_SERIES_LEN: usize = 1_000_000;
+/// Largest time step accepted, s.
+pub const MAX_TIME_STEP_S: f64 = 10.0;
+/// Largest mean wind speed accepted, m/s.
+pub const MAX_WIND_SPEED_M_PER_S: f64 = 100.0;
+/// The thesis' time step, the default for sampled forces.
+pub const DEFAULT_TIME_STEP_S: f64 = 0.05;
+
+/// `structure`: a tower (preset or custom) with the mode of interest, or an SDOF.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StructureInput {
+    /// `"nrel5mw-thesis"` or a custom tower object.
+    pub tower: Option<TowerInput>,
+    pub sdof: Option<SdofInput>,
+    /// 1-based mode whose response is computed (default 1).
+    #[schema(minimum = 1)]
+    pub mode: Option<u64>,
+    /// 1-based modes superposed for section stresses (`analytic`, `monte-carlo`; default
+    /// [1, 2, 3], or `mode` alone for tower drag; `pde` solves `mode` only).
+    pub modes: Option<Vec<u64>>,
+    /// A tower on a monopile (the OC3 preset, any field overridden): `modal` only so far.
+    pub monopile: Option<super::monopile::MonopileInput>,
+    /// A tower from an OpenFAST ElastoDyn tower file: `modal` only so far.
+    pub elastodyn: Option<super::monopile::ElastoDynInput>,
+}
+
+/// A tower preset by name, or a custom tower.
+#[derive(Debug, Clone)]
+pub enum TowerInput {
+    Preset(String),
+    Custom(CustomTowerInput),
+}
+
+impl<'de> Deserialize<'de> for TowerInput {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct TowerVisitor;
+        impl<'de> Visitor<'de> for TowerVisitor {
+            type Value = TowerInput;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                write!(
+                    f,
+                    "a preset name ({}) or a custom tower object",
+                    TOWER_PRESETS.join(", ")
+                )
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<TowerInput, E> {
+                Ok(TowerInput::Preset(v.to_owned()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<TowerInput, A::Error> {
+                CustomTowerInput::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(TowerInput::Custom)
+            }
+        }
+        deserializer.deserialize_any(TowerVisitor)
+    }
+}
+
+impl PartialSchema for TowerInput {
+    fn schema() -> RefOr<Schema> {
+        let preset = ObjectBuilder::new()
+            .schema_type(Type::String)
+            .enum_values(Some(TOWER_PRESETS.iter().copied()))
+            .description(Some("A built-in tower"));
+        OneOfBuilder::new()
+            .item(preset)
+            .item(Ref::from_schema_name("CustomTowerInput"))
+            .into()
+    }
+}
+
+impl ToSchema for TowerInput {
+    fn schemas(schemas: &mut Vec<(String, RefOr<Schema>)>) {
+        schemas.push(("CustomTowerInput".into(), CustomTowerInput::schema()));
+        CustomTowerInput::schemas(schemas);
+    }
+}
+
+/// A clamped tapered steel tube with a lumped rotor–nacelle mass (MODEL.md §1).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CustomTowerInput {
+    pub height_m: f64,
+    pub base_outer_diameter_m: f64,
+    pub top_outer_diameter_m: f64,
+    pub base_wall_thickness_m: f64,
+    pub top_wall_thickness_m: f64,
+    pub youngs_modulus_pa: f64,
+    /// Not used by the Euler–Bernoulli model; default E/2.6.
+    pub shear_modulus_pa: Option<f64>,
+    pub density_kg_per_m3: f64,
+    pub rotor_mass_kg: f64,
+    pub nacelle_mass_kg: f64,
+    /// Structural damping ratio of every mode, in (0, 1).
+    pub damping_ratio: f64,
+    /// Hub height for the turbulence length scale; default the tower height.
+    pub hub_height_m: Option<f64>,
+    /// Lateral DOFs (also settable as `discretisation.dofs`; default 20).
+    #[schema(minimum = 1, maximum = 200)]
+    pub dofs: Option<u64>,
+}
+
+/// A linear single-degree-of-freedom oscillator.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SdofInput {
+    pub mass_kg: f64,
+    pub stiffness_n_per_m: f64,
+    /// In (0, 1).
+    pub damping_ratio: f64,
+}
+
+/// `discretisation` for the structural processes.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DiscretisationInput {
+    /// Lateral DOFs, equally spaced (default 20).
+    #[schema(minimum = 1, maximum = 200)]
+    pub dofs: Option<u64>,
+    pub stiffness: Option<StiffnessRoute>,
+    /// Beam elements, a multiple of `dofs` (default 2 × dofs: 40 as the thesis' frame model).
+    #[schema(minimum = 1, maximum = 800)]
+    pub elements: Option<u64>,
+    /// Sampling step of white/AR(1) forces and of the AR(1) fit, s (default 0.05).
+    pub time_step_s: Option<f64>,
+}
+
+fn check_custom_tower(t: &CustomTowerInput, checks: &mut Checks) {
+    let p = "/inputs/structure/tower";
+    checks.positive_at_most(&format!("{p}/height_m"), t.height_m, 1000.0);
+    for (name, d, th) in [
+        ("base", t.base_outer_diameter_m, t.base_wall_thickness_m),
+        ("top", t.top_outer_diameter_m, t.top_wall_thickness_m),
+    ] {
+        let dp = format!("{p}/{name}_outer_diameter_m");
+        let tp = format!("{p}/{name}_wall_thickness_m");
+        checks.positive_at_most(&dp, d, 100.0);
+        checks.positive(&tp, th);
+        if d.is_finite() && th.is_finite() && th > 0.0 && 2.0 * th > d {
+            checks.error(
+                tp,
+                format!("a wall of {th} m does not fit a tube of outer diameter {d} m"),
+            );
+        }
+    }
+    checks.positive(&format!("{p}/youngs_modulus_pa"), t.youngs_modulus_pa);
+    if let Some(g) = t.shear_modulus_pa {
+        checks.positive(&format!("{p}/shear_modulus_pa"), g);
+    }
+    checks.positive(&format!("{p}/density_kg_per_m3"), t.density_kg_per_m3);
+    checks.non_negative(&format!("{p}/rotor_mass_kg"), t.rotor_mass_kg);
+    checks.non_negative(&format!("{p}/nacelle_mass_kg"), t.nacelle_mass_kg);
+    checks.open_range(&format!("{p}/damping_ratio"), t.damping_ratio, 0.0, 1.0);
+    if let Some(h) = t.hub_height_m {
+        checks.positive_at_most(&format!("{p}/hub_height_m"), h, 1000.0);
+    }
+}
+
+/// Refuses the structures whose load routes are not built (a monopile, an ElastoDyn tower).
+fn refuse_beams(structure: &StructureInput, checks: &mut Checks) -> bool {
+    let p = "/inputs/structure";
+    for (given, name) in [
+        (structure.monopile.is_some(), "monopile"),
+        (structure.elastodyn.is_some(), "elastodyn"),
+    ] {
+        if given {
+            checks.error(
+                format!("{p}/{name}"),
+                format!("a `{name}` structure is analysed by `modal` so far; its load routes are not built yet"),
+            );
+            return true;
+        }
+    }
+    false
+}
+
+/// Resolves `structure` with `discretisation`, recording every problem in `checks`.
+/// `None` when something was recorded.
+pub fn resolve_structure(
+    structure: &StructureInput,
+    disc: &DiscretisationInput,
+    checks: &mut Checks,
+) -> Option<Structure> {
+    let p = "/inputs/structure";
+    if refuse_beams(structure, checks) {
+        return None;
+    }
+    match (&structure.tower, &structure.sdof) {
+        (Some(_), Some(_)) => {
+            checks.error(p, "give either `tower` or `sdof`, not both");
+            None
+        }
+        (None, None) => {
+            checks.error(format!("{p}/tower"), "a `tower` or an `sdof` is required");
+            None
+        }
+        (None, Some(sdof)) => resolve_sdof(sdof, structure.mode, disc, checks),
+        (Some(tower), None) => resolve_tower(tower, structure.mode, disc, checks),
+    }
+}
+
+fn resolve_sdof(
+    sdof: &SdofInput,
+    mode: Option<u64>,
+    disc: &DiscretisationInput,
+    checks: &mut Checks,
+) -> Option<Structure> {
+    let s = "/inputs/structure/sdof";
+    checks.positive(&format!("{s}/mass_kg"), sdof.mass_kg);
+    checks.positive(&format!("{s}/stiffness_n_per_m"), sdof.stiffness_n_per_m);
+    checks.open_range(&format!("{s}/damping_ratio"), sdof.damping_ratio, 0.0, 1.0);
+    if mode.is_some_and(|m| m != 1) {
+        checks.error("/inputs/structure/mode", "an SDOF has one mode");
+    }
+    for (name, given) in [
+        ("dofs", disc.dofs.is_some()),
+        ("stiffness", disc.stiffness.is_some()),
+        ("elements", disc.elements.is_some()),
+    ] {
+        if given {
+            checks.error(
+                format!("/inputs/discretisation/{name}"),
+                "applies to a tower, not to an SDOF",
+            );
+        }
+    }
+    checks.is_empty().then(|| {
+        Structure::Sdof(Oscillator::from_damping_ratio(
+            sdof.mass_kg,
+            sdof.stiffness_n_per_m,
+            sdof.damping_ratio,
+        ))
+    })
+}
+
+/// A tower's name, parameters and its own `dofs`, from a preset or a custom tower.
+fn tower_params(
+    tower: &TowerInput,
+    checks: &mut Checks,
+) -> Option<(String, TowerParams, Option<u64>)> {
+    match tower {
+        TowerInput::Preset(name) => match presets::tower_preset(name) {
+            Some(params) => Some((name.clone(), params, None)),
+            None => {
+                checks.error(
+                    "/inputs/structure/tower",
+                    format!(
+                        "unknown tower preset '{name}'; known: {}",
+                        TOWER_PRESETS.join(", ")
+                    ),
+                );
+                None
+            }
+        },
+        TowerInput::Custom(custom) => {
+            check_custom_tower(custom, checks);
+            let params = TowerParams {
+                height_m: custom.height_m,
+                base_outer_diameter_m: custom.base_outer_diameter_m,
+                top_outer_diameter_m: custom.top_outer_diameter_m,
+                base_wall_thickness_m: custom.base_wall_thickness_m,
+                top_wall_thickness_m: custom.top_wall_thickness_m,
+                youngs_modulus_pa: custom.youngs_modulus_pa,
+                shear_modulus_pa: custom
+                    .shear_modulus_pa
+                    .unwrap_or(custom.youngs_modulus_pa / 2.6),
+                density_kg_per_m3: custom.density_kg_per_m3,
+                rotor_mass_kg: custom.rotor_mass_kg,
+                nacelle_mass_kg: custom.nacelle_mass_kg,
+                damping_ratio: custom.damping_ratio,
+                hub_height_m: custom.hub_height_m.unwrap_or(custom.height_m),
+            };
+            Some(("custom".to_string(), params, custom.dofs))
+        }
+    }
+}
+
+/// The DOFs (`discretisation.dofs` or the tower's own, default 20), checked where given.
+fn resolve_dofs(disc: &DiscretisationInput, tower_dofs: Option<u64>, checks: &mut Checks) -> u64 {
+    let dofs = match (disc.dofs, tower_dofs) {
+        (Some(a), Some(b)) if a != b => {
+            checks.error(
+                "/inputs/discretisation/dofs",
+                format!("{a} contradicts structure/tower/dofs = {b}"),
+            );
+            a
+        }
+        (Some(a), _) | (None, Some(a)) => a,
+        (None, None) => 20,
+    };
+    let pointer = if disc.dofs.is_some() {
+        "/inputs/discretisation/dofs"
+    } else {
+        "/inputs/structure/tower/dofs"
+    };
+    checks.count(pointer, dofs, 1, MAX_DOFS);
+    dofs
+}
+
+/// The beam elements of the beam-fe route (default 2 × dofs), or the checks of the thesis'
+/// flexibility matrix (its preset, 20 DOFs, no elements).
+fn resolve_stiffness(
+    disc: &DiscretisationInput,
+    name: &str,
+    dofs: u64,
+    checks: &mut Checks,
+) -> (StiffnessRoute, Option<usize>) {
+    let stiffness = disc.stiffness.unwrap_or_default();
+    let elements = "/inputs/discretisation/elements";
+    match stiffness {
+        StiffnessRoute::BeamFe => {
+            let n = disc.elements.unwrap_or(2 * dofs);
+            checks.count(elements, n, 1, MAX_ELEMENTS);
+            if dofs > 0 && n % dofs != 0 {
+                checks.error(
+                    elements,
+                    format!(
+                        "{n} elements do not place {dofs} DOFs on nodes: use a multiple of {dofs}"
+                    ),
+                );
+            }
+            (stiffness, Some(n as usize))
+        }
+        StiffnessRoute::FlexibilityMatrix => {
+            let ptr = "/inputs/discretisation/stiffness";
+            if name != presets::NREL5MW_THESIS {
+                checks.error(
+                    ptr,
+                    "the thesis flexibility matrix belongs to the nrel5mw-thesis preset",
+                );
+            }
+            if dofs != 20 {
+                checks.error(ptr, "the thesis flexibility matrix has exactly 20 DOFs");
+            }
+            if disc.elements.is_some() {
+                checks.error(elements, "applies to the beam-fe route only");
+            }
+            (stiffness, None)
+        }
+    }
+}
+
+fn resolve_tower(
+    tower: &TowerInput,
+    mode: Option<u64>,
+    disc: &DiscretisationInput,
+    checks: &mut Checks,
+) -> Option<Structure> {
+    let (name, params, tower_dofs) = tower_params(tower, checks)?;
+    let dofs = resolve_dofs(disc, tower_dofs, checks);
+    let (stiffness, elements) = resolve_stiffness(disc, &name, dofs, checks);
+    let mode = mode.unwrap_or(1);
+    let available = match stiffness {
+        StiffnessRoute::BeamFe => dofs,
+        StiffnessRoute::FlexibilityMatrix => flexibility_matrix_mode_count() as u64,
+    };
+    if mode == 0 || mode > available {
+        checks.error(
+            "/inputs/structure/mode",
+            format!(
+                "must be between 1 and {available} (the physical modes of this model), got {mode}"
+            ),
+        );
+    }
+    checks.is_empty().then_some(Structure::Tower {
+        model: TowerModel {
+            name,
+            params,
+            dofs: dofs as usize,
+            stiffness,
+            elements,
+        },
+        mode: mode as usize,
+    })
+}
+
+/// The structure once `checks` came back empty (`resolve_structure` returns `Some` then).
+pub fn resolved(structure: Option<Structure>) -> Result<Structure, ProcessError> {
+    structure.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid structure"))
+}
+
+/// Checks `discretisation.time_step_s` and returns it or the default 0.05 s.
+pub fn resolve_time_step(disc: &DiscretisationInput, checks: &mut Checks) -> f64 {
+    match disc.time_step_s {
+        Some(dt) => {
+            checks.positive_at_most("/inputs/discretisation/time_step_s", dt, MAX_TIME_STEP_S);
+            dt
+        }
+        None => DEFAULT_TIME_STEP_S,
+    }
+}
