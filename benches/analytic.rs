@@ -13,8 +13,8 @@ use stochtower::model::oscillator::Oscillator;
 use stochtower::model::presets::{iec_class_b_load_cases, thesis_thrust_model};
 use stochtower::model::quadrature::QuadratureConfig;
 use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal};
-use stochtower::observe::Silent;
 use stochtower::model::structure::{StiffnessRoute, TowerModel};
+use stochtower::observe::Silent;
 use stochtower::processes::run_to_completion;
 
 fn median(mut v: Vec<f64>) -> f64 {

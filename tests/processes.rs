@@ -470,7 +470,12 @@ fn collect_refs(v: &Value, out: &mut Vec<String>) {
 fn every_schema_is_self_contained() {
     for p in processes::registry() {
         for schema in [p.inputs_schema(), p.outputs_schema()] {
-            assert!(schema["properties"].is_object(), "{}: {schema}", p.id());
+            // An object, or one of several (lifetime: a tower's document or a monopile's).
+            assert!(
+                schema["properties"].is_object() || schema["oneOf"].is_array(),
+                "{}: {schema}",
+                p.id()
+            );
             let mut refs = Vec::new();
             collect_refs(&schema, &mut refs);
             for r in refs {

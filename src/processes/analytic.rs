@@ -1,40 +1,24 @@
 //! Process `analytic`: the linear Gaussian response of an SDOF or of tower mode j (MODEL.md §5,
 //! §6, §10) — inputs, their validation, and the document of [`crate::study::analytic`].
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{parse, Checks};
-use super::input::{
-    resolve_load, resolve_structure, resolve_time_step, resolved, DiscretisationInput, LoadInput,
-    LoadRoute, StructureInput,
-};
-use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
-use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
-};
+use super::declare::process;
+use super::input::{resolve_plan, route_inputs, Checks, DiscretisationInput, LoadRoute};
+use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
 use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings};
 use crate::study::load::Forcing;
 
-/// Inputs of `analytic`.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct AnalyticInputs {
-    pub structure: StructureInput,
-    /// `wind` (thrust model), `white_noise` or `ar1`.
-    pub load: LoadInput,
-    #[serde(default)]
-    pub discretisation: DiscretisationInput,
-    #[serde(default)]
-    pub options: AnalyticOptions,
-    /// Section stresses at these heights (tower only; with `fatigue` or `extremes` alone, the
-    /// default heights).
-    pub sections: Option<SectionsInput>,
-    pub fatigue: Option<FatigueInput>,
-    pub extremes: Option<ExtremesInput>,
+route_inputs! {
+    /// Inputs of `analytic`.
+    AnalyticInputs {
+        /// `wind` (thrust model), `white_noise` or `ar1`.
+        discretisation: DiscretisationInput,
+        options: AnalyticOptions
+    }
 }
 
 /// Output grids of `analytic`.
@@ -51,22 +35,22 @@ pub struct AnalyticOptions {
     pub std_range: Option<f64>,
 }
 
-/// Results document of `analytic`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct AnalyticResults {
-    pub process: String,
-    #[serde(flatten)]
-    pub outcome: AnalyticOutcome,
+process! {
+    /// Analytic Gaussian response (random vibration)
+    ///
+    /// Stationary response of an SDOF or of one tower mode to discrete white noise, an AR(1) force,
+    /// or rotor thrust under Kaimal turbulence: mean and standard deviation of displacement,
+    /// velocity and acceleration by adaptive spectral integration, Gaussian marginal and joint
+    /// PDFs, Rice's up-crossing rates, and for sampled forces the exact zero-order-hold answer.
+    AnalyticProcess = "analytic", AnalyticInputs => AnalyticResults(AnalyticOutcome), prepare
 }
 
 /// The Gaussian loads.
-pub const GAUSSIAN_LOADS: LoadRoute = LoadRoute {
-    accepts: &["wind", "white_noise", "ar1"],
-    refusal:
-        "not a Gaussian load: use `wind`, `white_noise` or `ar1` (tower drag: process `tower-drag`)",
-    default_forcing: Forcing::Kaimal,
-    kaimal_refusal: None,
-};
+pub const GAUSSIAN_LOADS: LoadRoute = LoadRoute::new(
+    &["wind", "white_noise", "ar1"],
+    "not a Gaussian load: use `wind`, `white_noise` or `ar1` (tower drag: process `tower-drag`)",
+    Forcing::Kaimal,
+);
 
 /// Checks `options` and applies the defaults.
 pub fn resolve_grid(options: &AnalyticOptions, checks: &mut Checks) -> GridSettings {
@@ -83,70 +67,24 @@ pub fn resolve_grid(options: &AnalyticOptions, checks: &mut Checks) -> GridSetti
     }
 }
 
-pub struct AnalyticProcess;
-
-impl Process for AnalyticProcess {
-    fn id(&self) -> &'static str {
-        "analytic"
-    }
-    fn title(&self) -> &'static str {
-        "Analytic Gaussian response (random vibration)"
-    }
-    fn description(&self) -> &'static str {
-        "Stationary response of an SDOF or of one tower mode to discrete white noise, an AR(1) \
-         force, or rotor thrust under Kaimal turbulence: mean and standard deviation of \
-         displacement, velocity and acceleration by adaptive spectral integration, Gaussian \
-         marginal and joint PDFs, Rice's up-crossing rates, and for sampled forces the exact \
-         zero-order-hold answer."
-    }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<AnalyticInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<AnalyticResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<AnalyticInputs, AnalyticResults>()
-    }
-    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let raw: AnalyticInputs = parse(inputs)?;
-        let mut checks = Checks::new();
-        let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
-        let time_step_s = resolve_time_step(&raw.discretisation, &mut checks);
-        let load = resolve_load(&raw.load, structure.as_ref(), &GAUSSIAN_LOADS, &mut checks);
-        let grid = resolve_grid(&raw.options, &mut checks);
-        let sections = resolve_plan(
-            &PlanInputs {
-                structure: &raw.structure,
-                sections: raw.sections.as_ref(),
-                fatigue: raw.fatigue.as_ref(),
-                extremes: raw.extremes.as_ref(),
-                lifetime: false,
-                default_modes: vec![1, 2, 3],
-                superposes: true,
-            },
-            structure.as_ref(),
-            &mut checks,
-        );
-        checks.finish()?;
-        Ok(Box::new(AnalyticProblem {
-            structure: resolved(structure)?,
-            load: load.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
-            time_step_s,
-            grid,
-            sections,
-        }))
-    }
+fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
+    let mut checks = Checks::new();
+    let basis = raw.basis(&GAUSSIAN_LOADS, &mut checks);
+    let grid = resolve_grid(&raw.options, &mut checks);
+    let sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
+    checks.finish()?;
+    let (structure, load, time_step_s) = basis.resolved()?;
+    Ok(Box::new(AnalyticProblem {
+        structure,
+        load,
+        time_step_s,
+        grid,
+        sections,
+    }))
 }
 
 impl Prepared for AnalyticProblem {
     fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError> {
-        let outcome = self
-            .solve(observer)
-            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
-        Ok(document(&AnalyticResults {
-            process: "analytic".into(),
-            outcome,
-        }))
+        respond("analytic", self.solve(observer), onshore_pointer)
     }
 }

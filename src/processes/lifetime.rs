@@ -7,21 +7,21 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{check_forcing, resolve_grid, resolve_options, GridInput, PdeOptions, Scheme};
-use super::input::{parse, Checks};
+use super::declare::process;
+use super::input::Checks;
+use super::input::{
+    check_forcing, discretisation, resolve_grid, resolve_options, GridInput, PdeOptions, Scheme,
+};
 use super::input::{
     resolve_life, resolve_operating_range, resolve_wind_climate, WindDistributionInput,
 };
 use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
 use super::input::{
-    resolve_structure, resolve_time_step, resolve_wind_forced, resolved, DiscretisationInput,
-    StiffnessRoute, StructureInput, WindInput,
+    resolve_structure, resolve_time_step, resolve_wind_forced, resolved, StructureInput, WindInput,
 };
 use super::monte_carlo::{check_records, record_steps, EstimatorOptions, MonteCarloOptions};
-use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
-};
+use super::offshore::OffshoreResults;
+use super::process::{document, onshore_pointer, Limits, Preparation, Prepared, ProcessError};
 use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
@@ -73,26 +73,22 @@ pub struct LifetimeInputs {
     pub extremes: Option<ExtremesInput>,
 }
 
-/// `discretisation` of `lifetime`: the structure's, and the route's own members.
-#[derive(Debug, Clone, Default, Deserialize, Serialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct LifetimeDiscretisation {
-    pub dofs: Option<u64>,
-    pub stiffness: Option<StiffnessRoute>,
-    pub elements: Option<u64>,
-    pub time_step_s: Option<f64>,
-    /// Monte Carlo: record per realisation (default 600 s).
-    pub duration_s: Option<f64>,
-    /// Monte Carlo: transient discarded (default 60 s).
-    pub transient_s: Option<f64>,
-    /// Monte Carlo: realisations per case (default 6).
-    pub realisations: Option<u64>,
-    /// Monte Carlo: case k (0-based in `load_cases`) uses seed + k (default 1).
-    pub seed: Option<u64>,
-    /// PDE: the grid, as the `pde` process takes it.
-    pub grid: Option<GridInput>,
-    /// PDE: `moment` (default) or `simple`.
-    pub scheme: Option<Scheme>,
+discretisation! {
+    /// `discretisation` of `lifetime`: the structure's, and the route's own members.
+    LifetimeDiscretisation {
+        /// Monte Carlo: record per realisation (default 600 s).
+        duration_s: Option<f64>,
+        /// Monte Carlo: transient discarded (default 60 s).
+        transient_s: Option<f64>,
+        /// Monte Carlo: realisations per case (default 6).
+        realisations: Option<u64>,
+        /// Monte Carlo: case k (0-based in `load_cases`) uses seed + k (default 1).
+        seed: Option<u64>,
+        /// PDE: the grid, as the `pde` process takes it.
+        grid: Option<GridInput>,
+        /// PDE: `moment` (default) or `simple`.
+        scheme: Option<Scheme>,
+    }
 }
 
 /// The settings of a lifetime's results: the study's and the discretisation as given.
@@ -114,47 +110,41 @@ pub struct LifetimeResults {
     pub settings: LifetimeResultSettings,
 }
 
-pub struct LifetimeProcess;
-
 /// A lifetime ready to run: its problem and the discretisation it echoes.
 struct LifetimeRun {
     problem: LifetimeProblem,
     discretisation: LifetimeDiscretisation,
 }
 
-impl Process for LifetimeProcess {
-    fn id(&self) -> &'static str {
-        "lifetime"
+/// The results document of `lifetime`: on a tower, the cases and the lifetime of its sections;
+/// on a monopile, the offshore climate's (labelled `lifetime`).
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(untagged)]
+pub enum LifetimeDocument {
+    Tower(Box<LifetimeResults>),
+    Monopile(Box<OffshoreResults>),
+}
+
+process! {
+    /// Lifetime fatigue and extremes over a wind climate
+    ///
+    /// Solves a set of wind load cases (default the 15 IEC class-B cases) by the analytic, Monte
+    /// Carlo or PDE route and weights them by the hub-height wind distribution inside the operating
+    /// range: lifetime damage, fatigue life and DEL per tower section with each case's
+    /// contribution, the long-term PDF of the top displacement, and the return-period extremes of
+    /// stress and displacement. On a tower on a monopile (`structure.monopile`), wind-and-wave
+    /// cases (`sea_states` conditional on the wind speed, or `wind_and_wave_cases`) weighted the
+    /// same way, each by the analytic route of process `offshore`, with Dirlik fatigue at the
+    /// mudline and the tower base.
+    LifetimeProcess = "lifetime", LifetimeInputs => LifetimeDocument, prepare_any
+}
+
+/// A tower's lifetime, or a monopile's through the offshore climate.
+fn prepare_any(raw: &LifetimeInputs, inputs: &Value, limits: &Limits) -> Preparation {
+    if super::lifetime_monopile::applies(inputs) {
+        return super::lifetime_monopile::prepare(raw, limits);
     }
-    fn title(&self) -> &'static str {
-        "Lifetime fatigue and extremes over a wind climate"
-    }
-    fn description(&self) -> &'static str {
-        "Solves a set of wind load cases (default the 15 IEC class-B cases) by the analytic, \
-         Monte Carlo or PDE route and weights them by the hub-height wind distribution inside \
-         the operating range: lifetime damage, fatigue life and DEL per tower section with each \
-         case's contribution, the long-term PDF of the top displacement, and the return-period \
-         extremes of stress and displacement. On a tower on a monopile (`structure.monopile`), \
-         wind-and-wave cases (`sea_states` conditional on the wind speed, or \
-         `wind_and_wave_cases`) weighted the same way, each by the analytic route of process \
-         `offshore`, with Dirlik fatigue at the mudline and the tower base."
-    }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<LifetimeInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<LifetimeResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<LifetimeInputs, LifetimeResults>()
-    }
-    fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let raw: LifetimeInputs = parse(inputs)?;
-        if super::lifetime_monopile::applies(inputs) {
-            return super::lifetime_monopile::prepare(&raw, limits);
-        }
-        Ok(Box::new(prepare(&raw, limits)?))
-    }
+    Ok(Box::new(prepare(raw, limits)?))
 }
 
 /// The route's own members of `discretisation` belong to that route.
@@ -166,15 +156,12 @@ fn check_route_members(method: LifetimeMethod, d: &LifetimeDiscretisation, check
         ("realisations", d.realisations.is_some()),
         ("seed", d.seed.is_some()),
     ];
-    for (name, given) in mc {
-        if given && method != LifetimeMethod::MonteCarlo {
-            checks.error(format!("{p}/{name}"), "applies to method monte-carlo only");
-        }
+    if method != LifetimeMethod::MonteCarlo {
+        checks.refuse(p, &mc, "applies to method monte-carlo only");
     }
-    for (name, given) in [("grid", d.grid.is_some()), ("scheme", d.scheme.is_some())] {
-        if given && method != LifetimeMethod::Pde {
-            checks.error(format!("{p}/{name}"), "applies to method pde only");
-        }
+    let pde = [("grid", d.grid.is_some()), ("scheme", d.scheme.is_some())];
+    if method != LifetimeMethod::Pde {
+        checks.refuse(p, &pde, "applies to method pde only");
     }
 }
 
@@ -358,12 +345,7 @@ fn case_route(
 fn prepare(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, ProcessError> {
     let mut checks = Checks::new();
     let d = &raw.discretisation;
-    let disc = DiscretisationInput {
-        dofs: d.dofs,
-        stiffness: d.stiffness,
-        elements: d.elements,
-        time_step_s: d.time_step_s,
-    };
+    let disc = d.structural();
     let structure = resolve_structure(&raw.structure, &disc, &mut checks);
     let time_step_s = resolve_time_step(&disc, &mut checks);
     let method = raw.method.unwrap_or_default();

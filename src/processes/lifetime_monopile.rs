@@ -26,19 +26,14 @@ pub fn applies(inputs: &Value) -> bool {
 fn refuse_onshore_members(raw: &LifetimeInputs, checks: &mut Checks) {
     let s = &raw.structure;
     let p = "/inputs/structure";
-    for (name, given) in [
+    let onshore = [
         ("tower", s.tower.is_some()),
         ("sdof", s.sdof.is_some()),
         ("elastodyn", s.elastodyn.is_some()),
         ("modes", s.modes.is_some()),
-    ] {
-        if given {
-            checks.error(
-                format!("{p}/{name}"),
-                "not with wind-and-wave cases: they need a tower on a monopile, `structure.monopile`",
-            );
-        }
-    }
+    ];
+    let why = "not with wind-and-wave cases: they need a tower on a monopile, `structure.monopile`";
+    checks.refuse(p, &onshore, why);
     let d = &raw.discretisation;
     let route_members = d.dofs.is_some()
         || d.stiffness.is_some()
@@ -51,20 +46,20 @@ fn refuse_onshore_members(raw: &LifetimeInputs, checks: &mut Checks) {
         || d.grid.is_some()
         || d.scheme.is_some();
     let why = "not for wind-and-wave cases on a monopile (each case runs the analytic route; fatigue at the mudline and the tower base)";
-    for (name, given) in [
-        ("load_cases", raw.load_cases.is_some()),
-        ("discretisation", route_members),
-        ("sections", raw.sections.is_some()),
-        ("extremes", raw.extremes.is_some()),
-        (
-            "method",
-            raw.method.is_some_and(|m| m != LifetimeMethod::Analytic),
-        ),
-    ] {
-        if given {
-            checks.error(format!("/inputs/{name}"), why);
-        }
-    }
+    checks.refuse(
+        "/inputs",
+        &[
+            ("load_cases", raw.load_cases.is_some()),
+            ("discretisation", route_members),
+            ("sections", raw.sections.is_some()),
+            ("extremes", raw.extremes.is_some()),
+            (
+                "method",
+                raw.method.is_some_and(|m| m != LifetimeMethod::Analytic),
+            ),
+        ],
+        why,
+    );
 }
 
 /// A monopile lifetime's climate problem.

@@ -8,6 +8,7 @@
 
 pub mod analytic;
 pub mod ar1_fit;
+pub mod declare;
 pub mod input;
 pub mod lifetime;
 pub mod lifetime_monopile;

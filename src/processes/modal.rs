@@ -1,16 +1,14 @@
 //! Process `modal`: natural frequencies, shapes and modal properties of a tower (MODEL.md §2).
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{parse, Checks};
+use super::declare::process;
+use super::input::Checks;
 use super::input::{resolve_elastodyn, resolve_monopile};
 use super::input::{resolve_structure, DiscretisationInput, Structure, StructureInput};
-use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
-};
+use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
 use crate::study::modal::{ModalOutcome, ModalProblem};
 
@@ -35,61 +33,37 @@ pub struct ModalOptions {
     pub modes: Option<u64>,
 }
 
-/// Results document of `modal`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct ModalResults {
-    pub process: String,
-    #[serde(flatten)]
-    pub outcome: ModalOutcome,
+process! {
+    /// Modal analysis of a tower
+    ///
+    /// Lumped-mass tower, stiffness from Euler-Bernoulli beam elements or the thesis flexibility
+    /// matrix; natural frequencies, max-normalised shapes, modal mass, stiffness and damping.
+    /// Non-positive eigenvalues are reported as warnings, never as modes.
+    ModalProcess = "modal", ModalInputs => ModalResults(ModalOutcome), prepare
 }
 
-pub struct ModalProcess;
-
-impl Process for ModalProcess {
-    fn id(&self) -> &'static str {
-        "modal"
+fn prepare(raw: &ModalInputs, _: &Value, _: &Limits) -> Preparation {
+    if raw.structure.monopile.is_some() || raw.structure.elastodyn.is_some() {
+        return prepare_beam(raw);
     }
-    fn title(&self) -> &'static str {
-        "Modal analysis of a tower"
+    let mut checks = Checks::new();
+    let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
+    if let Some(t) = raw.discretisation.time_step_s {
+        checks.finite_value("/inputs/discretisation/time_step_s", t);
     }
-    fn description(&self) -> &'static str {
-        "Lumped-mass tower, stiffness from Euler-Bernoulli beam elements or the thesis \
-         flexibility matrix; natural frequencies, max-normalised shapes, modal mass, stiffness \
-         and damping. Non-positive eigenvalues are reported as warnings, never as modes."
+    if let Some(m) = raw.options.modes {
+        checks.count("/inputs/options/modes", m, 1, super::input::MAX_DOFS);
     }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<ModalInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<ModalResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<ModalInputs, ModalResults>()
-    }
-    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let raw: ModalInputs = parse(inputs)?;
-        if raw.structure.monopile.is_some() || raw.structure.elastodyn.is_some() {
-            return prepare_beam(&raw);
-        }
-        let mut checks = Checks::new();
-        let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
-        if let Some(t) = raw.discretisation.time_step_s {
-            checks.finite_value("/inputs/discretisation/time_step_s", t);
-        }
-        if let Some(m) = raw.options.modes {
-            checks.count("/inputs/options/modes", m, 1, super::input::MAX_DOFS);
-        }
-        checks.finish()?;
-        match super::input::resolved(structure)? {
-            Structure::Tower { model, .. } => Ok(Box::new(ModalProblem::Tower {
-                tower: model,
-                max_modes: raw.options.modes.map(|m| m as usize),
-            })),
-            Structure::Sdof(_) => Err(ProcessError::field(
-                "/inputs/structure/sdof",
-                "modal analysis needs a tower; an SDOF's frequency is √(k/m)/(2π)",
-            )),
-        }
+    checks.finish()?;
+    match super::input::resolved(structure)? {
+        Structure::Tower { model, .. } => Ok(Box::new(ModalProblem::Tower {
+            tower: model,
+            max_modes: raw.options.modes.map(|m| m as usize),
+        })),
+        Structure::Sdof(_) => Err(ProcessError::field(
+            "/inputs/structure/sdof",
+            "modal analysis needs a tower; an SDOF's frequency is √(k/m)/(2π)",
+        )),
     }
 }
 
@@ -117,17 +91,14 @@ fn prepare_beam(raw: &ModalInputs) -> Result<Box<dyn Prepared>, ProcessError> {
             format!("give one structure, not {}", names.join(" and ")),
         );
     }
-    for (field, present) in [
-        ("dofs", raw.discretisation.dofs.is_some()),
-        ("stiffness", raw.discretisation.stiffness.is_some()),
-    ] {
-        if present {
-            checks.error(
-                format!("/inputs/discretisation/{field}"),
-                "a beam structure takes `elements` only (its modes are given at the element nodes)",
-            );
-        }
-    }
+    checks.refuse(
+        "/inputs/discretisation",
+        &[
+            ("dofs", raw.discretisation.dofs.is_some()),
+            ("stiffness", raw.discretisation.stiffness.is_some()),
+        ],
+        "a beam structure takes `elements` only (its modes are given at the element nodes)",
+    );
     let elements = raw.discretisation.elements.unwrap_or(DEFAULT_BEAM_ELEMENTS);
     checks.count(
         "/inputs/discretisation/elements",
@@ -154,12 +125,6 @@ fn prepare_beam(raw: &ModalInputs) -> Result<Box<dyn Prepared>, ProcessError> {
 
 impl Prepared for ModalProblem {
     fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError> {
-        let outcome = self
-            .solve(observer)
-            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
-        Ok(document(&ModalResults {
-            process: "modal".into(),
-            outcome,
-        }))
+        respond("modal", self.solve(observer), onshore_pointer)
     }
 }

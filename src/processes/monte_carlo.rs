@@ -1,20 +1,14 @@
 //! Process `monte-carlo`: the time-domain route that checks the others (MODEL.md §9) —
 //! inputs, their validation and sizing, and the document of [`crate::study::monte_carlo`].
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{parse, Checks};
-use super::input::{
-    resolve_load, resolve_structure, resolve_time_step, resolved, DiscretisationInput, LoadInput,
-    LoadRoute, StiffnessRoute, StructureInput,
-};
-use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
-use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
-};
+use super::declare::process;
+use super::input::SAMPLED_MEMBERS;
+use super::input::{discretisation, resolve_plan, route_inputs, Checks, LoadRoute};
+use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::model::structure::Structure;
 use crate::observe::Observer;
 use crate::study::load::{Forcing, Load};
@@ -24,43 +18,31 @@ pub use crate::study::monte_carlo::{Integration, MAX_TOTAL_STEPS};
 /// Most realisations.
 pub const MAX_REALISATIONS: u64 = 10_000;
 
-/// Inputs of `monte-carlo`.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct MonteCarloInputs {
-    pub structure: StructureInput,
-    /// `white_noise`, `ar1`, `wind` (`forcing` `kaimal` default, `white`, `ar1`), `tower_drag` or
-    /// `force_pdf` (white, tabulated).
-    pub load: LoadInput,
-    #[serde(default)]
-    pub discretisation: MonteCarloDiscretisation,
-    #[serde(default)]
-    pub options: MonteCarloOptions,
-    /// Section stresses from the simulated modal coordinates (tower, `modal-zoh`).
-    pub sections: Option<SectionsInput>,
-    pub fatigue: Option<FatigueInput>,
-    pub extremes: Option<ExtremesInput>,
+route_inputs! {
+    /// Inputs of `monte-carlo` (its sections come from the simulated modal coordinates: a tower,
+    /// `modal-zoh`).
+    MonteCarloInputs {
+        /// `white_noise`, `ar1`, `wind` (`forcing` `kaimal` default, `white`, `ar1`),
+        /// `tower_drag` or `force_pdf` (white, tabulated).
+        discretisation: MonteCarloDiscretisation,
+        options: MonteCarloOptions
+    }
 }
 
-/// `discretisation` of `monte-carlo`.
-#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct MonteCarloDiscretisation {
-    pub dofs: Option<u64>,
-    pub stiffness: Option<StiffnessRoute>,
-    pub elements: Option<u64>,
-    /// Default 0.05 s.
-    pub time_step_s: Option<f64>,
-    /// Kept record per realisation (default 1800 s).
-    pub duration_s: Option<f64>,
-    /// Start-up transient discarded before it (default 60 s).
-    pub transient_s: Option<f64>,
-    /// Default 1.
-    pub seed: Option<u64>,
-    /// Independent realisations, run in parallel (default 1).
-    #[schema(minimum = 1, maximum = 10000)]
-    pub realisations: Option<u64>,
-    pub integration: Option<Integration>,
+discretisation! {
+    /// `discretisation` of `monte-carlo`.
+    MonteCarloDiscretisation {
+        /// Kept record per realisation (default 1800 s).
+        duration_s: Option<f64>,
+        /// Start-up transient discarded before it (default 60 s).
+        transient_s: Option<f64>,
+        /// Default 1.
+        seed: Option<u64>,
+        /// Independent realisations, run in parallel (default 1).
+        #[schema(minimum = 1, maximum = 10000)]
+        realisations: Option<u64>,
+        integration: Option<Integration>,
+    }
 }
 
 /// Options of `monte-carlo`.
@@ -81,21 +63,31 @@ pub struct MonteCarloOptions {
     pub max_lag_s: Option<f64>,
 }
 
-/// Results document of `monte-carlo`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct MonteCarloResults {
-    pub process: String,
-    #[serde(flatten)]
-    pub outcome: MonteCarloOutcome,
+process! {
+    /// Monte Carlo simulation in the time domain
+    ///
+    /// Simulates the force (white noise, AR(1), Kaimal turbulence by FFT through the thrust model,
+    /// tower drag) and integrates an SDOF or tower mode (exact ZOH) or the full tower (Newmark);
+    /// sample moments, KDE and histogram PDFs, joint histogram, Welch PSD, autocovariance, counted
+    /// up-crossings and tail probabilities with intervals. Seeded: the same seed gives the same
+    /// result whatever the thread count.
+    MonteCarloProcess = "monte-carlo", MonteCarloInputs => MonteCarloResults(MonteCarloOutcome), prepare
+}
+
+fn prepare(raw: &MonteCarloInputs, _: &Value, limits: &Limits) -> Preparation {
+    let problem = problem(raw)?;
+    problem
+        .check_size(limits.memory_budget_bytes)
+        .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
+    Ok(Box::new(problem))
 }
 
 /// The loads Monte Carlo simulates.
-pub const SIMULATED_LOADS: LoadRoute = LoadRoute {
-    accepts: &["white_noise", "ar1", "wind", "tower_drag", "force_pdf"],
-    refusal: "monte-carlo takes white_noise, ar1, wind, tower_drag or force_pdf",
-    default_forcing: Forcing::Kaimal,
-    kaimal_refusal: None,
-};
+pub const SIMULATED_LOADS: LoadRoute = LoadRoute::new(
+    SAMPLED_MEMBERS,
+    "monte-carlo takes white_noise, ar1, wind, tower_drag or force_pdf",
+    Forcing::Kaimal,
+);
 
 /// The estimators' options, checked.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -215,20 +207,12 @@ fn check_integration(
     }
 }
 
-/// Parses, validates and sizes `inputs` of `monte-carlo` into its problem.
-pub fn problem(inputs: &Value) -> Result<MonteCarloProblem, ProcessError> {
-    let raw: MonteCarloInputs = parse(inputs)?;
+/// Validates and sizes `monte-carlo`'s inputs into its problem.
+pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError> {
     let mut checks = Checks::new();
     let d = &raw.discretisation;
-    let disc = DiscretisationInput {
-        dofs: d.dofs,
-        stiffness: d.stiffness,
-        elements: d.elements,
-        time_step_s: d.time_step_s,
-    };
-    let structure = resolve_structure(&raw.structure, &disc, &mut checks);
-    let dt = resolve_time_step(&disc, &mut checks);
-    let load = resolve_load(&raw.load, structure.as_ref(), &SIMULATED_LOADS, &mut checks);
+    let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
+    let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);
     let realisations = d.realisations.unwrap_or(1);
@@ -236,28 +220,20 @@ pub fn problem(inputs: &Value) -> Result<MonteCarloProblem, ProcessError> {
     let integration = d.integration.unwrap_or_default();
     let estimators = EstimatorOptions::resolve(&raw.options, &mut checks);
     let drag = load.as_ref().is_some_and(|l| !l.acts_at_top());
-    let mode = raw.structure.mode.unwrap_or(1) as usize;
-    let plan = resolve_plan(
-        &PlanInputs {
-            structure: &raw.structure,
-            sections: raw.sections.as_ref(),
-            fatigue: raw.fatigue.as_ref(),
-            extremes: raw.extremes.as_ref(),
-            lifetime: false,
-            default_modes: if drag { vec![mode] } else { vec![1, 2, 3] },
-            superposes: true,
-        },
-        structure.as_ref(),
-        &mut checks,
-    );
-    let sections = plan.is_some();
+    let plan = match drag {
+        true => raw.plan().single_mode_superposed(),
+        false => raw.plan(),
+    };
+    let plan = resolve_plan(&plan, basis.structure.as_ref(), &mut checks);
+    let structure = basis.structure.as_ref();
     check_integration(
         integration,
-        structure.as_ref(),
+        structure,
         load.as_ref(),
-        sections,
+        plan.is_some(),
         &mut checks,
     );
+    let mode = raw.structure.mode.unwrap_or(1) as usize;
     if drag && plan.as_ref().is_some_and(|p| p.modes != [mode]) {
         checks.error(
             "/inputs/structure/modes",
@@ -266,10 +242,11 @@ pub fn problem(inputs: &Value) -> Result<MonteCarloProblem, ProcessError> {
     }
     checks.finish()?;
     let (steps, skip) = record_steps(dt, duration, transient, realisations)?;
+    let (structure, load, _) = basis.resolved()?;
     Ok(MonteCarloProblem {
         sections: plan,
-        structure: resolved(structure)?,
-        load: load.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
+        structure,
+        load,
         time_step_s: dt,
         steps,
         skip,
@@ -286,46 +263,10 @@ impl Prepared for MonteCarloProblem {
     }
 
     fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError> {
-        let (outcome, _) = self
-            .solve(observer)
-            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
-        Ok(document(&MonteCarloResults {
-            process: "monte-carlo".into(),
-            outcome,
-        }))
-    }
-}
-
-pub struct MonteCarloProcess;
-
-impl Process for MonteCarloProcess {
-    fn id(&self) -> &'static str {
-        "monte-carlo"
-    }
-    fn title(&self) -> &'static str {
-        "Monte Carlo simulation in the time domain"
-    }
-    fn description(&self) -> &'static str {
-        "Simulates the force (white noise, AR(1), Kaimal turbulence by FFT through the thrust \
-         model, tower drag) and integrates an SDOF or tower mode (exact ZOH) or the full tower \
-         (Newmark); sample moments, KDE and histogram PDFs, joint histogram, Welch PSD, \
-         autocovariance, counted up-crossings and tail probabilities with intervals. Seeded: \
-         the same seed gives the same result whatever the thread count."
-    }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<MonteCarloInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<MonteCarloResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<MonteCarloInputs, MonteCarloResults>()
-    }
-    fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let problem = problem(inputs)?;
-        problem
-            .check_size(limits.memory_budget_bytes)
-            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
-        Ok(Box::new(problem))
+        respond(
+            "monte-carlo",
+            self.solve(observer).map(|o| o.0),
+            onshore_pointer,
+        )
     }
 }

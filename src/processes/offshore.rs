@@ -2,18 +2,17 @@
 //! case by the analytic, Monte Carlo or PDE route, or a design life's wind-and-wave cases —
 //! inputs, their validation by pointer, and the document of [`crate::study::offshore`].
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{parse, Checks};
+use super::declare::process;
+use super::input::Checks;
 use super::input::{resolve_climate, Climate, ClimateInput};
 use super::input::{resolve_monopile, MonopileInput};
 use super::input::{resolve_wind, resolve_wind_at, WindInput};
 use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Locus, Prepared, Process,
-    ProcessError,
+    onshore_pointer, respond, Limits, Locus, Preparation, Prepared, ProcessError,
 };
 use crate::model::structure::BeamStructure;
 use crate::observe::Observer;
@@ -141,14 +140,6 @@ pub struct OffshoreOptions {
     /// `pde` route: stop when the L1 norm of P p − p is below this (default 1e-7, 1e-12 to
     /// 1e-3).
     pub tolerance: Option<f64>,
-}
-
-/// Results document of `offshore`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct OffshoreResults {
-    pub process: String,
-    #[serde(flatten)]
-    pub outcome: OffshoreOutcome,
 }
 
 /// Limits of the `monte-carlo` route.
@@ -301,17 +292,10 @@ fn refuse_other_routes(raw: &OffshoreInputs, route: OffshoreRoute, checks: &mut 
     let (d, o) = (&raw.discretisation, &raw.options);
     let q = "/inputs/discretisation";
     if route == OffshoreRoute::Analytic {
-        for (name, given) in [
+        checks.refuse("/inputs/options", &[
             ("quadratic_drag", o.quadratic_drag.is_some()),
             ("wheeler", o.wheeler.is_some()),
-        ] {
-            if given {
-                checks.error(
-                    format!("/inputs/options/{name}"),
-                    "applies to the monte-carlo and pde routes only (the analytic route linearises the drag)",
-                );
-            }
-        }
+        ], "applies to the monte-carlo and pde routes only (the analytic route linearises the drag)");
     } else if route == OffshoreRoute::Pde && o.wheeler.is_some() {
         checks.error(
             "/inputs/options/wheeler",
@@ -328,14 +312,7 @@ fn refuse_other_routes(raw: &OffshoreInputs, route: OffshoreRoute, checks: &mut 
         if route == OffshoreRoute::Analytic {
             names.push(("time_step_s", d.time_step_s.is_some()));
         }
-        for (name, given) in names {
-            if given {
-                checks.error(
-                    format!("{q}/{name}"),
-                    "applies to the monte-carlo route only",
-                );
-            }
-        }
+        checks.refuse(q, &names, "applies to the monte-carlo route only");
     }
     if route != OffshoreRoute::Analytic {
         if let Some(dt) = d.time_step_s {
@@ -454,7 +431,7 @@ pub enum OffshoreRun {
 }
 
 /// Validates `offshore`'s inputs into its problem and sizes it.
-fn prepare(raw: &OffshoreInputs, limits: &Limits) -> Result<OffshoreRun, ProcessError> {
+fn resolve(raw: &OffshoreInputs, limits: &Limits) -> Result<OffshoreRun, ProcessError> {
     let mut checks = Checks::new();
     let o = &raw.options;
     let support = resolve_support(
@@ -540,48 +517,27 @@ impl Prepared for OffshoreRun {
         let outcome = match self {
             Self::Case(p) => p.solve(observer),
             Self::Climate(c) => c.solve(observer),
-        }
-        .map_err(|e| ProcessError::from_study(e, offshore_pointer))?;
-        Ok(document(&OffshoreResults {
-            process: "offshore".into(),
-            outcome,
-        }))
+        };
+        respond("offshore", outcome, offshore_pointer)
     }
 }
 
-pub struct OffshoreProcess;
+process! {
+    /// Wind and waves on a monopile
+    ///
+    /// A tower on a monopile (the OC3 preset, any field overridden) as one beam with the added mass
+    /// of its wet pile; one mode under the rotor thrust with Kaimal turbulence and Morison's wave
+    /// force (Pierson-Moskowitz or JONSWAP sea state, Airy kinematics over the depth, drag
+    /// linearised by Borgman), responses superposed as independent: mean and standard deviation of
+    /// the top displacement for waves, wind and both, with the spectra. Route `monte-carlo`: time
+    /// series with Morison's quadratic drag (optionally on Wheeler-stretched kinematics); route
+    /// `pde`: the 4-D density over (modal displacement, velocity, thrust state, wave-force state)
+    /// with the quadratic drag through the wave force's marginal. `climate` instead of `load`: a
+    /// lifetime's wind-and-wave cases (a table of sea states conditional on the wind speed, or a
+    /// list), each by the analytic route, with Dirlik fatigue at the mudline and the tower base.
+    OffshoreProcess = "offshore", OffshoreInputs => OffshoreResults(OffshoreOutcome), prepare
+}
 
-impl Process for OffshoreProcess {
-    fn id(&self) -> &'static str {
-        "offshore"
-    }
-    fn title(&self) -> &'static str {
-        "Wind and waves on a monopile"
-    }
-    fn description(&self) -> &'static str {
-        "A tower on a monopile (the OC3 preset, any field overridden) as one beam with the added \
-         mass of its wet pile; one mode under the rotor thrust with Kaimal turbulence and \
-         Morison's wave force (Pierson-Moskowitz or JONSWAP sea state, Airy kinematics over the \
-         depth, drag linearised by Borgman), responses superposed as independent: mean and \
-         standard deviation of the top displacement for waves, wind and both, with the spectra. \
-         Route `monte-carlo`: time series with Morison's quadratic drag (optionally on \
-         Wheeler-stretched kinematics); route `pde`: the 4-D density over (modal displacement, \
-         velocity, thrust state, wave-force state) with the quadratic drag through the wave \
-         force's marginal. `climate` instead of `load`: a lifetime's wind-and-wave cases (a \
-         table of sea states conditional on the wind speed, or a list), each by the analytic \
-         route, with Dirlik fatigue at the mudline and the tower base."
-    }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<OffshoreInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<OffshoreResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<OffshoreInputs, OffshoreResults>()
-    }
-    fn prepare(&self, inputs: &Value, limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let raw: OffshoreInputs = parse(inputs)?;
-        Ok(Box::new(prepare(&raw, limits)?))
-    }
+fn prepare(raw: &OffshoreInputs, _: &Value, limits: &Limits) -> Preparation {
+    Ok(Box::new(resolve(raw, limits)?))
 }

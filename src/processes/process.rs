@@ -199,6 +199,9 @@ impl Default for Limits {
     }
 }
 
+/// What a process's `prepare` gives: its run, or why its inputs are refused.
+pub type Preparation = Result<Box<dyn Prepared>, ProcessError>;
+
 /// A process whose inputs passed validation, ready to run.
 pub trait Prepared: Send {
     /// Whether it normally finishes within a fraction of a second (eligible for a synchronous
@@ -258,4 +261,23 @@ pub fn components_of<I: utoipa::ToSchema, R: utoipa::ToSchema>() -> Components {
 /// The results document of a typed outcome (every outcome serialises: numbers and strings).
 pub fn document<T: serde::Serialize>(results: &T) -> Value {
     serde_json::to_value(results).expect("results serialise")
+}
+
+/// A results document: the process's id and its study's outcome, flattened.
+#[derive(serde::Serialize)]
+struct Document<'a, O: serde::Serialize> {
+    process: &'a str,
+    #[serde(flatten)]
+    outcome: O,
+}
+
+/// The results document of process `process` from its study's answer, a study error at the
+/// field `at` names.
+pub fn respond<O: serde::Serialize>(
+    process: &str,
+    outcome: Result<O, StudyError>,
+    at: fn(Locus) -> String,
+) -> Result<Value, ProcessError> {
+    let outcome = outcome.map_err(|e| ProcessError::from_study(e, at))?;
+    Ok(document(&Document { process, outcome }))
 }

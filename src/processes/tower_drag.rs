@@ -1,20 +1,19 @@
 //! Process `tower-drag`: the modal drag force R = Â v² + B̂ v + Ĉ of quadratic drag along the
 //! tower and its non-Gaussian PDF (MODEL.md §7, eq. 111).
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::input::json_schema;
-use super::input::{parse, Checks};
+use super::declare::process;
+use super::input::Checks;
 use super::input::{
-    resolve_drag, resolve_structure, resolved, DiscretisationInput, LoadInput, Structure,
-    StructureInput,
+    resolve_load, resolve_structure, resolved, DiscretisationInput, Load, LoadInput, LoadRoute,
+    Structure, StructureInput,
 };
-use super::process::{
-    components_of, document, onshore_pointer, Components, Limits, Prepared, Process, ProcessError,
-};
+use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
+use crate::study::load::Forcing;
 use crate::study::tower_drag::{TowerDragOutcome, TowerDragProblem};
 
 /// Inputs of `tower-drag`.
@@ -42,86 +41,57 @@ pub struct TowerDragOptions {
     pub std_range: Option<f64>,
 }
 
-/// Results document of `tower-drag`.
-#[derive(Debug, Clone, Serialize, ToSchema)]
-pub struct TowerDragResults {
-    pub process: String,
-    #[serde(flatten)]
-    pub outcome: TowerDragOutcome,
+process! {
+    /// Modal force of quadratic drag along the tower
+    ///
+    /// Projects the drag F_i = 1/2 rho C_D d_i dz_i (V_ref (z_i/z_ref)^alpha + v)^2 on one mode:
+    /// the coefficients of R = a v^2 + b v + c, its bound r_c, mean and standard deviation, and its
+    /// exact (non-Gaussian) PDF for Gaussian turbulence.
+    TowerDragProcess = "tower-drag", TowerDragInputs => TowerDragResults(TowerDragOutcome), prepare
 }
 
-pub struct TowerDragProcess;
+/// The one load it takes.
+const DRAG_LOAD: LoadRoute = LoadRoute::new(
+    &["tower_drag"],
+    "tower-drag takes a `tower_drag` load",
+    Forcing::Kaimal,
+);
 
-impl Process for TowerDragProcess {
-    fn id(&self) -> &'static str {
-        "tower-drag"
+fn prepare(raw: &TowerDragInputs, _: &Value, _: &Limits) -> Preparation {
+    let mut checks = Checks::new();
+    let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
+    let params = match resolve_load(&raw.load, structure.as_ref(), &DRAG_LOAD, &mut checks) {
+        Some(Load::TowerDrag(params)) => Some(params),
+        _ => None,
+    };
+    let grid_points = raw.options.grid_points.unwrap_or(400);
+    checks.count("/inputs/options/grid_points", grid_points, 2, 100_000);
+    let std_range = raw.options.std_range.unwrap_or(6.0);
+    checks.positive_at_most("/inputs/options/std_range", std_range, 40.0);
+    if let Some(t) = raw.discretisation.time_step_s {
+        checks.finite_value("/inputs/discretisation/time_step_s", t);
     }
-    fn title(&self) -> &'static str {
-        "Modal force of quadratic drag along the tower"
-    }
-    fn description(&self) -> &'static str {
-        "Projects the drag F_i = 1/2 rho C_D d_i dz_i (V_ref (z_i/z_ref)^alpha + v)^2 on one \
-         mode: the coefficients of R = a v^2 + b v + c, its bound r_c, mean and standard \
-         deviation, and its exact (non-Gaussian) PDF for Gaussian turbulence."
-    }
-    fn inputs_schema(&self) -> Value {
-        json_schema::<TowerDragInputs>()
-    }
-    fn outputs_schema(&self) -> Value {
-        json_schema::<TowerDragResults>()
-    }
-    fn components(&self) -> Components {
-        components_of::<TowerDragInputs, TowerDragResults>()
-    }
-    fn prepare(&self, inputs: &Value, _limits: &Limits) -> Result<Box<dyn Prepared>, ProcessError> {
-        let raw: TowerDragInputs = parse(inputs)?;
-        let mut checks = Checks::new();
-        let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
-        let params = match &raw.load {
-            LoadInput::TowerDrag(d) => Some(resolve_drag(d, structure.as_ref(), &mut checks)),
-            other => {
-                checks.error(
-                    format!("/inputs/load/{}", other.kind()),
-                    "tower-drag takes a `tower_drag` load",
-                );
-                None
-            }
-        };
-        let grid_points = raw.options.grid_points.unwrap_or(400);
-        checks.count("/inputs/options/grid_points", grid_points, 2, 100_000);
-        let std_range = raw.options.std_range.unwrap_or(6.0);
-        checks.positive_at_most("/inputs/options/std_range", std_range, 40.0);
-        if let Some(t) = raw.discretisation.time_step_s {
-            checks.finite_value("/inputs/discretisation/time_step_s", t);
+    checks.finish()?;
+    let (tower, mode) = match resolved(structure)? {
+        Structure::Tower { model, mode } => (model, mode),
+        Structure::Sdof(_) => {
+            return Err(ProcessError::field(
+                "/inputs/structure/sdof",
+                "drag along the tower needs a tower",
+            ))
         }
-        checks.finish()?;
-        let (tower, mode) = match resolved(structure)? {
-            Structure::Tower { model, mode } => (model, mode),
-            Structure::Sdof(_) => {
-                return Err(ProcessError::field(
-                    "/inputs/structure/sdof",
-                    "drag along the tower needs a tower",
-                ))
-            }
-        };
-        Ok(Box::new(TowerDragProblem {
-            tower,
-            mode,
-            params: params.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
-            grid_points: grid_points as usize,
-            std_range,
-        }))
-    }
+    };
+    Ok(Box::new(TowerDragProblem {
+        tower,
+        mode,
+        params: params.ok_or_else(|| ProcessError::field("/inputs/load", "invalid load"))?,
+        grid_points: grid_points as usize,
+        std_range,
+    }))
 }
 
 impl Prepared for TowerDragProblem {
     fn run(&self, observer: &dyn Observer) -> Result<Value, ProcessError> {
-        let outcome = self
-            .solve(observer)
-            .map_err(|e| ProcessError::from_study(e, onshore_pointer))?;
-        Ok(document(&TowerDragResults {
-            process: "tower-drag".into(),
-            outcome,
-        }))
+        respond("tower-drag", self.solve(observer), onshore_pointer)
     }
 }

@@ -372,6 +372,9 @@ pub fn resolve_drag(
     }
 }
 
+/// The members of `load` the sampled routes (PDE, Monte Carlo) take.
+pub const SAMPLED_MEMBERS: &[&str] = &["white_noise", "ar1", "wind", "tower_drag", "force_pdf"];
+
 /// The loads a route takes.
 pub struct LoadRoute {
     /// The members of `load` it accepts (`white_noise`, `ar1`, `wind`, `tower_drag`, `force_pdf`).
@@ -382,6 +385,31 @@ pub struct LoadRoute {
     pub default_forcing: Forcing,
     /// Why it refuses a wind load's Kaimal forcing, if it does (the PDE needs a sampled force).
     pub kaimal_refusal: Option<&'static str>,
+}
+
+impl LoadRoute {
+    /// A route taking the members `accepts` (refusing the others with `refusal`), a wind load
+    /// by `default_forcing` when it names none.
+    pub const fn new(
+        accepts: &'static [&'static str],
+        refusal: &'static str,
+        default_forcing: Forcing,
+    ) -> Self {
+        Self {
+            accepts,
+            refusal,
+            default_forcing,
+            kaimal_refusal: None,
+        }
+    }
+
+    /// The same, refusing a wind load's Kaimal forcing with `why`.
+    pub const fn refusing_kaimal(self, why: &'static str) -> Self {
+        Self {
+            kaimal_refusal: Some(why),
+            ..self
+        }
+    }
 }
 
 /// Resolves `load` for a route on `structure`, recording every problem by pointer.
@@ -424,5 +452,44 @@ pub fn resolve_load(
         LoadInput::TowerDrag(t) => Some(Load::TowerDrag(resolve_drag(t, structure, checks))),
         LoadInput::ForcePdf(t) => resolve_force_pdf(t, checks).map(Load::Tabulated),
         LoadInput::Series(_) => None,
+    }
+}
+
+/// What an onshore route resolves first: the structure, the time step and the load.
+pub struct Basis {
+    pub structure: Option<Structure>,
+    pub time_step_s: f64,
+    pub load: Option<Load>,
+}
+
+impl Basis {
+    /// The structure, load and time step once `checks` came back empty.
+    pub fn resolved(
+        self,
+    ) -> Result<(Structure, Load, f64), crate::processes::process::ProcessError> {
+        let structure = super::structure::resolved(self.structure)?;
+        let load = self.load.ok_or_else(|| {
+            crate::processes::process::ProcessError::field("/inputs/load", "invalid load")
+        })?;
+        Ok((structure, load, self.time_step_s))
+    }
+}
+
+/// Resolves `structure` with the structural `discretisation`, the time step and `load` for
+/// `route`, recording every problem by pointer.
+pub fn resolve_basis(
+    structure: &super::structure::StructureInput,
+    disc: &super::structure::DiscretisationInput,
+    load: &LoadInput,
+    route: &LoadRoute,
+    checks: &mut Checks,
+) -> Basis {
+    let structure = super::structure::resolve_structure(structure, disc, checks);
+    let time_step_s = super::structure::resolve_time_step(disc, checks);
+    let load = resolve_load(load, structure.as_ref(), route, checks);
+    Basis {
+        structure,
+        time_step_s,
+        load,
     }
 }

@@ -2,8 +2,26 @@
 //! under `$defs`, with `#/components/schemas/` references rewritten to `#/$defs/`.
 
 use serde_json::{Map, Value};
-use utoipa::openapi::{RefOr, Schema};
+use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Type};
+use utoipa::openapi::{Ref, RefOr, Schema};
 use utoipa::ToSchema;
+
+/// The schema of a member that is one of `names` (described by `description`) or an object of
+/// the named schema `reference`.
+pub fn name_or_object_schema(
+    names: &[&'static str],
+    description: &str,
+    reference: &str,
+) -> RefOr<Schema> {
+    let named = ObjectBuilder::new()
+        .schema_type(Type::String)
+        .enum_values(Some(names.iter().copied()))
+        .description(Some(description));
+    OneOfBuilder::new()
+        .item(named)
+        .item(Ref::from_schema_name(reference))
+        .into()
+}
 
 /// The JSON Schema of `T` with every referenced type under `$defs`.
 pub fn json_schema<T: ToSchema>() -> Value {

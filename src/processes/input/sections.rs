@@ -3,16 +3,14 @@
 //! section documents every route fills in. The engines are `model::sections` (geometry, moment
 //! shapes) and `fatigue` (counting, damage, extremes).
 
-use std::fmt;
-
-use serde::de::{self, Deserializer, MapAccess, Visitor};
-use serde::Deserialize;
-use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Schema, Type};
-use utoipa::openapi::{Ref, RefOr};
+use serde::{Deserialize, Deserializer};
+use utoipa::openapi::schema::Schema;
+use utoipa::openapi::RefOr;
 use utoipa::{PartialSchema, ToSchema};
 
+use super::schema::name_or_object_schema;
 use super::structure::StructureInput;
-use super::validate::Checks;
+use super::validate::{name_or_object, Checks};
 use crate::fatigue::assess::FatigueSettings;
 use crate::fatigue::sn::{SnCurve, THICKNESS_EXPONENT_D_E};
 use crate::model::structure::{Structure, TowerModel};
@@ -53,43 +51,30 @@ pub enum SnCurveInput {
 
 impl<'de> Deserialize<'de> for SnCurveInput {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct CurveVisitor;
-        impl<'de> Visitor<'de> for CurveVisitor {
-            type Value = SnCurveInput;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(
-                    f,
-                    "\"dnv-d\", \"dnv-e\" or a curve object {{m1, log10_a1, ...}}"
-                )
+        name_or_object(
+            deserializer,
+            "\"dnv-d\", \"dnv-e\" or a curve object {m1, log10_a1, ...}",
+            |name| {
+                match name {
+                "dnv-d" => Ok(SnCurveInput::Named(SnCurveName::DnvD)),
+                "dnv-e" => Ok(SnCurveInput::Named(SnCurveName::DnvE)),
+                other => Err(format!(
+                    "unknown S-N curve '{other}': built in are \"dnv-d\" and \"dnv-e\", or give {{m1, log10_a1, m2, log10_a2, knee_cycles}}"
+                )),
             }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<SnCurveInput, E> {
-                match v {
-                    "dnv-d" => Ok(SnCurveInput::Named(SnCurveName::DnvD)),
-                    "dnv-e" => Ok(SnCurveInput::Named(SnCurveName::DnvE)),
-                    other => Err(E::custom(format!(
-                        "unknown S-N curve '{other}': built in are \"dnv-d\" and \"dnv-e\", or give {{m1, log10_a1, m2, log10_a2, knee_cycles}}"
-                    ))),
-                }
-            }
-            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<SnCurveInput, A::Error> {
-                CustomSnCurve::deserialize(de::value::MapAccessDeserializer::new(map))
-                    .map(SnCurveInput::Custom)
-            }
-        }
-        deserializer.deserialize_any(CurveVisitor)
+            },
+            SnCurveInput::Custom,
+        )
     }
 }
 
 impl PartialSchema for SnCurveInput {
     fn schema() -> RefOr<Schema> {
-        let named = ObjectBuilder::new()
-            .schema_type(Type::String)
-            .enum_values(Some(["dnv-d", "dnv-e"]))
-            .description(Some("DNV-RP-C203 curve D or E in air"));
-        OneOfBuilder::new()
-            .item(named)
-            .item(Ref::from_schema_name("CustomSnCurve"))
-            .into()
+        name_or_object_schema(
+            &["dnv-d", "dnv-e"],
+            "DNV-RP-C203 curve D or E in air",
+            "CustomSnCurve",
+        )
     }
 }
 
@@ -156,6 +141,46 @@ pub struct PlanInputs<'a> {
     pub default_modes: Vec<usize>,
     /// Whether the route superposes modes at all (`pde` does not).
     pub superposes: bool,
+}
+
+impl<'a> PlanInputs<'a> {
+    /// A route's plan inputs: the modes 1–3 superposed by default, no return period.
+    pub fn new(
+        structure: &'a StructureInput,
+        sections: Option<&'a SectionsInput>,
+        fatigue: Option<&'a FatigueInput>,
+        extremes: Option<&'a ExtremesInput>,
+    ) -> Self {
+        Self {
+            structure,
+            sections,
+            fatigue,
+            extremes,
+            lifetime: false,
+            default_modes: vec![1, 2, 3],
+            superposes: true,
+        }
+    }
+
+    /// A route whose sections are of `structure.mode` by default, which may still list
+    /// `modes` (Monte Carlo of drag along the tower, projected on one mode).
+    pub fn single_mode_superposed(self) -> Self {
+        let mode = self.structure.mode.unwrap_or(1) as usize;
+        Self {
+            default_modes: vec![mode],
+            ..self
+        }
+    }
+
+    /// A route that solves `structure.mode` alone (the PDE): it superposes nothing.
+    pub fn single_mode(self) -> Self {
+        let mode = self.structure.mode.unwrap_or(1) as usize;
+        Self {
+            default_modes: vec![mode],
+            superposes: false,
+            ..self
+        }
+    }
 }
 
 /// Checks `sections`, `fatigue`, `extremes` and `structure.modes` against the resolved tower;

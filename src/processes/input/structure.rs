@@ -1,15 +1,12 @@
 //! `structure` and `discretisation` (API.md "Process ids and their inputs"): a tower (preset or
 //! custom) in one of its modes, or an SDOF, resolved by pointer into the model's structure.
 
-use std::fmt;
-
-use serde::de::{self, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
-use utoipa::openapi::schema::{ObjectBuilder, OneOfBuilder, Type};
-use utoipa::openapi::{Ref, RefOr, Schema};
+use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
-use super::validate::Checks;
+use super::schema::name_or_object_schema;
+use super::validate::{name_or_object, Checks};
 use crate::model::oscillator::Oscillator;
 use crate::model::presets::{self, TOWER_PRESETS};
 use crate::model::structure::flexibility_matrix_mode_count;
@@ -58,38 +55,22 @@ pub enum TowerInput {
 
 impl<'de> Deserialize<'de> for TowerInput {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        struct TowerVisitor;
-        impl<'de> Visitor<'de> for TowerVisitor {
-            type Value = TowerInput;
-            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                write!(
-                    f,
-                    "a preset name ({}) or a custom tower object",
-                    TOWER_PRESETS.join(", ")
-                )
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> Result<TowerInput, E> {
-                Ok(TowerInput::Preset(v.to_owned()))
-            }
-            fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<TowerInput, A::Error> {
-                CustomTowerInput::deserialize(de::value::MapAccessDeserializer::new(map))
-                    .map(TowerInput::Custom)
-            }
-        }
-        deserializer.deserialize_any(TowerVisitor)
+        let expecting = format!(
+            "a preset name ({}) or a custom tower object",
+            TOWER_PRESETS.join(", ")
+        );
+        name_or_object(
+            deserializer,
+            &expecting,
+            |name| Ok(TowerInput::Preset(name.to_owned())),
+            TowerInput::Custom,
+        )
     }
 }
 
 impl PartialSchema for TowerInput {
     fn schema() -> RefOr<Schema> {
-        let preset = ObjectBuilder::new()
-            .schema_type(Type::String)
-            .enum_values(Some(TOWER_PRESETS.iter().copied()))
-            .description(Some("A built-in tower"));
-        OneOfBuilder::new()
-            .item(preset)
-            .item(Ref::from_schema_name("CustomTowerInput"))
-            .into()
+        name_or_object_schema(TOWER_PRESETS, "A built-in tower", "CustomTowerInput")
     }
 }
 
@@ -134,20 +115,100 @@ pub struct SdofInput {
     pub damping_ratio: f64,
 }
 
-/// `discretisation` for the structural processes.
-#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct DiscretisationInput {
-    /// Lateral DOFs, equally spaced (default 20).
-    #[schema(minimum = 1, maximum = 200)]
-    pub dofs: Option<u64>,
-    pub stiffness: Option<StiffnessRoute>,
-    /// Beam elements, a multiple of `dofs` (default 2 × dofs: 40 as the thesis' frame model).
-    #[schema(minimum = 1, maximum = 800)]
-    pub elements: Option<u64>,
-    /// Sampling step of white/AR(1) forces and of the AR(1) fit, s (default 0.05).
-    pub time_step_s: Option<f64>,
+/// Declares a `discretisation` input: the structural members every process's has (`dofs`,
+/// `stiffness`, `elements`, `time_step_s`) followed by the route's own, with
+/// [`structural`](DiscretisationInput) giving the first four.
+macro_rules! discretisation {
+    ($(#[$meta:meta])* $name:ident { $($(#[$fmeta:meta])* $field:ident: $ty:ty,)* }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Default, serde::Deserialize, serde::Serialize, utoipa::ToSchema)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            /// Lateral DOFs, equally spaced (default 20).
+            #[schema(minimum = 1, maximum = 200)]
+            pub dofs: Option<u64>,
+            pub stiffness: Option<$crate::model::structure::StiffnessRoute>,
+            /// Beam elements, a multiple of `dofs` (default 2 × dofs: 40 as the thesis' frame
+            /// model).
+            #[schema(minimum = 1, maximum = 800)]
+            pub elements: Option<u64>,
+            /// Time step of sampled forces (white, AR(1)), of the AR(1) fit, the mapping and the
+            /// records, s (default 0.05).
+            pub time_step_s: Option<f64>,
+            $($(#[$fmeta])* pub $field: $ty,)*
+        }
+
+        impl $name {
+            /// The structural members.
+            pub fn structural(&self) -> $crate::processes::input::DiscretisationInput {
+                $crate::processes::input::DiscretisationInput {
+                    dofs: self.dofs,
+                    stiffness: self.stiffness,
+                    elements: self.elements,
+                    time_step_s: self.time_step_s,
+                }
+            }
+        }
+    };
 }
+pub(crate) use discretisation;
+
+discretisation! {
+    /// `discretisation` for the structural processes.
+    DiscretisationInput {}
+}
+
+/// Declares the inputs of an onshore route: `structure`, `load`, its `discretisation` and
+/// `options`, and the optional `sections`, `fatigue` and `extremes`.
+macro_rules! route_inputs {
+    ($(#[$meta:meta])* $name:ident { $(#[$load:meta])* discretisation: $disc:ty, options: $opts:ty }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, serde::Deserialize, utoipa::ToSchema)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            pub structure: $crate::processes::input::StructureInput,
+            $(#[$load])*
+            pub load: $crate::processes::input::LoadInput,
+            #[serde(default)]
+            pub discretisation: $disc,
+            #[serde(default)]
+            pub options: $opts,
+            /// Section stresses at these heights (a tower; with `fatigue` or `extremes` alone,
+            /// the default heights).
+            pub sections: Option<$crate::processes::input::SectionsInput>,
+            pub fatigue: Option<$crate::processes::input::FatigueInput>,
+            pub extremes: Option<$crate::processes::input::ExtremesInput>,
+        }
+
+        impl $name {
+            /// The structure, time step and load, resolved for `route`.
+            pub fn basis(
+                &self,
+                route: &$crate::processes::input::LoadRoute,
+                checks: &mut $crate::processes::input::Checks,
+            ) -> $crate::processes::input::Basis {
+                $crate::processes::input::resolve_basis(
+                    &self.structure,
+                    &self.discretisation.structural(),
+                    &self.load,
+                    route,
+                    checks,
+                )
+            }
+
+            /// The inputs of the sections' plan.
+            pub fn plan(&self) -> $crate::processes::input::PlanInputs<'_> {
+                $crate::processes::input::PlanInputs::new(
+                    &self.structure,
+                    self.sections.as_ref(),
+                    self.fatigue.as_ref(),
+                    self.extremes.as_ref(),
+                )
+            }
+        }
+    };
+}
+pub(crate) use route_inputs;
 
 fn check_custom_tower(t: &CustomTowerInput, checks: &mut Checks) {
     let p = "/inputs/structure/tower";
@@ -236,18 +297,15 @@ fn resolve_sdof(
     if mode.is_some_and(|m| m != 1) {
         checks.error("/inputs/structure/mode", "an SDOF has one mode");
     }
-    for (name, given) in [
-        ("dofs", disc.dofs.is_some()),
-        ("stiffness", disc.stiffness.is_some()),
-        ("elements", disc.elements.is_some()),
-    ] {
-        if given {
-            checks.error(
-                format!("/inputs/discretisation/{name}"),
-                "applies to a tower, not to an SDOF",
-            );
-        }
-    }
+    checks.refuse(
+        "/inputs/discretisation",
+        &[
+            ("dofs", disc.dofs.is_some()),
+            ("stiffness", disc.stiffness.is_some()),
+            ("elements", disc.elements.is_some()),
+        ],
+        "applies to a tower, not to an SDOF",
+    );
     checks.is_empty().then(|| {
         Structure::Sdof(Oscillator::from_damping_ratio(
             sdof.mass_kg,

@@ -1,7 +1,11 @@
 //! Parse, don't validate later: raw JSON → typed inputs, with every error located by JSON
 //! pointer into the request body (`/inputs/...`).
 
-use serde::de::DeserializeOwned;
+use std::fmt;
+use std::marker::PhantomData;
+
+use serde::de::{self, DeserializeOwned, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
 use serde_json::Value;
 
 use crate::problem::FieldError;
@@ -43,6 +47,50 @@ pub fn parse<T: DeserializeOwned>(inputs: &Value) -> Result<T, ProcessError> {
             }
         }
         ProcessError::field(pointer, message)
+    })
+}
+
+/// Deserialises a member that is a name or an object: `name` reads the string (its error is
+/// the problem's message), `object` wraps what the object deserialises to; `expecting` says
+/// what was expected when it is neither.
+pub fn name_or_object<'de, D, T, O>(
+    deserializer: D,
+    expecting: &str,
+    name: impl FnOnce(&str) -> Result<T, String>,
+    object: impl FnOnce(O) -> T,
+) -> Result<T, D::Error>
+where
+    D: Deserializer<'de>,
+    O: Deserialize<'de>,
+{
+    struct Either<'a, N, B, T, O> {
+        expecting: &'a str,
+        name: N,
+        object: B,
+        types: PhantomData<(T, O)>,
+    }
+    impl<'de, N, B, T, O> Visitor<'de> for Either<'_, N, B, T, O>
+    where
+        N: FnOnce(&str) -> Result<T, String>,
+        B: FnOnce(O) -> T,
+        O: Deserialize<'de>,
+    {
+        type Value = T;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str(self.expecting)
+        }
+        fn visit_str<E: de::Error>(self, v: &str) -> Result<T, E> {
+            (self.name)(v).map_err(E::custom)
+        }
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+            O::deserialize(de::value::MapAccessDeserializer::new(map)).map(self.object)
+        }
+    }
+    deserializer.deserialize_any(Either {
+        expecting,
+        name,
+        object,
+        types: PhantomData,
     })
 }
 
@@ -128,6 +176,15 @@ impl Checks {
             self.error(pointer, format!("must be at least {lower}, got {value}"));
         } else if value > limit {
             self.error(pointer, format!("{value} exceeds the limit of {limit}"));
+        }
+    }
+
+    /// Records `message` at `{prefix}/{name}` for every member given.
+    pub fn refuse(&mut self, prefix: &str, members: &[(&str, bool)], message: &str) {
+        for (name, given) in members {
+            if *given {
+                self.error(format!("{prefix}/{name}"), message);
+            }
         }
     }
 
