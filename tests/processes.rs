@@ -627,3 +627,61 @@ fn every_limit_is_accepted_at_its_value_and_refused_just_beyond() {
         );
     }
 }
+
+/// The OpenAPI document from the registry: a literal execution path per process, with its
+/// inputs and results by reference, and no two schemas of one name that differ.
+#[test]
+fn every_process_has_its_own_execution_path_in_the_openapi_document() {
+    let doc = stochtower::http::openapi::document();
+    let schemas = doc["components"]["schemas"].as_object().unwrap();
+    let mut seen: std::collections::BTreeMap<String, Value> = Default::default();
+    for p in processes::registry() {
+        let c = p.components();
+        for (name, schema) in c.schemas {
+            let schema = serde_json::to_value(schema).unwrap();
+            if let Some(before) = seen.insert(name.clone(), schema.clone()) {
+                assert_eq!(before, schema, "two schemas named {name}");
+            }
+            let mut refined = schema.clone();
+            stochtower::processes::input::refine(&name, &mut refined);
+            assert_eq!(schemas[&name], refined, "{name} in the document");
+        }
+        let path = format!("/processes/{}/execution", p.id());
+        let op = &doc["paths"][&path]["post"];
+        assert_eq!(
+            op["operationId"],
+            json!(format!("execute_{}", p.id().replace('-', "_"))),
+            "{path}"
+        );
+        let body = &op["requestBody"]["content"]["application/json"]["schema"];
+        assert_eq!(
+            body["properties"]["inputs"]["$ref"],
+            json!(format!("#/components/schemas/{}", c.inputs))
+        );
+        assert!(schemas.contains_key(&c.inputs) && schemas.contains_key(&c.results));
+        let ok = &op["responses"]["200"]["content"]["application/json"]["schema"]["$ref"];
+        assert_eq!(ok, &json!(format!("#/components/schemas/{}", c.results)));
+        assert!(
+            op["parameters"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|p| p["in"] != "path"),
+            "{path} has no path parameter"
+        );
+    }
+    assert!(doc["paths"]["/processes/{processId}/execution"]["post"].is_object());
+}
+
+/// Every process's inputs schema carries an example (the OpenAPI document's, Swagger UI's and
+/// schemathesis' first request), and the example runs.
+#[test]
+fn every_process_example_runs() {
+    for p in processes::registry() {
+        let example = p.inputs_schema()["example"].clone();
+        assert!(example.is_object(), "{}: no example", p.id());
+        let results = run_to_completion(p.id(), &example, &Silent)
+            .unwrap_or_else(|e| panic!("{}: {:?}", p.id(), e.to_problem()));
+        assert_eq!(results["process"], json!(p.id()), "{}", p.id());
+    }
+}

@@ -1,5 +1,6 @@
 //! The OpenAPI 3.1 document, generated from the handlers and types.
 
+use serde_json::{json, Value};
 use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
 use utoipa::{Modify, OpenApi};
 
@@ -130,20 +131,7 @@ impl Modify for ExecuteLink {
         processes::ResponseMode,
         crate::problem::Problem,
         crate::problem::FieldError,
-        crate::processes::modal::ModalInputs,
-        crate::processes::modal::ModalResults,
-        crate::processes::analytic::AnalyticInputs,
-        crate::processes::analytic::AnalyticResults,
-        crate::processes::ar1_fit::Ar1FitInputs,
-        crate::processes::ar1_fit::Ar1FitResults,
-        crate::processes::tower_drag::TowerDragInputs,
-        crate::processes::tower_drag::TowerDragResults,
-        crate::processes::pde::PdeInputs,
-        crate::processes::pde::PdeResults,
-        crate::processes::monte_carlo::MonteCarloInputs,
-        crate::processes::monte_carlo::MonteCarloResults,
-        crate::processes::offshore::OffshoreInputs,
-        crate::processes::offshore::OffshoreResults,
+        processes::ExecuteRequest,
     )),
     modifiers(&BearerAuth, &JobLinks, &ExecuteLink),
     tags(
@@ -154,14 +142,60 @@ impl Modify for ExecuteLink {
 )]
 pub struct ApiDoc;
 
-/// The document as served at `/openapi.json` and committed as `openapi/openapi.json`.
-pub fn document() -> utoipa::openapi::OpenApi {
-    ApiDoc::openapi()
+/// The document as served at `/openapi.json` and committed as `openapi/openapi.json`: the
+/// handlers' paths, and for every process of the registry its own execution path with its
+/// inputs' and results' schemas.
+pub fn document() -> Value {
+    let mut doc = serde_json::to_value(ApiDoc::openapi()).expect("the document serialises");
+    add_process_paths(&mut doc);
+    doc
+}
+
+/// The templated execution path, the generic one for clients that name the process.
+const EXECUTE: &str = "/processes/{processId}/execution";
+
+/// The operation id of a process's own execution path: `execute_{id}`, `-` as `_`.
+pub fn execute_operation_id(process_id: &str) -> String {
+    format!("execute_{}", process_id.replace('-', "_"))
+}
+
+/// A literal `/processes/{id}/execution` per process of the registry: the templated operation
+/// with the process's inputs as the body's `inputs` and its results as the 200 answer, every
+/// schema they use among the components.
+fn add_process_paths(doc: &mut Value) {
+    let template = doc["paths"][EXECUTE]["post"].clone();
+    let request = doc["components"]["schemas"]["ExecuteRequest"].clone();
+    for process in crate::processes::registry() {
+        let c = process.components();
+        let schemas = doc["components"]["schemas"]
+            .as_object_mut()
+            .expect("components.schemas is an object");
+        for (name, schema) in c.schemas {
+            let mut schema = serde_json::to_value(schema).expect("a schema serialises");
+            crate::processes::input::refine(&name, &mut schema);
+            schemas.entry(name).or_insert(schema);
+        }
+        let reference = |name: &str| json!({"$ref": format!("#/components/schemas/{name}")});
+        let mut body = request.clone();
+        body["properties"]["inputs"] = reference(&c.inputs);
+        body["description"] = json!(format!("Executes process `{}`.", process.id()));
+        let mut op = template.clone();
+        op["operationId"] = json!(execute_operation_id(process.id()));
+        op["summary"] = json!(process.title());
+        op["description"] = json!(process.description());
+        if let Some(parameters) = op["parameters"].as_array_mut() {
+            parameters.retain(|p| p["in"] != "path");
+        }
+        op["requestBody"]["content"]["application/json"]["schema"] = body;
+        op["responses"]["200"]["content"]["application/json"]["schema"] = reference(&c.results);
+        let path = format!("/processes/{}/execution", process.id());
+        doc["paths"][path] = json!({ "post": op });
+    }
 }
 
 /// Pretty JSON of [`document`], with a trailing newline.
 pub fn document_json() -> String {
-    let mut s = document().to_pretty_json().unwrap_or_default();
+    let mut s = serde_json::to_string_pretty(&document()).unwrap_or_default();
     s.push('\n');
     s
 }

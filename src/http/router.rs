@@ -79,7 +79,7 @@ pub fn router(state: AppState) -> Router {
         .route_layer(middleware::from_fn_with_state(state.clone(), require_token))
         .with_state(state);
     api.merge(crate::dashboard::router())
-        .merge(SwaggerUi::new("/api-docs").url("/openapi.json", openapi::document()))
+        .merge(SwaggerUi::new("/api-docs").external_url_unchecked("/openapi.json", openapi::document()))
         .fallback(problem::not_found)
         .layer(
             TraceLayer::new_for_http().make_span_with(|req: &Request| {

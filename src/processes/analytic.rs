@@ -14,6 +14,7 @@ use crate::study::load::Forcing;
 
 route_inputs! {
     /// Inputs of `analytic`.
+    #[schema(example = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1}, "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B"}}}))]
     AnalyticInputs {
         /// `wind` (thrust model), `white_noise` or `ar1`.
         discretisation: DiscretisationInput,
@@ -32,6 +33,7 @@ pub struct AnalyticOptions {
     #[schema(minimum = 2, maximum = 1001)]
     pub joint_grid_points: Option<u64>,
     /// Half-width of the grids in standard deviations about the mean (default 5).
+    #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub std_range: Option<f64>,
 }
 

@@ -21,13 +21,23 @@ use crate::study::load::Forcing;
 /// Inputs of `ar1-fit`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({"load": {"wind": {"v_ref_m_per_s": 16, "turbulence_class": "B"}}}))]
 pub struct Ar1FitInputs {
     /// `wind` (fit to its Kaimal spectrum) or `series` (Yule–Walker).
     pub load: LoadInput,
     #[serde(default)]
-    pub discretisation: DiscretisationInput,
+    pub discretisation: Ar1FitDiscretisation,
     #[serde(default)]
     pub options: Ar1FitOptions,
+}
+
+/// `discretisation` of `ar1-fit`: the sampling step (no structure is analysed).
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Ar1FitDiscretisation {
+    /// Sampling step of the AR(1), s (default 0.05; a series' own `time_step_s` first).
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
+    pub time_step_s: Option<f64>,
 }
 
 /// Options of `ar1-fit`.
@@ -38,6 +48,7 @@ pub struct Ar1FitOptions {
     #[schema(minimum = 101, maximum = 1000001)]
     pub fit_points: Option<u64>,
     /// Upper end of the fitted band as a fraction of Nyquist (default 0.2, the thesis' 1/5).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     pub band_fraction: Option<f64>,
     /// Points of the spectra returned for plotting (default 256, at most 10 001).
     #[schema(minimum = 2, maximum = 10001)]
@@ -87,7 +98,11 @@ fn check_series(s: &SeriesInput, checks: &mut Checks) -> bool {
 
 fn prepare(raw: &Ar1FitInputs, _: &Value, _: &Limits) -> Preparation {
     let mut checks = Checks::new();
-    let mut time_step_s = resolve_time_step(&raw.discretisation, &mut checks);
+    let structural = DiscretisationInput {
+        time_step_s: raw.discretisation.time_step_s,
+        ..DiscretisationInput::default()
+    };
+    let mut time_step_s = resolve_time_step(&structural, &mut checks);
     let target = match &raw.load {
         LoadInput::Series(s) => {
             if let Some(dt) = s.time_step_s {

@@ -71,10 +71,10 @@ impl Prepared for MonopileLifetime {
             .0
             .solve(observer)
             .map_err(|e| ProcessError::from_study(e, offshore_pointer))?;
-        Ok(document(&OffshoreResults {
+        document(&OffshoreResults {
             process: "lifetime".into(),
             outcome,
-        }))
+        })
     }
 }
 

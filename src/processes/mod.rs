@@ -9,6 +9,7 @@
 pub mod analytic;
 pub mod ar1_fit;
 pub mod declare;
+pub mod finite;
 pub mod input;
 pub mod lifetime;
 pub mod lifetime_monopile;

@@ -15,6 +15,7 @@ use crate::study::modal::{ModalOutcome, ModalProblem};
 /// Inputs of `modal`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({"structure": {"tower": "nrel5mw-thesis"}}))]
 pub struct ModalInputs {
     /// A tower (`mode` is ignored here: every physical mode is returned).
     pub structure: StructureInput,

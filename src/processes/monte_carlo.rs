@@ -21,6 +21,7 @@ pub const MAX_REALISATIONS: u64 = 10_000;
 route_inputs! {
     /// Inputs of `monte-carlo` (its sections come from the simulated modal coordinates: a tower,
     /// `modal-zoh`).
+    #[schema(example = json!({"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": {"white_noise": {"mean_n": 30, "std_n": 5}}, "discretisation": {"duration_s": 600}}))]
     MonteCarloInputs {
         /// `white_noise`, `ar1`, `wind` (`forcing` `kaimal` default, `white`, `ar1`),
         /// `tower_drag` or `force_pdf` (white, tabulated).
@@ -33,8 +34,10 @@ discretisation! {
     /// `discretisation` of `monte-carlo`.
     MonteCarloDiscretisation {
         /// Kept record per realisation (default 1800 s).
+        #[schema(exclusive_minimum = 0.0, maximum = 1e8)]
         duration_s: Option<f64>,
         /// Start-up transient discarded before it (default 60 s).
+        #[schema(minimum = 0.0)]
         transient_s: Option<f64>,
         /// Default 1.
         seed: Option<u64>,
@@ -56,10 +59,13 @@ pub struct MonteCarloOptions {
     #[schema(minimum = 3, maximum = 1001)]
     pub joint_grid_points: Option<u64>,
     /// Half-width of the grids in sample standard deviations (default 5).
+    #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub std_range: Option<f64>,
     /// Welch segment length, s (default 204.8 s).
+    #[schema(exclusive_minimum = 0.0)]
     pub psd_segment_s: Option<f64>,
     /// Largest autocovariance lag, s (default 20 s).
+    #[schema(exclusive_minimum = 0.0)]
     pub max_lag_s: Option<f64>,
 }
 

@@ -31,6 +31,7 @@ use crate::waves::spectrum::{SeaState, SpectrumKind, BREAKING_STEEPNESS};
 /// Inputs of `offshore`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({"structure": {"monopile": {"preset": "oc3"}}, "load": {"waves": {"significant_wave_height_m": 6, "peak_period_s": 10}, "wind": {"v_ref_m_per_s": 12}}}))]
 pub struct OffshoreInputs {
     /// The support structure (default the OC3 monopile).
     #[serde(default)]
@@ -51,12 +52,16 @@ pub struct OffshoreInputs {
 #[serde(deny_unknown_fields)]
 pub struct OffshoreDiscretisation {
     /// Kept length of each realisation, s (default 3 600, at most 21 600).
+    #[schema(exclusive_minimum = 0.0, maximum = 21600.0)]
     pub duration_s: Option<f64>,
     /// Discarded start of each realisation, s (default 300).
+    #[schema(minimum = 0.0, maximum = 21600.0)]
     pub transient_s: Option<f64>,
     /// Time step, s (default: the smaller of 0.1 s, T_p/40 and a tenth of the mode's period).
+    #[schema(minimum = 0.01, maximum = 1.0)]
     pub time_step_s: Option<f64>,
     /// Realisations (default 4, at most 64), run in parallel.
+    #[schema(minimum = 1, maximum = 64)]
     pub realisations: Option<u64>,
     pub seed: Option<u64>,
     /// Cells of the `pde` route.
@@ -68,16 +73,22 @@ pub struct OffshoreDiscretisation {
 #[serde(deny_unknown_fields)]
 pub struct PdeCellsInput {
     /// Modal displacement, 7 to 201.
+    #[schema(minimum = 7, maximum = 201)]
     pub x: Option<u64>,
     /// Modal velocity, 7 to 201.
+    #[schema(minimum = 7, maximum = 201)]
     pub v: Option<u64>,
     /// The thrust's state, 7 to 101.
+    #[schema(minimum = 7, maximum = 101)]
     pub wind: Option<u64>,
     /// The wave force's state, 7 to 101.
+    #[schema(minimum = 7, maximum = 101)]
     pub waves: Option<u64>,
     /// The thrust's innovation, 7 to 101.
+    #[schema(minimum = 7, maximum = 101)]
     pub wind_noise: Option<u64>,
     /// The wave force's innovation, 7 to 101.
+    #[schema(minimum = 7, maximum = 101)]
     pub waves_noise: Option<u64>,
 }
 
@@ -105,11 +116,14 @@ pub struct OffshoreLoadInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WavesInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub significant_wave_height_m: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub peak_period_s: f64,
     /// `jonswap` (default) or `pierson-moskowitz`.
     pub spectrum: Option<SpectrumKind>,
     /// JONSWAP γ, 1 to 10 (default 3.3).
+    #[schema(minimum = 1.0, maximum = 10.0)]
     pub peak_enhancement: Option<f64>,
 }
 
@@ -127,8 +141,10 @@ pub struct OffshoreOptions {
     /// the transition piece (default false; only with quadratic drag).
     pub wheeler: Option<bool>,
     /// Morison's inertia coefficient C_M (default 2).
+    #[schema(minimum = 0.0, maximum = 10.0)]
     pub inertia_coefficient: Option<f64>,
     /// Morison's drag coefficient C_D (default 1).
+    #[schema(minimum = 0.0, maximum = 10.0)]
     pub drag_coefficient: Option<f64>,
     /// Beam elements (default 120, at most 400).
     #[schema(minimum = 4, maximum = 400)]
@@ -139,6 +155,7 @@ pub struct OffshoreOptions {
     pub relative_velocity: Option<bool>,
     /// `pde` route: stop when the L1 norm of P p − p is below this (default 1e-7, 1e-12 to
     /// 1e-3).
+    #[schema(minimum = 1e-12, maximum = 1e-3)]
     pub tolerance: Option<f64>,
 }
 

@@ -19,6 +19,7 @@ use crate::study::pde::{PdeOutcome, PdeProblem, PdeStudy};
 route_inputs! {
     /// Inputs of `pde` (its sections are the solved mode's linear image, with level-crossing
     /// fatigue).
+    #[schema(example = json!({"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": {"white_noise": {"mean_n": 30, "std_n": 5}}}))]
     PdeInputs {
         /// `white_noise`, `ar1`, `wind` (`forcing` `white` or `ar1`, default `ar1`),
         /// `tower_drag` (white, non-Gaussian) or `force_pdf` (white, tabulated).

@@ -258,9 +258,15 @@ pub fn components_of<I: utoipa::ToSchema, R: utoipa::ToSchema>() -> Components {
     }
 }
 
-/// The results document of a typed outcome (every outcome serialises: numbers and strings).
-pub fn document<T: serde::Serialize>(results: &T) -> Value {
-    serde_json::to_value(results).expect("results serialise")
+/// The results document of a typed outcome, refused as a solver failure when it holds a number
+/// that is not finite (JSON has none: it would read `null` where the schema promises a number).
+pub fn document<T: serde::Serialize>(results: &T) -> Result<Value, ProcessError> {
+    if let Some(pointer) = super::finite::non_finite(results) {
+        return Err(ProcessError::Solver(ModelError::InvalidParameter(format!(
+            "the result at {pointer} is not a finite number: the inputs lie outside what the model holds"
+        ))));
+    }
+    Ok(serde_json::to_value(results).expect("results serialise"))
 }
 
 /// A results document: the process's id and its study's outcome, flattened.
@@ -279,5 +285,5 @@ pub fn respond<O: serde::Serialize>(
     at: fn(Locus) -> String,
 ) -> Result<Value, ProcessError> {
     let outcome = outcome.map_err(|e| ProcessError::from_study(e, at))?;
-    Ok(document(&Document { process, outcome }))
+    document(&Document { process, outcome })
 }

@@ -19,6 +19,7 @@ use crate::study::tower_drag::{TowerDragOutcome, TowerDragProblem};
 /// Inputs of `tower-drag`.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1}, "load": {"tower_drag": {"v_ref_m_per_s": 4, "sigma_v_m_per_s": 1.204}}}))]
 pub struct TowerDragInputs {
     /// A tower and the mode to project on.
     pub structure: StructureInput,
@@ -38,6 +39,7 @@ pub struct TowerDragOptions {
     #[schema(minimum = 2, maximum = 100000)]
     pub grid_points: Option<u64>,
     /// The grid spans v within ±`std_range` σ_v (default 6).
+    #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub std_range: Option<f64>,
 }
 

@@ -403,7 +403,7 @@ impl PdeStudy {
             doc.velocity_density
                 .push(density_document(&grid.v, &snap.pv));
             let frame = snap.frame_fraction;
-            doc.out_of_domain_probability.push(frame / (1.0 + frame));
+            doc.out_of_domain_probability.push(frame_share(frame));
         }
         // The last time is checked with the stationary results; an earlier crowded frame is
         // named here.
@@ -414,7 +414,7 @@ impl PdeStudy {
             warnings.push(format!(
                 "at t = {} s the grid's edge cells hold {:.2e} of the probability (above 1e-6): what crosses an edge is held there, which biases σ and the tails at that time; widen the grid",
                 (snap.step as f64 * dt * 1e9).round() / 1e9,
-                snap.frame_fraction / (1.0 + snap.frame_fraction)
+                frame_share(snap.frame_fraction)
             ));
         }
         let last = snapshots.last().expect("at least one time");
@@ -569,7 +569,7 @@ impl PdeStudy {
                 rate_per_s: rates,
             },
             convergence,
-            out_of_domain_probability: frame_fraction / (1.0 + frame_fraction),
+            out_of_domain_probability: frame_share(frame_fraction),
             negative_probability: negative,
             analytic: PdeAnalytic {
                 method: "exact discrete-time (zero-order-hold) mean and σ of the same linear system under the force law itself (discrete Lyapunov equation); the PDF is Gaussian only for Gaussian forcing".into(),
@@ -604,7 +604,7 @@ impl PdeStudy {
             let several = crowded.len() > 1;
             warnings.push(format!(
                 "the grid's edge cells hold {:.2e} of the probability (above 1e-6), on the {} {}: what crosses an edge is held there, which biases σ and the tails; widen {}",
-                frame_fraction / (1.0 + frame_fraction),
+                frame_share(frame_fraction),
                 crowded.join(", "),
                 if several { "axes" } else { "axis" },
                 if several { "those axes" } else { "that axis" }
@@ -659,5 +659,28 @@ impl PdeStudy {
             solver: plan.solver_settings(),
             warm_start: problem.options.warm_start,
         }
+    }
+}
+
+/// The share of the probability on the frame from the frame-to-interior ratio: 1 when the
+/// interior is empty (an infinite ratio), so a start on the edge reads as all of it out.
+fn frame_share(frame_to_interior: f64) -> f64 {
+    if frame_to_interior.is_infinite() {
+        1.0
+    } else {
+        frame_to_interior / (1.0 + frame_to_interior)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::frame_share;
+
+    #[test]
+    fn the_frame_share_is_the_frame_over_the_whole_and_one_when_the_interior_is_empty() {
+        // frame 1, interior 3: a quarter of the whole.
+        assert!((frame_share(1.0 / 3.0) - 0.25).abs() < 1e-15);
+        assert_eq!(frame_share(0.0), 0.0);
+        assert_eq!(frame_share(f64::INFINITY), 1.0);
     }
 }

@@ -40,6 +40,7 @@ pub enum WindDistributionInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RayleighInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     pub mean_m_per_s: Option<f64>,
     /// `I` (10 m/s), `II` (8.5 m/s), `III` (7.5 m/s).
     pub iec_class: Option<IecClass>,
@@ -67,7 +68,9 @@ impl IecClass {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WeibullInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub shape: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     pub scale_m_per_s: f64,
 }
 
@@ -175,11 +178,15 @@ pub const MAX_CLIMATE_CASES: usize = 200;
 #[derive(Debug, Clone, Copy, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SeaStateRowInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub v_ref_m_per_s: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub significant_wave_height_m: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub peak_period_s: f64,
     /// Table form: the probability of this sea state given the wind speed (a speed's rows sum
     /// to 1). List form: the share of all time.
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub probability: f64,
 }
 
@@ -188,26 +195,33 @@ pub struct SeaStateRowInput {
 #[serde(deny_unknown_fields)]
 pub struct ClimateInput {
     /// Sea states conditional on the wind speed (needs `wind_distribution`).
+    #[schema(min_items = 1, max_items = 200)]
     pub sea_states: Option<Vec<SeaStateRowInput>>,
     /// Or: cases with their share of all time (sum at most 1).
+    #[schema(min_items = 1, max_items = 200)]
     pub cases: Option<Vec<SeaStateRowInput>>,
     /// The long-term wind of `sea_states`: Rayleigh (mean or IEC class) or Weibull.
     pub wind_distribution: Option<WindDistributionInput>,
     /// [cut-in, cut-out], default [3, 25] m/s.
     pub operating_range_m_per_s: Option<Vec<f64>>,
     /// Default 20.
+    #[schema(exclusive_minimum = 0.0, maximum = 200.0)]
     pub design_life_years: Option<f64>,
     /// Default 1.
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     pub availability: Option<f64>,
     /// `dnv-d` (default), `dnv-e` or a user curve, as the sections' `fatigue.sn_curve`.
     pub sn_curve: Option<SnCurveInput>,
     /// Stress concentration factor (default 1, at most 20).
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub scf: Option<f64>,
     /// The DNV-RP-C203 thickness correction (t/25 mm)^k above 25 mm (default true).
     pub thickness_correction: Option<bool>,
     /// Wöhler exponent of the damage-equivalent range (default 4).
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub wohler_exponent: Option<f64>,
     /// N_eq of the damage-equivalent range (default 10⁷).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
     pub reference_cycles: Option<f64>,
 }
 

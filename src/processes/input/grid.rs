@@ -55,9 +55,11 @@ pub struct PdeOptions {
     /// still to come (default 1e-7; the target is a quarter of the discretisation error, at most
     /// 1e-5). `aggregation`: that target itself (default 1e-5). `gmres` and `power`: the state's
     /// change per step, L1 (default 1e-8 moment, 1e-10 simple) or RMS (1e-14).
+    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
     pub tolerance: Option<f64>,
     pub criterion: Option<CriterionChoice>,
     /// Operator applications allowed (default 20 000, at most 1 000 000).
+    #[schema(minimum = 1, maximum = 1000000)]
     pub max_iterations: Option<u64>,
     /// Krylov vectors per GMRES cycle (default 30).
     #[schema(minimum = 2, maximum = 200)]
@@ -75,6 +77,7 @@ pub struct TransientInput {
     pub start: Option<TransientStartInput>,
     /// Times, s, non-decreasing, rounded to whole time steps; 1 to 200 of them.
     #[schema(example = json!([0.5, 1, 2, 5, 10, 30]))]
+    #[schema(min_items = 1, max_items = 200)]
     pub times_s: Vec<f64>,
 }
 

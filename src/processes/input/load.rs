@@ -22,6 +22,7 @@ pub struct ThrustInput {
     pub c_mean: Option<f64>,
     pub c_fluct: Option<f64>,
     /// Wind speed where the regimes split (default 11 m/s).
+    #[schema(exclusive_minimum = 0.0)]
     pub split_m_per_s: Option<f64>,
 }
 
@@ -29,14 +30,18 @@ pub struct ThrustInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WindInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub v_ref_m_per_s: f64,
     /// IEC class A, B or C (default B when no σ_v is given).
     pub turbulence_class: Option<TurbulenceClass>,
     /// Explicit turbulence standard deviation instead of the class.
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     pub sigma_v_m_per_s: Option<f64>,
     /// Hub height for L_k (default: the tower's, 90.55 m for the preset and an SDOF).
+    #[schema(exclusive_minimum = 0.0, maximum = 1000.0)]
     pub hub_height_m: Option<f64>,
     /// Kaimal length scale override (default 8.1·0.7·min(60 m, z_hub)).
+    #[schema(exclusive_minimum = 0.0, maximum = 10000.0)]
     pub length_scale_m: Option<f64>,
     pub thrust: Option<ThrustInput>,
     pub forcing: Option<Forcing>,
@@ -76,6 +81,7 @@ impl WindInput {
 pub struct WhiteNoiseInput {
     #[serde(default)]
     pub mean_n: f64,
+    #[schema(exclusive_minimum = 0.0)]
     pub std_n: f64,
 }
 
@@ -86,8 +92,10 @@ pub struct Ar1Input {
     #[serde(default)]
     pub mean_n: f64,
     /// In (−1, 1).
+    #[schema(exclusive_minimum = -1.0, exclusive_maximum = 1.0)]
     pub phi: f64,
     /// Variance σ² of the innovations Z, N².
+    #[schema(exclusive_minimum = 0.0)]
     pub noise_variance_n2: f64,
 }
 
@@ -95,17 +103,23 @@ pub struct Ar1Input {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TowerDragInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub v_ref_m_per_s: f64,
     /// Explicit σ_v; or `turbulence_class` (default B).
+    #[schema(exclusive_minimum = 0.0, maximum = 50.0)]
     pub sigma_v_m_per_s: Option<f64>,
     pub turbulence_class: Option<TurbulenceClass>,
     /// Default 0.3 (the thesis).
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     pub drag_coefficient: Option<f64>,
     /// Default 1.25.
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     pub air_density_kg_per_m3: Option<f64>,
     /// Default 0.14.
+    #[schema(exclusive_minimum = -1.0, exclusive_maximum = 1.0)]
     pub shear_exponent: Option<f64>,
     /// Reference height of V_ref; default the tower height (87.6 m for the preset).
+    #[schema(exclusive_minimum = 0.0, maximum = 1000.0)]
     pub z_ref_m: Option<f64>,
 }
 
@@ -113,8 +127,10 @@ pub struct TowerDragInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SeriesInput {
+    #[schema(min_items = 3, max_items = 1000000)]
     pub values: Vec<f64>,
     /// Sampling step, s (default `discretisation.time_step_s`, else 0.05).
+    #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
     pub time_step_s: Option<f64>,
 }
 
@@ -124,8 +140,10 @@ pub struct SeriesInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ForcePdfInput {
+    #[schema(min_items = 2, max_items = 100000)]
     pub force_n: Vec<f64>,
     /// 1/N, non-negative; normalised by the solver.
+    #[schema(min_items = 2, max_items = 100000)]
     pub density: Vec<f64>,
 }
 

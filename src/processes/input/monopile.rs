@@ -23,32 +23,49 @@ pub struct MonopileInput {
     /// `oc3` (the only preset, and the default).
     pub preset: Option<String>,
     /// Still water depth at the pile, m (OC3: 20).
+    #[schema(exclusive_minimum = 0.0, maximum = 200.0)]
     pub water_depth_m: Option<f64>,
     /// Pile outer diameter, m (OC3: 6).
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub pile_diameter_m: Option<f64>,
     /// Pile wall, m (OC3: 0.06).
+    #[schema(exclusive_minimum = 0.0)]
     pub pile_wall_m: Option<f64>,
     /// Pile top (tower base) above the still water level, m (OC3: 10).
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub transition_height_m: Option<f64>,
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub tower_base_diameter_m: Option<f64>,
+    #[schema(exclusive_minimum = 0.0)]
     pub tower_base_wall_m: Option<f64>,
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub tower_top_diameter_m: Option<f64>,
+    #[schema(exclusive_minimum = 0.0)]
     pub tower_top_wall_m: Option<f64>,
     /// Tower top above the still water level, m (OC3: 87.6).
+    #[schema(exclusive_minimum = 0.0, maximum = 500.0)]
     pub tower_top_height_m: Option<f64>,
+    #[schema(exclusive_minimum = 0.0)]
     pub youngs_modulus_pa: Option<f64>,
     /// Steel density, kg/m³ (OC3: 8 500, for paint, bolts and flanges).
+    #[schema(exclusive_minimum = 0.0)]
     pub steel_density_kg_per_m3: Option<f64>,
     /// Rotor and nacelle mass at the top, kg (NREL 5-MW: 350 000).
+    #[schema(minimum = 0.0)]
     pub top_mass_kg: Option<f64>,
+    #[schema(exclusive_minimum = 0.0)]
     pub water_density_kg_per_m3: Option<f64>,
     /// C_a of the hydrodynamic added mass (OC3: 1, i.e. C_M = 2).
+    #[schema(minimum = 0.0)]
     pub added_mass_coefficient: Option<f64>,
     /// Lateral mudline spring, N/m (with `rocking_spring_n_m_per_rad`; default clamped).
+    #[schema(exclusive_minimum = 0.0)]
     pub lateral_spring_n_per_m: Option<f64>,
     /// Rocking mudline spring, N·m/rad.
+    #[schema(exclusive_minimum = 0.0)]
     pub rocking_spring_n_m_per_rad: Option<f64>,
     /// Structural damping ratio of every mode (default 0.01).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     pub damping_ratio: Option<f64>,
 }
 
@@ -59,10 +76,13 @@ pub struct ElastoDynInput {
     /// The tower file's text (`HtFract`, `TMassDen`, `TwFAStif`, `TwSSStif` stations).
     pub tower_file: String,
     /// Flexible tower length (ElastoDyn's TowerHt − TowerBsHt), m.
+    #[schema(exclusive_minimum = 0.0, maximum = 500.0)]
     pub tower_height_m: f64,
     /// Rotor–nacelle mass at the top, kg.
+    #[schema(minimum = 0.0)]
     pub top_mass_kg: f64,
     /// Damping ratio of every mode (default: the file's TwrFADmp(1), else 0.01).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     pub damping_ratio: Option<f64>,
 }
 

@@ -30,7 +30,9 @@ pub fn json_schema<T: ToSchema>() -> Value {
     let mut root = serde_json::to_value(T::schema()).unwrap_or(Value::Null);
     let mut defs = Map::new();
     for (name, schema) in deps {
-        defs.insert(name, serde_json::to_value(schema).unwrap_or(Value::Null));
+        let mut schema = serde_json::to_value(schema).unwrap_or(Value::Null);
+        refine(&name, &mut schema);
+        defs.insert(name, schema);
     }
     if let Value::Object(map) = &mut root {
         if !defs.is_empty() {
@@ -44,6 +46,18 @@ pub fn json_schema<T: ToSchema>() -> Value {
     rewrite_refs(&mut root);
     merge_all_of(&mut root);
     root
+}
+
+/// What a type's derived schema cannot say: a structure is exactly one of a tower, an SDOF, a
+/// monopile or an ElastoDyn tower.
+pub fn refine(name: &str, schema: &mut Value) {
+    if name == "StructureInput" {
+        let one_of: Vec<Value> = ["tower", "sdof", "monopile", "elastodyn"]
+            .iter()
+            .map(|member| serde_json::json!({ "required": [member] }))
+            .collect();
+        schema["oneOf"] = Value::Array(one_of);
+    }
 }
 
 /// A root `allOf` of objects (a results document that flattens its study's outcome) merged

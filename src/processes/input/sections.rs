@@ -32,6 +32,7 @@ pub const MAX_SCF: f64 = 20.0;
 #[serde(deny_unknown_fields)]
 pub struct SectionsInput {
     /// Heights above the base, within [0, tower height] (default: the base and every DOF).
+    #[schema(min_items = 1, max_items = 201)]
     pub heights_m: Option<Vec<f64>>,
 }
 
@@ -88,16 +89,23 @@ impl ToSchema for SnCurveInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CustomSnCurve {
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub m1: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub log10_a1: f64,
     /// Second slope (give it with `log10_a2`, or neither for one slope).
+    #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub m2: Option<f64>,
+    #[schema(exclusive_minimum = 0.0, maximum = 60.0)]
     pub log10_a2: Option<f64>,
     /// Cycles at the knee (default 10⁷).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
     pub knee_cycles: Option<f64>,
     /// Ranges at or below this do no damage (default none).
+    #[schema(exclusive_minimum = 0.0)]
     pub cutoff_mpa: Option<f64>,
     /// Thickness exponent k (default 0.20, as curves D and E).
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub thickness_exponent: Option<f64>,
 }
 
@@ -108,12 +116,15 @@ pub struct FatigueInput {
     /// Default `"dnv-d"`.
     pub sn_curve: Option<SnCurveInput>,
     /// Stress-concentration factor on the nominal range (default 1, at most 20).
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub scf: Option<f64>,
     /// DNV-RP-C203 thickness correction (t/25 mm)^k for walls over 25 mm (default true).
     pub thickness_correction: Option<bool>,
     /// Wöhler exponent m of the DEL (default 4).
+    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
     pub wohler_exponent: Option<f64>,
     /// N_eq of the lifetime DEL (default 10⁷).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
     pub reference_cycles: Option<f64>,
 }
 
@@ -122,10 +133,13 @@ pub struct FatigueInput {
 #[serde(deny_unknown_fields)]
 pub struct ExtremesInput {
     /// Default 600 s.
+    #[schema(exclusive_minimum = 0.0, maximum = 1e8)]
     pub duration_s: Option<f64>,
     /// Probabilities in (0, 1) (default [0.5, 0.9, 0.99]).
+    #[schema(max_items = 20)]
     pub quantiles: Option<Vec<f64>>,
     /// `lifetime` only: the return period of the long-term extremes (default 50 years).
+    #[schema(exclusive_minimum = 0.0, maximum = 1e4)]
     pub return_period_years: Option<f64>,
 }
 

@@ -85,20 +85,32 @@ impl ToSchema for TowerInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CustomTowerInput {
+    #[schema(exclusive_minimum = 0.0, maximum = 1000.0)]
     pub height_m: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub base_outer_diameter_m: f64,
+    #[schema(exclusive_minimum = 0.0, maximum = 100.0)]
     pub top_outer_diameter_m: f64,
+    #[schema(exclusive_minimum = 0.0)]
     pub base_wall_thickness_m: f64,
+    #[schema(exclusive_minimum = 0.0)]
     pub top_wall_thickness_m: f64,
+    #[schema(exclusive_minimum = 0.0)]
     pub youngs_modulus_pa: f64,
     /// Not used by the Euler–Bernoulli model; default E/2.6.
+    #[schema(exclusive_minimum = 0.0)]
     pub shear_modulus_pa: Option<f64>,
+    #[schema(exclusive_minimum = 0.0)]
     pub density_kg_per_m3: f64,
+    #[schema(minimum = 0.0)]
     pub rotor_mass_kg: f64,
+    #[schema(minimum = 0.0)]
     pub nacelle_mass_kg: f64,
     /// Structural damping ratio of every mode, in (0, 1).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     pub damping_ratio: f64,
     /// Hub height for the turbulence length scale; default the tower height.
+    #[schema(exclusive_minimum = 0.0, maximum = 1000.0)]
     pub hub_height_m: Option<f64>,
     /// Lateral DOFs (also settable as `discretisation.dofs`; default 20).
     #[schema(minimum = 1, maximum = 200)]
@@ -109,9 +121,12 @@ pub struct CustomTowerInput {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SdofInput {
+    #[schema(exclusive_minimum = 0.0)]
     pub mass_kg: f64,
+    #[schema(exclusive_minimum = 0.0)]
     pub stiffness_n_per_m: f64,
     /// In (0, 1).
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)]
     pub damping_ratio: f64,
 }
 
@@ -134,6 +149,7 @@ macro_rules! discretisation {
             pub elements: Option<u64>,
             /// Time step of sampled forces (white, AR(1)), of the AR(1) fit, the mapping and the
             /// records, s (default 0.05).
+            #[schema(exclusive_minimum = 0.0, maximum = 10.0)]
             pub time_step_s: Option<f64>,
             $($(#[$fmeta])* pub $field: $ty,)*
         }
@@ -162,9 +178,9 @@ discretisation! {
 /// `options`, and the optional `sections`, `fatigue` and `extremes`.
 macro_rules! route_inputs {
     ($(#[$meta:meta])* $name:ident { $(#[$load:meta])* discretisation: $disc:ty, options: $opts:ty }) => {
-        $(#[$meta])*
         #[derive(Debug, Clone, serde::Deserialize, utoipa::ToSchema)]
         #[serde(deny_unknown_fields)]
+        $(#[$meta])*
         pub struct $name {
             pub structure: $crate::processes::input::StructureInput,
             $(#[$load])*

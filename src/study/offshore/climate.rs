@@ -81,7 +81,7 @@ pub struct LifeSection {
     pub stress_per_modal_displacement_mpa_per_m: f64,
     pub damage: f64,
     /// Absent (null) where no damage is done.
-    pub fatigue_life_years: f64,
+    pub fatigue_life_years: Option<f64>,
     pub del_mpa: f64,
 }
 
@@ -307,11 +307,7 @@ impl ClimateProblem {
                     wall_m: s.wall_m,
                     stress_per_modal_displacement_mpa_per_m: s.stress_mpa_per_m,
                     damage,
-                    fatigue_life_years: if damage > 0.0 {
-                        life / damage
-                    } else {
-                        f64::INFINITY
-                    },
+                    fatigue_life_years: (damage > 0.0).then(|| life / damage),
                     del_mpa: del_over_life(
                         life,
                         availability,
