@@ -6,9 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use serde_json::Value;
 use stochtower::config::Config;
-use stochtower::observe::Silent;
 use stochtower::problem::Problem;
 use stochtower::processes::{self, ProcessError};
+use terminal::Terminal;
+
+mod terminal;
 
 #[derive(Parser)]
 #[command(
@@ -25,11 +27,14 @@ struct Cli {
 enum Command {
     /// Runs one process in the foreground and prints its results document as JSON.
     Run {
-        /// Process id: modal, analytic, ar1-fit, tower-drag.
+        /// Process id (`stochtower processes` lists them).
         process: String,
         /// JSON file with the inputs (`{"inputs": {...}}` or the inputs object itself); `-` reads
         /// standard input.
         inputs: String,
+        /// Draw no progress bar (none is drawn either when stderr is not a terminal).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Lists the processes.
     Processes,
@@ -219,12 +224,24 @@ fn init_tracing() {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run { process, inputs } => {
+        Command::Run {
+            process,
+            inputs,
+            quiet,
+        } => {
             let inputs = match read_inputs(&inputs) {
                 Ok(v) => v,
                 Err(p) => return fail(&p, 2),
             };
-            match processes::run_to_completion(&process, &inputs, &Silent) {
+            let terminal =
+                Terminal::new(!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()));
+            let outcome = processes::run_to_completion(&process, &inputs, &terminal);
+            terminal.finish();
+            match outcome {
+                Err(ProcessError::Cancelled) if terminal.was_interrupted() => {
+                    eprintln!("stochtower: cancelled by Ctrl-C; no results");
+                    ExitCode::from(terminal::INTERRUPTED)
+                }
                 Ok(results) => {
                     println!(
                         "{}",

@@ -1,7 +1,9 @@
-//! `stochtower run PROCESS INPUTS.json`: results on stdout, problems on stderr with exit code 2.
+//! `stochtower run PROCESS INPUTS.json`: results on stdout, problems on stderr with exit code 2,
+//! no progress drawn when stderr is not a terminal, and Ctrl-C (SIGINT) cancelling the solver.
 
 use std::io::Write;
 use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
@@ -83,4 +85,70 @@ fn invalid_inputs_exit_2_with_the_problem_on_stderr() {
     let (code, _, err) = stochtower(&["run", "modal", "/nonexistent/inputs.json"], None);
     assert_eq!(code, 2);
     assert!(err.contains("unreadable-inputs"));
+}
+
+/// A PDE solve stopped only by its iteration count (power steps to a tolerance they do not
+/// reach): minutes of work, checking for cancellation after every step.
+const ENDLESS_PDE: &str = r#"{"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+    "load": {"white_noise": {"mean_n": 30, "std_n": 5}},
+    "options": {"solver": "power", "tolerance": 1e-300, "max_iterations": 1000000}}"#;
+
+#[test]
+fn a_run_whose_stderr_is_not_a_terminal_draws_no_progress() {
+    // The same PDE solve that reports every iteration, with and without --quiet: stderr (a
+    // pipe here) holds nothing, stdout only the document.
+    let body = r#"{"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}},
+                   "load": {"white_noise": {"mean_n": 30, "std_n": 5}}}"#;
+    for args in [
+        &["run", "pde", "-"][..],
+        &["run", "--quiet", "pde", "-"][..],
+    ] {
+        let (code, out, err) = stochtower(args, Some(body));
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert_eq!(err, "", "{args:?}");
+        let doc: Value = serde_json::from_str(&out).unwrap();
+        assert!(doc["convergence"]["iterations"].as_u64().unwrap() > 1);
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_cancels_the_solver_and_exits_130_without_results() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .args(["run", "pde", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(ENDLESS_PDE.as_bytes())
+        .unwrap();
+    // Let it read its inputs and start iterating (the handler is in place before the solve).
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(child.try_wait().unwrap().is_none(), "the solve ended early");
+    let sent = Instant::now();
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let took = sent.elapsed();
+    // Killed by the signal itself, the status would have no code; a clean cancel exits 130.
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cancelled by Ctrl-C"));
+    assert!(
+        took < Duration::from_secs(10),
+        "stopped {took:?} after Ctrl-C"
+    );
 }

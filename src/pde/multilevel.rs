@@ -353,11 +353,17 @@ pub fn solve(
     let mut residual = f64::NAN;
     let mut all_settled = true;
     let cancelled = || observer.cancelled();
+    // Each level's part of the progress, in proportion to its cells (an operator application
+    // costs in proportion to them).
+    let all_cells: f64 = levels.iter().map(|g| g.len() as f64).sum();
+    let mut cells_before = 0.0;
     for (index, grid) in levels.iter().enumerate() {
         let t0 = Instant::now();
         let fine = index + 1 == levels.len();
+        let observer = observer.part(cells_before / all_cells, grid.len() as f64 / all_cells);
+        cells_before += grid.len() as f64;
         observer.stage(
-            0.05 + 0.05 * index as f64 / levels.len() as f64,
+            0.05,
             &format!(
                 "level {} of {}: building the transition operator",
                 index + 1,
@@ -469,7 +475,7 @@ pub fn solve(
             if fine {
                 history.push((total, residual));
             }
-            observer.iteration(total, remaining);
+            observer.iteration_towards(total, remaining, target);
             if remaining < target || delta == 0.0 {
                 settled = true;
                 break;
