@@ -242,13 +242,10 @@ fn main() -> ExitCode {
                     eprintln!("stochtower: cancelled by Ctrl-C; no results");
                     ExitCode::from(terminal::INTERRUPTED)
                 }
-                Ok(results) => {
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&results).expect("JSON value serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
+                Ok(results) => emit(&format!(
+                    "{}\n",
+                    serde_json::to_string_pretty(&results).expect("JSON value serialises")
+                )),
                 Err(
                     e @ (ProcessError::InvalidInputs(_)
                     | ProcessError::LimitExceeded { .. }
@@ -288,15 +285,28 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        Command::Openapi => {
-            print!("{}", stochtower::http::openapi::document_json());
-            ExitCode::SUCCESS
-        }
-        Command::Processes => {
-            for p in processes::registry() {
-                println!("{:<12} {}", p.id(), p.title());
-            }
-            ExitCode::SUCCESS
+        Command::Openapi => emit(&stochtower::http::openapi::document_json()),
+        Command::Processes => emit(
+            &processes::registry()
+                .iter()
+                .map(|p| format!("{:<12} {}\n", p.id(), p.title()))
+                .collect::<String>(),
+        ),
+    }
+}
+
+/// Writes `text` to standard output. A reader that closed the pipe early (`… | head`) ends the
+/// command quietly with 141 (128 + SIGPIPE, as a shell reports a tool the signal stopped), not
+/// with a panic; any other write error is reported.
+fn emit(text: &str) -> ExitCode {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
+        Err(e) => {
+            eprintln!("stochtower: cannot write the output: {e}");
+            ExitCode::FAILURE
         }
     }
 }

@@ -152,3 +152,21 @@ fn ctrl_c_cancels_the_solver_and_exits_130_without_results() {
         "stopped {took:?} after Ctrl-C"
     );
 }
+
+/// `stochtower openapi | head -1`: the reader closes the pipe after one line; the command ends
+/// with 141 (SIGPIPE's shell status) and says nothing, instead of panicking on the write.
+#[test]
+fn a_reader_that_closes_the_pipe_early_ends_the_command_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .arg("openapi")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Close the read end at once: the document (≈ 200 kB) cannot fit in the pipe's buffer.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(141), "stderr: {stderr}");
+    assert!(stderr.is_empty(), "stderr: {stderr}");
+}

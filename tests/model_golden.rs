@@ -179,35 +179,70 @@ fn beam_top_flexibility_matches_thesis_frame_model() {
     assert!(rel(flex[(19, 19)], 5.5334e-7) < 2e-4, "{}", flex[(19, 19)]);
 }
 
-/// Independent route: the unit-load method on the same piecewise-constant EI,
-/// f(z_i, z_j) = ∫₀^{min} (z_i − s)(z_j − s)/EI(s) ds, exact per element.
+/// Independent route: the cubic Hermite finite-element model of the same piecewise-constant EI
+/// (element stiffness EI/L³·[[12, 6L, −12, 6L], …], clamped at the base), factorised densely and
+/// solved for a unit load at each DOF. It is nodally exact for nodal loads, so it must agree with
+/// the unit-load closed form the product uses to round-off.
 #[test]
-fn beam_flexibility_equals_unit_load_integral() {
+fn beam_flexibility_equals_the_finite_element_solution() {
     let tower = nrel5mw_thesis_tower();
-    for (n_dofs, n_elements) in [(20, 40), (10, 10), (5, 60)] {
+    for (n_dofs, n_elements) in [(20, 40), (10, 10), (5, 60), (3, 9)] {
         let flex = beam_flexibility(&tower, n_dofs, n_elements).unwrap();
         let l = tower.height_m / n_elements as f64;
-        for i in 0..n_dofs {
-            for j in 0..n_dofs {
-                let zi = (i + 1) as f64 * tower.height_m / n_dofs as f64;
-                let zj = (j + 1) as f64 * tower.height_m / n_dofs as f64;
-                let top = zi.min(zj);
-                let mut f = 0.0;
-                for e in 0..n_elements {
-                    let (s0, s1) = (e as f64 * l, ((e + 1) as f64 * l).min(top));
-                    if s0 >= top - 1e-12 {
-                        break;
+        let n_free = 2 * n_elements;
+        let mut k = DMatrix::<f64>::zeros(n_free, n_free);
+        for e in 0..n_elements {
+            let ei = tower.youngs_modulus_pa * tower.second_moment_m4((e as f64 + 0.5) * l);
+            let c = ei / l.powi(3);
+            let ke = [
+                [12.0, 6.0 * l, -12.0, 6.0 * l],
+                [6.0 * l, 4.0 * l * l, -6.0 * l, 2.0 * l * l],
+                [-12.0, -6.0 * l, 12.0, -6.0 * l],
+                [6.0 * l, 2.0 * l * l, -6.0 * l, 4.0 * l * l],
+            ];
+            // (w, θ) of nodes e and e + 1; node 0 is clamped.
+            let index = |a: usize| (2 * e + a).checked_sub(2);
+            for (a, row) in ke.iter().enumerate() {
+                for (b, kab) in row.iter().enumerate() {
+                    if let (Some(ia), Some(ib)) = (index(a), index(b)) {
+                        k[(ia, ib)] += c * kab;
                     }
-                    let ei = tower.youngs_modulus_pa * tower.second_moment_m4((e as f64 + 0.5) * l);
-                    // ∫ (zi − s)(zj − s) ds = [zi zj s − (zi + zj) s²/2 + s³/3]
-                    let prim = |s: f64| zi * zj * s - (zi + zj) * s * s / 2.0 + s.powi(3) / 3.0;
-                    f += (prim(s1) - prim(s0)) / ei;
                 }
+            }
+        }
+        let chol = k.cholesky().unwrap();
+        let step = n_elements / n_dofs;
+        let w = |dof: usize| 2 * (dof + 1) * step - 2;
+        for j in 0..n_dofs {
+            let mut load = nalgebra::DVector::<f64>::zeros(n_free);
+            load[w(j)] = 1.0;
+            let x = chol.solve(&load);
+            for i in 0..n_dofs {
                 assert!(
-                    rel(flex[(i, j)], f) < 1e-8,
-                    "{n_dofs}/{n_elements} ({i},{j})"
+                    rel(flex[(i, j)], x[w(i)]) < 1e-9,
+                    "{n_dofs}/{n_elements} ({i},{j}): {} vs FE {}",
+                    flex[(i, j)],
+                    x[w(i)]
                 );
             }
+        }
+    }
+}
+
+/// A uniform cantilever: f(a, b) = a²(3b − a)/(6EI) for a ≤ b (tip L³/3EI).
+#[test]
+fn a_uniform_cantilever_has_the_textbook_flexibility() {
+    let mut tower = nrel5mw_thesis_tower();
+    tower.top_outer_diameter_m = tower.base_outer_diameter_m;
+    tower.top_wall_thickness_m = tower.base_wall_thickness_m;
+    let ei = tower.youngs_modulus_pa * tower.second_moment_m4(0.0);
+    let flex = beam_flexibility(&tower, 8, 16).unwrap();
+    for i in 0..8 {
+        for j in 0..8 {
+            let a = (i.min(j) + 1) as f64 * tower.height_m / 8.0;
+            let b = (i.max(j) + 1) as f64 * tower.height_m / 8.0;
+            let exact = a * a * (3.0 * b - a) / (6.0 * ei);
+            assert!(rel(flex[(i, j)], exact) < 1e-12, "({i},{j})");
         }
     }
 }

@@ -397,7 +397,8 @@ pub async fn job_events(
         .into_response())
 }
 
-/// The inputs a job was submitted with.
+/// The inputs a job was submitted with; a dismissed job keeps them (with its status), so it can be
+/// sent again.
 #[utoipa::path(get, path = "/jobs/{jobId}/inputs", tag = "jobs",
     params(("jobId" = String, Path, description = "The job id")),
     responses((status = 200, description = "The execute request's `inputs`", body = Object),
@@ -449,7 +450,7 @@ pub fn with_etag<T: Serialize>(headers: &axum::http::HeaderMap, value: &T) -> Re
 }
 
 /// Dismisses a job: a queued one never runs, a running one stops within about a second, a
-/// finished one loses its results.
+/// finished one loses its results (then 410). Its status and inputs stay readable.
 #[utoipa::path(delete, path = "/jobs/{jobId}", tag = "jobs",
     params(("jobId" = String, Path, description = "The job id")),
     responses((status = 200, body = StatusInfo),

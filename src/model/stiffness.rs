@@ -1,29 +1,22 @@
 //! Lateral stiffness matrices of the lumped tower (MODEL.md §1): beam finite elements condensed
 //! to the DOFs, or the inverse of a given flexibility matrix.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 
 use super::tower::TowerParams;
 use super::ModelError;
 
-/// Euler–Bernoulli cubic Hermite element stiffness EI/L³·[[12, 6L, −12, 6L], …].
-fn element_stiffness(ei: f64, l: f64) -> [[f64; 4]; 4] {
-    let k = ei / l.powi(3);
-    let l2 = l * l;
-    [
-        [12.0 * k, 6.0 * l * k, -12.0 * k, 6.0 * l * k],
-        [6.0 * l * k, 4.0 * l2 * k, -6.0 * l * k, 2.0 * l2 * k],
-        [-12.0 * k, -6.0 * l * k, 12.0 * k, -6.0 * l * k],
-        [6.0 * l * k, 2.0 * l2 * k, -6.0 * l * k, 4.0 * l2 * k],
-    ]
-}
-
-/// Flexibility at the DOF heights i·H/n of a clamped beam of `n_elements` Euler–Bernoulli
+/// Flexibility at the DOF heights i·H/n of a clamped Euler–Bernoulli beam of `n_elements`
 /// elements, section I taken at each element's mid-height.
 ///
-/// `n_elements` must be a multiple of `n_dofs` so that every DOF sits on a node. The beam
-/// stiffness (translation and rotation per free node) is factorised by Cholesky and solved for a
-/// unit load at each DOF; the lateral entries at the DOFs form the flexibility matrix.
+/// `n_elements` must be a multiple of `n_dofs` so that every DOF sits on a node. The cantilever
+/// is statically determinate, so the unit-load method gives the flexibility exactly on this
+/// piecewise-constant EI — the nodal displacements of the cubic Hermite finite-element model of
+/// the same beam, without its 2·n_elements-square factorisation:
+/// f(a, b) = ∫₀^a (a − s)(b − s)/EI(s) ds for a ≤ b. With p = a − s and d = b − a ≥ 0 each
+/// element contributes [(p³/3 + d·p²/2)]/EI between its ends, sums of positive terms:
+/// f(a, b) = A₃(a)/3 + (b − a)·A₂(a)/2 with A_k(a) = Σ_e (p_hi^k − p_lo^k)/EI_e.
+/// O(n_dofs · n_elements + n_dofs²).
 pub fn beam_flexibility(
     tower: &TowerParams,
     n_dofs: usize,
@@ -35,48 +28,37 @@ pub fn beam_flexibility(
         )));
     }
     let l = tower.height_m / n_elements as f64;
-    // Free DOFs: nodes 1..=n_elements, two each (w, θ); node 0 is clamped.
-    let n_free = 2 * n_elements;
-    let mut k = DMatrix::<f64>::zeros(n_free, n_free);
-    for e in 0..n_elements {
-        let z_mid = (e as f64 + 0.5) * l;
-        let ei = tower.youngs_modulus_pa * tower.second_moment_m4(z_mid);
-        let ke = element_stiffness(ei, l);
-        // Global indices of the element's (w, θ) at node e and e + 1, shifted by the clamp.
-        let idx = [
-            2 * e as isize - 2,
-            2 * e as isize - 1,
-            2 * e as isize,
-            2 * e as isize + 1,
-        ];
-        for (a, &ia) in idx.iter().enumerate() {
-            if ia < 0 {
-                continue;
-            }
-            for (b, &ib) in idx.iter().enumerate() {
-                if ib < 0 {
-                    continue;
-                }
-                k[(ia as usize, ib as usize)] += ke[a][b];
-            }
-        }
+    let compliance: Vec<f64> = (0..n_elements)
+        .map(|e| 1.0 / (tower.youngs_modulus_pa * tower.second_moment_m4((e as f64 + 0.5) * l)))
+        .collect();
+    if compliance.iter().any(|c| !c.is_finite() || *c <= 0.0) {
+        return Err(ModelError::NotPositiveDefinite {
+            what: "beam stiffness matrix",
+        });
     }
-    let chol = k.cholesky().ok_or(ModelError::NotPositiveDefinite {
-        what: "beam stiffness matrix",
-    })?;
     let step = n_elements / n_dofs;
-    let w_index = |dof: usize| 2 * ((dof + 1) * step) - 2;
-    let mut flex = DMatrix::<f64>::zeros(n_dofs, n_dofs);
-    for j in 0..n_dofs {
-        let mut rhs = DVector::<f64>::zeros(n_free);
-        rhs[w_index(j)] = 1.0;
-        let x = chol.solve(&rhs);
-        for i in 0..n_dofs {
-            flex[(i, j)] = x[w_index(i)];
-        }
-    }
-    symmetrise(&mut flex);
-    Ok(flex)
+    let height = |dof: usize| ((dof + 1) * step) as f64 * l;
+    // A₂ and A₃ at each DOF: the elements below its node m, p from (m − e − 1)·l to (m − e)·l.
+    let moments: Vec<(f64, f64)> = (0..n_dofs)
+        .map(|dof| {
+            let m = (dof + 1) * step;
+            compliance[..m]
+                .iter()
+                .enumerate()
+                .fold((0.0, 0.0), |(a2, a3), (e, c)| {
+                    let (lo, hi) = (((m - e - 1) as f64) * l, ((m - e) as f64) * l);
+                    (
+                        a2 + (hi * hi - lo * lo) * c,
+                        a3 + (hi.powi(3) - lo.powi(3)) * c,
+                    )
+                })
+        })
+        .collect();
+    Ok(DMatrix::from_fn(n_dofs, n_dofs, |i, j| {
+        let (low, high) = if i <= j { (i, j) } else { (j, i) };
+        let (a2, a3) = moments[low];
+        a3 / 3.0 + (height(high) - height(low)) * a2 / 2.0
+    }))
 }
 
 /// Stiffness K = f⁻¹ of a symmetric flexibility matrix, symmetrised against round-off.
