@@ -16,7 +16,7 @@
 //! Every loop is bounded in count and time and targets loopback only.
 //! `cargo bench --bench load -- scale-out` runs phase 5 alone.
 
-#[path = "../tests/common/postgres.rs"]
+#[path = "../tests/it/common/postgres.rs"]
 #[allow(dead_code)]
 mod postgres;
 

@@ -12,7 +12,6 @@ pub mod declare;
 pub mod finite;
 pub mod input;
 pub mod lifetime;
-pub mod lifetime_monopile;
 pub mod modal;
 pub mod monte_carlo;
 pub mod offshore;

@@ -133,7 +133,7 @@ test("the 20-year fatigue preset runs a lifetime job and draws it", async () => 
 });
 
 // The analytic route (the debug binary runs the 4-D PDE far too slowly for a browser test; the
-// PDE route's document is tested in tests/offshore_pde.rs).
+// PDE route's document is tested in tests/it/offshore_pde.rs).
 test("the offshore presets run a wind-and-wave case and a climate, and draw them", async () => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
   const problems = [];

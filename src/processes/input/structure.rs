@@ -156,8 +156,8 @@ macro_rules! discretisation {
 
         impl $name {
             /// The structural members.
-            pub fn structural(&self) -> $crate::processes::input::DiscretisationInput {
-                $crate::processes::input::DiscretisationInput {
+            pub fn structural(&self) -> $crate::processes::input::structure::DiscretisationInput {
+                $crate::processes::input::structure::DiscretisationInput {
                     dofs: self.dofs,
                     stiffness: self.stiffness,
                     elements: self.elements,
@@ -173,58 +173,6 @@ discretisation! {
     /// `discretisation` for the structural processes.
     DiscretisationInput {}
 }
-
-/// Declares the inputs of an onshore route: `structure`, `load`, its `discretisation` and
-/// `options`, and the optional `sections`, `fatigue` and `extremes`.
-macro_rules! route_inputs {
-    ($(#[$meta:meta])* $name:ident { $(#[$load:meta])* discretisation: $disc:ty, options: $opts:ty }) => {
-        #[derive(Debug, Clone, serde::Deserialize, utoipa::ToSchema)]
-        #[serde(deny_unknown_fields)]
-        $(#[$meta])*
-        pub struct $name {
-            pub structure: $crate::processes::input::StructureInput,
-            $(#[$load])*
-            pub load: $crate::processes::input::LoadInput,
-            #[serde(default)]
-            pub discretisation: $disc,
-            #[serde(default)]
-            pub options: $opts,
-            /// Section stresses at these heights (a tower; with `fatigue` or `extremes` alone,
-            /// the default heights).
-            pub sections: Option<$crate::processes::input::SectionsInput>,
-            pub fatigue: Option<$crate::processes::input::FatigueInput>,
-            pub extremes: Option<$crate::processes::input::ExtremesInput>,
-        }
-
-        impl $name {
-            /// The structure, time step and load, resolved for `route`.
-            pub fn basis(
-                &self,
-                route: &$crate::processes::input::LoadRoute,
-                checks: &mut $crate::processes::input::Checks,
-            ) -> $crate::processes::input::Basis {
-                $crate::processes::input::resolve_basis(
-                    &self.structure,
-                    &self.discretisation.structural(),
-                    &self.load,
-                    route,
-                    checks,
-                )
-            }
-
-            /// The inputs of the sections' plan.
-            pub fn plan(&self) -> $crate::processes::input::PlanInputs<'_> {
-                $crate::processes::input::PlanInputs::new(
-                    &self.structure,
-                    self.sections.as_ref(),
-                    self.fatigue.as_ref(),
-                    self.extremes.as_ref(),
-                )
-            }
-        }
-    };
-}
-pub(crate) use route_inputs;
 
 fn check_custom_tower(t: &CustomTowerInput, checks: &mut Checks) {
     let p = "/inputs/structure/tower";

@@ -62,7 +62,6 @@ pub async fn database(kind: Kind, dir: &TempDir) -> String {
 }
 
 /// `on_both_backends!(a, b)`: tests `a::sqlite`, `a::postgres`, … calling `async fn a(Kind)`.
-#[macro_export]
 macro_rules! on_both_backends {
     ($($name:ident),+ $(,)?) => {
         $(

@@ -437,7 +437,7 @@ fn sigma_scales_linearly_with_c_fluct() {
 
 /// Restates Rice's Gaussian formula (MODEL.md §10) for the tower; it stands beside the tests
 /// that can fail for the same rate: the white-noise SDOF's ν₀ = f_n below, and the Monte Carlo
-/// counted up-crossings against this formula (tests/montecarlo.rs).
+/// counted up-crossings against this formula (tests/it/montecarlo.rs).
 #[test]
 fn rice_formula_at_the_mean_is_sigma_ratio() {
     let m = response_moments(&tower_mode1_load(4.0, 1.204), QuadratureConfig::default()).unwrap();

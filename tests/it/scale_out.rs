@@ -2,8 +2,6 @@
 //! nodes (`worker`) on one database. Each test starts its own nodes from the built binary; the
 //! outage test also its own PostgreSQL cluster, which it stops and starts again.
 
-mod common;
-
 use std::collections::{HashMap, HashSet};
 use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
@@ -11,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::*;
+use crate::common::*;
 use serde_json::{json, Value};
 use stochtower::observe::Silent;
 use stochtower::processes::run_to_completion;

@@ -463,7 +463,7 @@ fn the_offshore_monte_carlo_route_reproduces_the_analytic_one_with_the_linearise
     );
     // Wheeler stretching with the crests loading the pile above the still water level and
     // every level loaded over its wet part: the force's σ is 3 % above the unstretched one
-    // (tests/waves.rs), the response's 12 % (measured): the surface's modulation of the column
+    // (tests/it/waves.rs), the response's 12 % (measured): the surface's modulation of the column
     // puts sum-frequency force near the lightly damped tower's 0.29 Hz. No warning.
     let stretched = run(json!({"route": "monte-carlo", "wheeler": true}));
     let s = &stretched["monte_carlo"]["waves"];

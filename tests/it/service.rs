@@ -1,10 +1,8 @@
 //! The service end to end: the real server on an ephemeral port with a temporary database.
 
-mod common;
-
 use std::time::Duration;
 
-use common::*;
+use crate::common::*;
 use serde_json::{json, Value};
 use stochtower::jobs::Store;
 use stochtower::observe::Silent;

@@ -1,103 +1,35 @@
-//! Process `lifetime` (FATIGUE.md §5, API.md): the load cases of a wind climate, each solved by
-//! one route, weighted into a design life ([`crate::study::lifetime`]). Inputs, their
-//! validation by pointer, each case's typed problem, and the results document. On a tower on a
-//! monopile, wind-and-wave cases through the offshore climate ([`super::lifetime_offshore`]).
+//! `lifetime` on a tower: the load cases of a wind climate, each solved by one route, weighted
+//! into a design life ([`crate::study::lifetime`]): validation by pointer, each case's typed
+//! problem, and the results document.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::declare::process;
-use super::input::Checks;
-use super::input::{
-    check_forcing, discretisation, resolve_grid, resolve_options, GridInput, PdeOptions, Scheme,
-};
-use super::input::{
-    resolve_life, resolve_operating_range, resolve_wind_climate, WindDistributionInput,
-};
-use super::input::{resolve_plan, ExtremesInput, FatigueInput, PlanInputs, SectionsInput};
-use super::input::{
-    resolve_structure, resolve_time_step, resolve_wind_forced, resolved, StructureInput, WindInput,
-};
-use super::monte_carlo::{check_records, record_steps, EstimatorOptions, MonteCarloOptions};
-use super::offshore::OffshoreResults;
-use super::process::{document, onshore_pointer, Limits, Preparation, Prepared, ProcessError};
+use super::inputs::{LifetimeDiscretisation, LifetimeInputs, MAX_LOAD_CASES};
 use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
 use crate::pde::engine::GridSpec;
+use crate::processes::input::{
+    check_forcing, resolve_grid, resolve_life, resolve_operating_range, resolve_options,
+    resolve_plan, resolve_structure, resolve_time_step, resolve_wind_climate, resolve_wind_forced,
+    resolved, Checks, PdeOptions, PlanInputs, WindInput,
+};
+use crate::processes::monte_carlo::{
+    check_records, record_steps, EstimatorOptions, MonteCarloOptions,
+};
+use crate::processes::process::{
+    document, onshore_pointer, Limits, Preparation, Prepared, ProcessError,
+};
 use crate::study::climate::{Weights, WindClimate};
 use crate::study::lifetime::{
-    CaseRoute, LifetimeCase, LifetimeOutcome, LifetimeProblem, LifetimeSettings,
+    CaseRoute, LifetimeCase, LifetimeMethod, LifetimeOutcome, LifetimeProblem, LifetimeSettings,
 };
-pub use crate::study::lifetime::{LifetimeMethod, LONG_TERM_POINTS};
 use crate::study::load::{Forcing, Load, WindLoad};
 use crate::study::monte_carlo::{Integration, MonteCarloProblem};
 use crate::study::pde::PdeProblem;
 use crate::study::sections::SectionPlan;
-
-/// Most load cases of one lifetime.
-pub const MAX_LOAD_CASES: usize = 60;
-
-/// Inputs of `lifetime`.
-#[derive(Debug, Clone, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-#[schema(example = json!({"structure": {"tower": "nrel5mw-thesis"}, "wind_distribution": {"rayleigh": {"mean_m_per_s": 10}}}))]
-pub struct LifetimeInputs {
-    /// A tower (the onshore routes) or `{"monopile": …}` with `sea_states` or
-    /// `wind_and_wave_cases` (process `offshore`'s climate: each case analytic, fatigue at the
-    /// mudline and the tower base).
-    pub structure: StructureInput,
-    /// On a monopile: sea states conditional on the wind speed (a speed's probabilities sum to
-    /// 1), weighted by `wind_distribution`'s bins.
-    pub sea_states: Option<Vec<super::input::SeaStateRowInput>>,
-    /// On a monopile: wind-and-wave cases with their shares of all time.
-    pub wind_and_wave_cases: Option<Vec<super::input::SeaStateRowInput>>,
-    /// `wind` loads at increasing `v_ref_m_per_s` (default the 15 IEC class-B cases of thesis
-    /// table 3, 2 … 30 m/s).
-    #[schema(min_items = 1, max_items = 60)]
-    pub load_cases: Option<Vec<WindInput>>,
-    /// Default `{"rayleigh": {"mean_m_per_s": 10}}` (IEC class I).
-    pub wind_distribution: Option<WindDistributionInput>,
-    /// [cut-in, cut-out] (default [3, 25] m/s, NREL 5-MW): cases outside are not solved and
-    /// their hours are reported as not covered.
-    #[schema(min_items = 2, max_items = 2)]
-    pub operating_range_m_per_s: Option<Vec<f64>>,
-    /// Default 20 years.
-    #[schema(exclusive_minimum = 0.0, maximum = 200.0)]
-    pub design_life_years: Option<f64>,
-    /// Fraction of the time the turbine operates (default 1).
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
-    pub availability: Option<f64>,
-    /// Route of every case (default `analytic`).
-    pub method: Option<LifetimeMethod>,
-    #[serde(default)]
-    pub discretisation: LifetimeDiscretisation,
-    pub sections: Option<SectionsInput>,
-    pub fatigue: Option<FatigueInput>,
-    pub extremes: Option<ExtremesInput>,
-}
-
-discretisation! {
-    /// `discretisation` of `lifetime`: the structure's, and the route's own members.
-    LifetimeDiscretisation {
-        /// Monte Carlo: record per realisation (default 600 s).
-        #[schema(exclusive_minimum = 0.0, maximum = 1e8)]
-        duration_s: Option<f64>,
-        /// Monte Carlo: transient discarded (default 60 s).
-        #[schema(minimum = 0.0)]
-        transient_s: Option<f64>,
-        /// Monte Carlo: realisations per case (default 6).
-        #[schema(minimum = 1, maximum = 10000)]
-        realisations: Option<u64>,
-        /// Monte Carlo: case k (0-based in `load_cases`) uses seed + k (default 1).
-        seed: Option<u64>,
-        /// PDE: the grid, as the `pde` process takes it.
-        grid: Option<GridInput>,
-        /// PDE: `moment` (default) or `simple`.
-        scheme: Option<Scheme>,
-    }
-}
 
 /// The settings of a lifetime's results: the study's and the discretisation as given.
 #[derive(Debug, Clone, Serialize)]
@@ -122,37 +54,6 @@ pub struct LifetimeResults {
 struct LifetimeRun {
     problem: LifetimeProblem,
     discretisation: LifetimeDiscretisation,
-}
-
-/// The results document of `lifetime`: on a tower, the cases and the lifetime of its sections;
-/// on a monopile, the offshore climate's (labelled `lifetime`).
-#[derive(Debug, Clone, Serialize, ToSchema)]
-#[serde(untagged)]
-pub enum LifetimeDocument {
-    Tower(Box<LifetimeResults>),
-    Monopile(Box<OffshoreResults>),
-}
-
-process! {
-    /// Lifetime fatigue and extremes over a wind climate
-    ///
-    /// Solves a set of wind load cases (default the 15 IEC class-B cases) by the analytic, Monte
-    /// Carlo or PDE route and weights them by the hub-height wind distribution inside the operating
-    /// range: lifetime damage, fatigue life and DEL per tower section with each case's
-    /// contribution, the long-term PDF of the top displacement, and the return-period extremes of
-    /// stress and displacement. On a tower on a monopile (`structure.monopile`), wind-and-wave
-    /// cases (`sea_states` conditional on the wind speed, or `wind_and_wave_cases`) weighted the
-    /// same way, each by the analytic route of process `offshore`, with Dirlik fatigue at the
-    /// mudline and the tower base.
-    LifetimeProcess = "lifetime", LifetimeInputs => LifetimeDocument, prepare_any
-}
-
-/// A tower's lifetime, or a monopile's through the offshore climate.
-fn prepare_any(raw: &LifetimeInputs, inputs: &Value, limits: &Limits) -> Preparation {
-    if super::lifetime_monopile::applies(inputs) {
-        return super::lifetime_monopile::prepare(raw, limits);
-    }
-    Ok(Box::new(prepare(raw, limits)?))
 }
 
 /// The route's own members of `discretisation` belong to that route.
@@ -350,7 +251,12 @@ fn case_route(
 }
 
 /// Validates a lifetime's inputs and builds every operating case's problem.
-fn prepare(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, ProcessError> {
+/// A tower's lifetime, ready to run.
+pub fn prepare(raw: &LifetimeInputs, limits: &Limits) -> Preparation {
+    Ok(Box::new(prepare_run(raw, limits)?))
+}
+
+fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, ProcessError> {
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let disc = d.structural();

@@ -5,14 +5,15 @@
 
 use serde_json::Value;
 
-use super::input::Checks;
-use super::input::{resolve_climate, ClimateFields};
-use super::lifetime::{LifetimeInputs, LifetimeMethod};
-use super::offshore::{
+use super::inputs::LifetimeInputs;
+use crate::observe::Observer;
+use crate::processes::input::Checks;
+use crate::processes::input::{resolve_climate, ClimateFields};
+use crate::processes::offshore::{
     climate_problem, offshore_pointer, resolve_support, OffshoreResults, SupportInputs,
 };
-use super::process::{document, Limits, Prepared, ProcessError};
-use crate::observe::Observer;
+use crate::processes::process::{document, Limits, Prepared, ProcessError};
+use crate::study::lifetime::LifetimeMethod;
 use crate::study::offshore::climate::ClimateProblem;
 
 /// Whether `inputs` are a monopile's lifetime.

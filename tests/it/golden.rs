@@ -5,7 +5,7 @@
 //! other value exactly. Wall-clock fields (`seconds`) are not compared.
 //!
 //! The copies are regenerated only on purpose, after a change that is meant to move an
-//! answer: `STOCHTOWER_BLESS=1 cargo test --test golden` (then review the diff).
+//! answer: `STOCHTOWER_BLESS=1 cargo test --test it golden` (then review the diff).
 
 use std::path::PathBuf;
 
@@ -377,7 +377,7 @@ fn every_results_document_equals_its_golden_copy() {
     }
     assert!(
         failures.is_empty(),
-        "results differ from tests/golden (regenerate on purpose with STOCHTOWER_BLESS=1 cargo test --test golden):\n{}",
+        "results differ from tests/golden (regenerate on purpose with STOCHTOWER_BLESS=1 cargo test --test it golden):\n{}",
         failures.join("\n")
     );
 }
