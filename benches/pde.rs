@@ -6,7 +6,7 @@
 //!    cells): seconds, operator applications, σ against the exact discrete-time value, peak RSS.
 //! 2. The SDOF AR(1) example on the thesis' grid, noise axis shifted to hold its law.
 //! 3. `simple` on the SDOF white case at twice the thesis resolution (201 × 561 × 101) against
-//!    the numpy/scipy power iteration of the same scheme (`shared/bench/pde_baseline.py 0.025`),
+//!    the numpy/scipy power iteration of the same scheme (`bench/pde_baseline.py 0.025`),
 //!    run in the same bench when python3 has numpy and scipy.
 //! 4. The default `moment` scheme on the thesis' SDOF white grid, and a transient.
 
@@ -163,10 +163,7 @@ fn main() {
         tight["convergence"]["iterations"],
         f(&tight["displacement"]["std_m"])
     );
-    let script = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/bench/pde_baseline.py"
-    );
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/bench/pde_baseline.py");
     let baseline = Command::new("python3")
         .args([script, "0.025"])
         .output()

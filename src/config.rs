@@ -31,6 +31,8 @@ pub struct Config {
     pub heartbeat_ms: u64,
     pub progress_interval_ms: u64,
     pub poll_interval_ms: u64,
+    /// How often an event stream re-reads its job besides the change events.
+    pub follow_poll_ms: u64,
     pub sync_timeout_s: u64,
     pub shutdown_grace_s: u64,
     pub max_attempts: i64,
@@ -116,6 +118,9 @@ impl Config {
         }
         if self.max_body_bytes < 1024 {
             return bad("max_body_bytes must be at least 1024");
+        }
+        if self.poll_interval_ms == 0 || self.follow_poll_ms == 0 {
+            return bad("poll_interval_ms and follow_poll_ms must be positive");
         }
         if self.max_attempts < 1 {
             return bad("max_attempts must be at least 1");

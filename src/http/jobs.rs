@@ -15,9 +15,6 @@ use crate::jobs::record::rfc3339;
 use crate::jobs::{JobRecord, JobStatus, ListFilter};
 use crate::problem::{FieldError, Problem};
 
-/// How often an event stream re-reads its job besides the change events.
-const FOLLOW_POLL: std::time::Duration = std::time::Duration::from_secs(1);
-
 /// Default and largest page size of `GET /jobs`.
 pub const DEFAULT_PAGE: u32 = 100;
 pub const MAX_PAGE: u32 = 1000;
@@ -344,7 +341,7 @@ pub async fn job_events(
     let first = event(&job);
     let done = job.status.is_terminal();
     // (receiver, last statusInfo sent, finished?, first event pending). Besides the events, the
-    // job is re-read every `FOLLOW_POLL`: a job run by a process on the same SQLite file, or
+    // job is re-read every `follow_poll_ms`: a job run by a process on the same SQLite file, or
     // changed while PostgreSQL's announcements were interrupted, is still followed.
     let last = serde_json::to_string(&StatusInfo::from_record(&job)).unwrap_or_default();
     let stream = futures_util::stream::unfold(
@@ -362,7 +359,9 @@ pub async fn job_events(
                 if finished {
                     return None;
                 }
-                let mut poll = tokio::time::interval(FOLLOW_POLL);
+                let mut poll = tokio::time::interval(std::time::Duration::from_millis(
+                    state.service.config.follow_poll_ms.max(1),
+                ));
                 poll.tick().await;
                 loop {
                     let reread = tokio::select! {

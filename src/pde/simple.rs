@@ -1,5 +1,5 @@
 //! The thesis' simple cell mapping (MODEL.md §8), exactly as the reference prototype
-//! (`shared/bench/pde_baseline.py`): x₂ = x₁ + Δt(ẋ₁ + Δẋ/2) with Δẋ the velocity cell size,
+//! (`bench/pde_baseline.py`): x₂ = x₁ + Δt(ẋ₁ + Δẋ/2) with Δẋ the velocity cell size,
 //! ẋ₂ = ẋ₁ + Δt(F − c(x₂ − x₁)/Δt − k x₂)/m, nearest centre (half to even, as numpy's
 //! `rint`), images outside the domain clamped to the edge cell.
 //!

@@ -586,3 +586,81 @@ fn the_import_reader_finds_use_trees_and_inline_paths_and_nothing_in_comments() 
         Some(path(&["m"]))
     );
 }
+
+/// A path `literal` written in `file`, resolved lexically: against the file's folder where the
+/// line includes a file at compile time (`include_str!`, `include_bytes!`, `#[path]`), else
+/// against the repository's root (a runtime path, or `concat!(env!("CARGO_MANIFEST_DIR"), …)`).
+/// Whether it leaves `root`.
+fn leaves(root: &Path, file: &Path, line: &str, literal: &str) -> bool {
+    let compile_time = ["include_str!", "include_bytes!", "#[path"]
+        .iter()
+        .any(|m| line.contains(m));
+    let base = if compile_time {
+        file.parent().unwrap().to_path_buf()
+    } else {
+        root.to_path_buf()
+    };
+    let mut parts: Vec<std::ffi::OsString> = Vec::new();
+    for c in base.join(literal.trim_start_matches('/')).components() {
+        match c {
+            std::path::Component::ParentDir => {
+                parts.pop();
+            }
+            std::path::Component::CurDir => {}
+            other => parts.push(other.as_os_str().to_owned()),
+        }
+    }
+    !parts.iter().collect::<PathBuf>().starts_with(root)
+}
+
+/// The string literals of a line (no escapes inside: paths need none).
+fn literals(line: &str) -> Vec<&str> {
+    line.split('"').skip(1).step_by(2).collect()
+}
+
+/// A clone has no `../shared` beside it: no test, bench or source file reads a path that leaves
+/// the repository. Each string literal with a `..` in it is resolved as a path (see [`leaves`]).
+#[test]
+fn nothing_reads_a_path_outside_the_repository() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["src", "tests", "benches"] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    let mut outside = Vec::new();
+    // This file's own examples of paths that leave are not reads.
+    for file in files
+        .iter()
+        .filter(|f| !f.ends_with("tests/it/architecture.rs"))
+    {
+        let text = std::fs::read_to_string(file).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            if literals(line)
+                .iter()
+                .any(|l| l.contains("..") && l.contains('/') && leaves(root, file, line, l))
+            {
+                outside.push(format!("{}:{}: {}", file.display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        outside.is_empty(),
+        "paths outside the repository: {outside:#?}"
+    );
+    // The resolver itself.
+    let here = root.join("src/model/presets.rs");
+    assert!(!leaves(
+        root,
+        &here,
+        "include_str!(",
+        "../../presets/x.json"
+    ));
+    assert!(leaves(
+        root,
+        &here,
+        "include_str!(",
+        "../../../shared/x.json"
+    ));
+    assert!(leaves(root, &here, "concat!(", "/../shared/data/x.json"));
+    assert!(!leaves(root, &here, "read(", "tests/data/x.json"));
+}

@@ -414,3 +414,149 @@ fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
     let ours = lc_damage(&table, mean, c, &cut);
     assert!((ours / upper - 1.0).abs() < 1e-3, "{ours:e} vs {upper:e}");
 }
+
+/// The rest of the level-crossing route on the same Gaussian table (Rice's rates on ±8σ, 801
+/// levels): the m-th range moment (the DEL's) is ν₀ (2√2 σ_S)^m Γ(1 + m/2) (Rayleigh ranges),
+/// the range density per cycle the Rayleigh density S/(4σ_S²) e^{−S²/8σ_S²}; the tabulated
+/// crossing model's tail beyond its last level is the exponential through its last two
+/// positive points (a secant of the concave log-rate: above the Gaussian, on the safe side);
+/// the maximum over 10 minutes and an hour of the tabulated model has the Gaussian quantiles
+/// μ + σ √(2 ln(ν₀T/−ln p)), written out here.
+#[test]
+fn level_crossing_moments_densities_tails_and_maxima_of_gaussian_rates() {
+    use stochtower::fatigue::extremes::{gaussian_upcrossing_rate_hz, CrossingModel};
+    use stochtower::fatigue::level_crossing::{
+        range_density, range_moment_rate as lc_moment, CrossingRates,
+    };
+    let (mean, std, nu0) = (0.2, 0.08, 0.34);
+    let c = 250.0;
+    let sigma_s = c * std;
+    let levels: Vec<f64> = (0..=801)
+        .map(|i| mean - 8.0 * std + 16.0 * std * i as f64 / 801.0)
+        .collect();
+    let rates: Vec<f64> = levels
+        .iter()
+        .map(|x| gaussian_upcrossing_rate_hz(mean, std, nu0, *x))
+        .collect();
+    let table = CrossingRates {
+        levels: &levels,
+        rates_hz: &rates,
+    };
+    for m in [3.0, 4.0, 5.0] {
+        let closed = nu0 * (2.0 * 2f64.sqrt() * sigma_s).powf(m) * libm::tgamma(1.0 + m / 2.0);
+        let ours = lc_moment(&table, mean, c, m);
+        // Linear rates between levels 0.02σ apart: measured within 3e-4.
+        assert!(
+            (ours / closed - 1.0).abs() < 1e-3,
+            "m {m}: {ours:e} vs {closed:e}"
+        );
+    }
+    let ranges: Vec<f64> = (0..=100)
+        .map(|i| 8.0 * sigma_s * i as f64 / 100.0)
+        .collect();
+    let density = range_density(&table, mean, c, &ranges);
+    let rayleigh =
+        |s: f64| s / (4.0 * sigma_s * sigma_s) * (-s * s / (8.0 * sigma_s * sigma_s)).exp();
+    let peak = rayleigh(2.0 * sigma_s);
+    for (s, d) in ranges.iter().zip(&density).skip(1) {
+        assert!(
+            (d - rayleigh(*s)).abs() < 2e-3 * peak,
+            "S {s}: {d} vs {}",
+            rayleigh(*s)
+        );
+    }
+
+    // A table that stops at μ + 3σ.
+    let short: Vec<usize> = (0..levels.len())
+        .filter(|k| levels[*k] <= mean + 3.0 * std)
+        .collect();
+    let (l, r): (Vec<f64>, Vec<f64>) = short.iter().map(|k| (levels[*k], rates[*k])).unzip();
+    let n = l.len();
+    let tabulated = CrossingModel::Tabulated {
+        levels: l.clone(),
+        rates_hz: r.clone(),
+    };
+    let slope = (r[n - 1] / r[n - 2]).ln() / (l[n - 1] - l[n - 2]);
+    assert!(slope < 0.0);
+    for z in [3.5, 4.0, 6.0] {
+        let a = mean + z * std;
+        let expected = r[n - 1] * (slope * (a - l[n - 1])).exp();
+        let got = tabulated.rate_hz(a);
+        assert!(
+            (got / expected - 1.0).abs() < 1e-12,
+            "z {z}: {got} vs {expected}"
+        );
+        let gaussian = gaussian_upcrossing_rate_hz(mean, std, nu0, a);
+        assert!(
+            got > gaussian && got < r[n - 1],
+            "z {z}: tail {got}, Gaussian {gaussian}"
+        );
+    }
+
+    // Maxima of the full table against the Gaussian's closed form.
+    let full = CrossingModel::Tabulated {
+        levels: levels.clone(),
+        rates_hz: rates.clone(),
+    };
+    for duration in [600.0, 3600.0] {
+        for p in [0.5, 0.9, 0.99] {
+            let closed = mean + std * (2.0 * (nu0 * duration / -f64::ln(p)).ln()).sqrt();
+            let got = full.max_quantile(duration, p);
+            // The rates are linear between levels 0.02σ apart, a relative error of ≈ h²z²/8 in
+            // ν⁺, so ≈ h²z/8 in the level: measured at most 1.3e-4 σ.
+            assert!(
+                (got - closed).abs() < 3e-4 * std,
+                "T {duration} p {p}: {got} vs {closed}"
+            );
+        }
+    }
+}
+
+/// The return level: the level a whose long-term rate Σ p_k ν_k⁺(a) is once per T_R. Two
+/// Gaussian cases (p 0.7 and 0.3, different means and σ; one of them tabulated) for 1 and 50
+/// years, against the root of Σ p_k ν₀_k e^{−(a−μ_k)²/2σ_k²} = 1/(T_R · 365.25 · 86 400 s)
+/// found here by bisection; a single case has the closed form μ + σ √(2 ln(p ν₀ T_R)).
+#[test]
+fn return_levels_solve_the_long_term_rate_against_an_independent_root() {
+    use stochtower::fatigue::extremes::{gaussian_upcrossing_rate_hz, CrossingModel};
+    use stochtower::fatigue::lifetime::return_level;
+    let a = CrossingModel::Gaussian {
+        mean: 0.3,
+        std: 0.1,
+        nu0_hz: 0.33,
+    };
+    let levels: Vec<f64> = (0..=2000).map(|i| -0.5 + 2.0 * i as f64 / 2000.0).collect();
+    let rates: Vec<f64> = levels
+        .iter()
+        .map(|x| gaussian_upcrossing_rate_hz(0.2, 0.06, 0.36, *x))
+        .collect();
+    let b = CrossingModel::Tabulated {
+        levels,
+        rates_hz: rates,
+    };
+    let year = 365.25 * 86_400.0;
+    for period in [1.0, 50.0] {
+        let target = 1.0 / (period * year);
+        let rate = |x: f64| {
+            0.7 * gaussian_upcrossing_rate_hz(0.3, 0.1, 0.33, x)
+                + 0.3 * gaussian_upcrossing_rate_hz(0.2, 0.06, 0.36, x)
+        };
+        let (mut lo, mut hi) = (0.3, 2.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if rate(mid) > target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let got = return_level(&[(0.7, &a), (0.3, &b)], period);
+        assert!((got - lo).abs() < 1e-6, "{period} y: {got} vs {lo}");
+        let single = return_level(&[(0.7, &a)], period);
+        let closed = 0.3 + 0.1 * (2.0 * (0.7 * 0.33 * period * year).ln()).sqrt();
+        assert!(
+            (single - closed).abs() < 1e-9,
+            "{period} y: {single} vs {closed}"
+        );
+    }
+}

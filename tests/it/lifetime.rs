@@ -43,7 +43,7 @@ fn tower_base_spectral_methods_against_ten_hours_of_rainflow() {
     let table: Value = serde_json::from_str(
         &std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../shared/data/tower_nrel5mw_thesis.json"
+            "/tests/data/tower_nrel5mw_thesis.json"
         ))
         .expect("reference tower"),
     )
@@ -688,4 +688,212 @@ fn monte_carlo_section_records_are_refused_over_the_memory_budget() {
         .unwrap()
         .prepare(&plain, &stochtower::processes::Limits::default())
         .is_ok());
+}
+
+/// Narrow-band damage per hour written out here, independent of `fatigue::sn` and
+/// `fatigue::spectral`: 3600 ν₀ ∫ p(S) / N(f·S) dS with S = 2A the Rayleigh range of a Gaussian
+/// stress of σ (p(S) = S/(4σ²) e^{−S²/8σ²}), f the factor on the range (SCF × (t/25 mm)^0.2
+/// above 25 mm), and DNV-RP-C203's two-slope curve in air (table 2-1): N = 10^a₁ S^−3 while
+/// N ≤ 10⁷, 10^a₂ S^−5 beyond. Composite Simpson on [0, 20σ], 2·10⁵ panels.
+fn narrow_band_damage_per_hour(sigma_mpa: f64, nu0_hz: f64, factor: f64, curve: (f64, f64)) -> f64 {
+    let (log10_a1, log10_a2) = curve;
+    let inverse_cycles = |s: f64| {
+        let n1 = 10f64.powf(log10_a1) * s.powi(-3);
+        if n1 <= 1e7 {
+            1.0 / n1
+        } else {
+            s.powi(5) / 10f64.powf(log10_a2)
+        }
+    };
+    let n = 200_000;
+    let h = 20.0 * sigma_mpa / n as f64;
+    let integrand = |s: f64| {
+        s / (4.0 * sigma_mpa * sigma_mpa)
+            * (-s * s / (8.0 * sigma_mpa * sigma_mpa)).exp()
+            * inverse_cycles(factor * s)
+    };
+    let inner: f64 = (1..n)
+        .map(|i| integrand(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    3600.0 * nu0_hz * inner * h / 3.0
+}
+
+/// DNV-RP-C203 table 2-1, in air: (log₁₀ a₁, log₁₀ a₂) of curves D and E (m 3 / 5).
+const DNV_D: (f64, f64) = (12.164, 15.606);
+const DNV_E: (f64, f64) = (12.010, 15.350);
+
+fn thickness_factor(t_m: f64) -> f64 {
+    if t_m > 0.025 {
+        (t_m / 0.025).powf(0.2)
+    } else {
+        1.0
+    }
+}
+
+/// The production path of the default fatigue (`assess` → `spectral::rates` →
+/// `FastCurve::damage`): `analytic` at load case 6 with the default curve (DNV D, two slopes)
+/// and the thickness correction on by default, at the base (35.1 mm: f = 1.0702), mid-height
+/// and near the top (24.9 mm at 87.4 m: no factor), against the narrow-band damage written out
+/// above from the document's σ and ν₀ (spectral moments, not the S–N path). Then curve E with an
+/// SCF of 1.3, and the correction off, whose ratio to on is the integrals' ratio (not f^m: both
+/// slopes are crossed).
+#[test]
+fn the_default_two_slope_curves_with_the_thickness_correction_match_an_independent_narrow_band_damage(
+) {
+    let heights = [0.0, 43.8, 87.4];
+    let base = json!({"structure": {"tower": "nrel5mw-thesis"},
+        "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": heights}});
+    let check = |doc: &Value, curve: (f64, f64), scf: f64, correction: bool| -> Vec<f64> {
+        (0..heights.len())
+            .map(|k| {
+                let s = &doc["sections"][k];
+                let t = f(&s["thickness_m"]);
+                let factor = scf * if correction { thickness_factor(t) } else { 1.0 };
+                let expected = narrow_band_damage_per_hour(
+                    f(&s["stress"]["std_mpa"]),
+                    f(&s["fatigue"]["zero_upcrossing_rate_hz"]),
+                    factor,
+                    curve,
+                );
+                let got = f(&s["fatigue"]["damage_per_hour"]["narrow_band"]);
+                assert!(
+                    (got / expected - 1.0).abs() < 1e-7,
+                    "height {} (t {t} m, factor {factor}): {got:e} against {expected:e}",
+                    heights[k]
+                );
+                got
+            })
+            .collect()
+    };
+    let default = run("analytic", base.clone());
+    assert!(f(&default["sections"][0]["thickness_m"]) > 0.035);
+    assert!(f(&default["sections"][2]["thickness_m"]) < 0.025);
+    check(&default, DNV_D, 1.0, true);
+
+    let mut e = base.clone();
+    e["fatigue"] = json!({"sn_curve": "dnv-e", "scf": 1.3});
+    let with = check(&run("analytic", e.clone()), DNV_E, 1.3, true);
+    e["fatigue"]["thickness_correction"] = json!(false);
+    let without = check(&run("analytic", e), DNV_E, 1.3, false);
+    // At the base the correction multiplies the damage by 1.2–1.4 (f³ … f⁵); near the top by 1.
+    let base_ratio = with[0] / without[0];
+    assert!(
+        base_ratio > 1.0702f64.powi(3) && base_ratio < 1.0702f64.powi(5),
+        "{base_ratio}"
+    );
+    assert_eq!(with[2], without[2]);
+}
+
+/// The same path through `lifetime`: one case (12 m/s) standing for the whole operating range
+/// [3, 25] m/s of a Rayleigh climate of mean 10 m/s, 20 years, curve E with its default
+/// thickness correction. Damage at the base = 20 · 8766 h · P(3 < V < 25) · the narrow-band
+/// rate written out above, P = e^{−π/4 (0.3)²} − e^{−π/4 (2.5)²} (Rayleigh by its mean).
+#[test]
+fn the_lifetime_damage_of_one_case_is_its_hours_times_the_independent_rate() {
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"},
+        "load_cases": [{"v_ref_m_per_s": 12}],
+        "wind_distribution": {"rayleigh": {"mean_m_per_s": 10}},
+        "operating_range_m_per_s": [3, 25], "design_life_years": 20,
+        "sections": {"heights_m": [0.0]}, "fatigue": {"sn_curve": "dnv-e"}});
+    let life = run("lifetime", inputs);
+    let nu0 = f(&run(
+        "analytic",
+        json!({"structure": {"tower": "nrel5mw-thesis"},
+        "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0.0]}}),
+    )["sections"][0]["fatigue"]["zero_upcrossing_rate_hz"]);
+    let case = &life["load_cases"][0];
+    let p = (-std::f64::consts::FRAC_PI_4 * 0.09f64).exp()
+        - (-std::f64::consts::FRAC_PI_4 * 6.25f64).exp();
+    assert!(
+        (f(&case["probability"]) / p - 1.0).abs() < 1e-12,
+        "{}",
+        case["probability"]
+    );
+    let section = &life["sections"][0];
+    let rate = narrow_band_damage_per_hour(
+        f(&case["sections"][0]["std_mpa"]),
+        nu0,
+        thickness_factor(f(&section["thickness_m"])),
+        DNV_E,
+    );
+    let expected = 20.0 * 8766.0 * p * rate;
+    let got = f(&section["lifetime_damage"]["narrow_band"]);
+    assert!(
+        (got / expected - 1.0).abs() < 1e-7,
+        "{got} against {expected}"
+    );
+}
+
+/// The long-term PDF of the top is the cases' densities weighted by their probabilities: three
+/// cases of unequal weight (bins [3, 9.5], [9.5, 15], [15, 25] m/s of a Rayleigh climate of mean
+/// 10 m/s, each probability checked against the Rayleigh CDF at its bin's edges), analytic, so
+/// each case's density is the Gaussian of its reported mean and σ. Point by point against
+/// Σ p_k φ_k / Σ p_k (within 2e-3 of the peak: the cases' tables are interpolated linearly),
+/// and its mean against Σ p_k μ_k / Σ p_k (an unweighted mixture misses it by far more than the
+/// tolerance).
+#[test]
+fn the_long_term_pdf_weights_each_case_by_its_probability() {
+    let life = run(
+        "lifetime",
+        json!({"structure": {"tower": "nrel5mw-thesis"},
+            "load_cases": [{"v_ref_m_per_s": 6.5}, {"v_ref_m_per_s": 12.5}, {"v_ref_m_per_s": 17.5}],
+            "wind_distribution": {"rayleigh": {"mean_m_per_s": 10}}, "operating_range_m_per_s": [3, 25]}),
+    );
+    let cdf = |v: f64| 1.0 - (-std::f64::consts::FRAC_PI_4 * (v / 10.0).powi(2)).exp();
+    let cases: Vec<(f64, f64, f64)> = (0..3)
+        .map(|k| {
+            let c = &life["load_cases"][k];
+            let (a, b) = (f(&c["bin_m_per_s"][0]), f(&c["bin_m_per_s"][1]));
+            let p = f(&c["probability"]);
+            assert!((p / (cdf(b) - cdf(a)) - 1.0).abs() < 1e-12, "case {k}: {p}");
+            (p, f(&c["displacement_mean_m"]), f(&c["displacement_std_m"]))
+        })
+        .collect();
+    assert_eq!(f(&life["load_cases"][0]["bin_m_per_s"][0]), 3.0);
+    assert_eq!(f(&life["load_cases"][2]["bin_m_per_s"][1]), 25.0);
+    let total: f64 = cases.iter().map(|c| c.0).sum();
+    let mixture = |x: f64| {
+        cases
+            .iter()
+            .map(|(p, mu, s)| {
+                p * (-(x - mu).powi(2) / (2.0 * s * s)).exp()
+                    / (s * (2.0 * std::f64::consts::PI).sqrt())
+            })
+            .sum::<f64>()
+            / total
+    };
+    let x: Vec<f64> = life["long_term_pdf"]["x_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    let density: Vec<f64> = life["long_term_pdf"]["density"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    let peak = density.iter().cloned().fold(0.0, f64::max);
+    for (xi, di) in x.iter().zip(&density) {
+        assert!(
+            (di - mixture(*xi)).abs() < 2e-3 * peak,
+            "at {xi} m: {di} against {}",
+            mixture(*xi)
+        );
+    }
+    let h = x[1] - x[0];
+    let mass: f64 = density.iter().sum::<f64>() * h;
+    let mean: f64 = x.iter().zip(&density).map(|(a, d)| a * d).sum::<f64>() * h / mass;
+    let weighted = cases.iter().map(|(p, mu, _)| p * mu).sum::<f64>() / total;
+    let unweighted = cases.iter().map(|c| c.1).sum::<f64>() / 3.0;
+    let spread = cases.iter().map(|c| c.2).fold(0.0, f64::max);
+    assert!(
+        (mean - weighted).abs() < 2e-3 * spread,
+        "mean {mean} against {weighted}"
+    );
+    assert!(
+        (unweighted - weighted).abs() > 10.0 * 2e-3 * spread,
+        "the cases must be weighted unequally: {unweighted} against {weighted}"
+    );
 }

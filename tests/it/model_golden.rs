@@ -23,15 +23,9 @@ use stochtower::model::stiffness::{
 fn shared_tower() -> Value {
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/tower_nrel5mw_thesis.json"
+        "/tests/data/tower_nrel5mw_thesis.json"
     ))
-    .or_else(|_| {
-        std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/presets/tower_nrel5mw_thesis.json"
-        ))
-    })
-    .expect("tower data");
+    .expect("reference tower (tests/data)");
     serde_json::from_str(&text).unwrap()
 }
 

@@ -405,6 +405,49 @@ fn rows() -> serde_json::Value {
     ])
 }
 
+/// The climate's DEL is a load measure, the nominal stress range (FATIGUE.md, as onshore): an
+/// SCF and the thickness correction change the damage, never the DEL. (It used to be scaled by
+/// (SCF × thickness factor)^m.) The mudline wall (60 mm on OC3) makes the correction's damage
+/// factor large: between f³ and f⁵ of f = (60/25)^0.2 = 1.191, i.e. 1.69 … 2.40.
+#[test]
+fn the_climate_del_is_the_nominal_range_and_the_factors_move_only_the_damage() {
+    let cases = json!([
+        {"v_ref_m_per_s": 10, "significant_wave_height_m": 1.8, "peak_period_s": 7, "probability": 0.5},
+        {"v_ref_m_per_s": 16, "significant_wave_height_m": 3.0, "peak_period_s": 8.5, "probability": 0.5}]);
+    let run = |extra: serde_json::Value| {
+        let mut climate = json!({"cases": cases.clone()});
+        for (k, v) in extra.as_object().unwrap() {
+            climate[k] = v.clone();
+        }
+        offshore(json!({"climate": climate})).unwrap()["climate"]["lifetime"]["sections"].clone()
+    };
+    let default = run(json!({}));
+    let plain = run(json!({"thickness_correction": false}));
+    let scf = run(json!({"thickness_correction": false, "scf": 1.5}));
+    for k in 0..2 {
+        let del = f(&default[k]["del_mpa"]);
+        assert!(del > 0.0);
+        for other in [&plain, &scf] {
+            assert!(
+                (f(&other[k]["del_mpa"]) / del - 1.0).abs() < 1e-12,
+                "section {k}"
+            );
+        }
+        let ratio = f(&scf[k]["damage"]) / f(&plain[k]["damage"]);
+        assert!(
+            ratio > 1.5f64.powi(3) * (1.0 - 1e-12) && ratio < 1.5f64.powi(5),
+            "SCF: {ratio}"
+        );
+    }
+    assert_eq!(f(&default[0]["wall_m"]), 0.06);
+    let mudline = f(&default[0]["damage"]) / f(&plain[0]["damage"]);
+    let factor = 2.4f64.powf(0.2);
+    assert!(
+        mudline > factor.powi(3) && mudline < factor.powi(5),
+        "thickness: {mudline}"
+    );
+}
+
 #[test]
 fn a_climate_weights_wind_and_wave_cases_into_the_lifetime() {
     let weibull = json!({"weibull": {"shape": 2, "scale_m_per_s": 10}});
@@ -457,10 +500,14 @@ fn a_climate_weights_wind_and_wave_cases_into_the_lifetime() {
     );
     assert!((a / b - 1.0).abs() < 1e-12);
 
-    // Each case's top σ is the analytic route's for that case (JONSWAP with DNV's γ: 1 at
-    // T_p/√H_s ≥ 5, so γ 1 for H_s 3 m, T_p 8.5 s).
+    // Each case's top σ is the analytic route's for that case, JONSWAP with DNV's γ written out
+    // here: T_p/√H_s = 8.5/√3 = 4.907 lies between 3.6 and 5, so γ = exp(5.75 − 1.15·4.907)
+    // = 1.11227 (not 1).
+    let gamma = (5.75 - 1.15 * 8.5 / 3f64.sqrt()).exp();
+    assert!((gamma - 1.112_267_938).abs() < 1e-8, "{gamma}");
+    assert!((f(&cases[4]["peak_enhancement"]) / gamma - 1.0).abs() < 1e-12);
     let single = offshore(json!({"load": {
-        "waves": {"significant_wave_height_m": 3.0, "peak_period_s": 8.5, "peak_enhancement": f(&cases[4]["peak_enhancement"])},
+        "waves": {"significant_wave_height_m": 3.0, "peak_period_s": 8.5, "peak_enhancement": gamma},
         "wind": {"v_ref_m_per_s": 16}}}))
     .unwrap();
     let (a, b) = (f(&cases[4]["top_std_m"]), f(&single["combined"]["std_m"]));

@@ -97,7 +97,7 @@ fn simple_scheme_reproduces_its_own_answer_on_the_thesis_grid() {
     );
     let std = f(&r["displacement"]["std_m"]);
     // MODEL.md §8: 0.4573 (+2.9 % against 0.4445); scipy power iteration of the same scheme
-    // (shared/bench/pde_baseline.py): 0.4573307.
+    // (bench/pde_baseline.py): 0.4573307.
     assert!(rel(std, 0.4573) < 0.01, "{std}");
     assert!((std - 0.4573307).abs() < 2e-6, "{std}");
     // The scheme's known bias: mean velocity −Δẋ/2 is absorbed; the mean displacement stays 3.

@@ -27,8 +27,14 @@ struct Node {
 
 impl Node {
     fn spawn(dir: &Path, db: &str, name: &str, args: &[&str]) -> Self {
-        let config = dir.join("fast.toml");
-        std::fs::write(&config, FAST).unwrap();
+        Self::spawn_with(dir, db, name, args, FAST)
+    }
+
+    /// A node on its own configuration overlay `config`.
+    fn spawn_with(dir: &Path, db: &str, name: &str, args: &[&str], config: &str) -> Self {
+        let text = config;
+        let config = dir.join(format!("{name}.toml"));
+        std::fs::write(&config, text).unwrap();
         let log = dir.join(format!("{name}.log"));
         let mut child = Command::new(env!("CARGO_BIN_EXE_stochtower"))
             .args(args)
@@ -136,6 +142,69 @@ async fn wait_count(addr: SocketAddr, query: &str, n: u64, timeout: Duration) {
             r.body
         );
         tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+/// An RFC 3339 timestamp of a statusInfo.
+fn instant(job: &Value, field: &str) -> time::OffsetDateTime {
+    let text = job[field]
+        .as_str()
+        .unwrap_or_else(|| panic!("no {field}: {job}"));
+    time::OffsetDateTime::parse(text, &time::format_description::well_known::Rfc3339).unwrap()
+}
+
+/// Cross-node events travel by PostgreSQL's LISTEN/NOTIFY, not by polling: with every poll at
+/// 30 s (workers' `poll_interval_ms`, streams' `follow_poll_ms`), a job submitted through one API
+/// node is claimed by a worker node within 500 ms of its creation (the announcement wakes it),
+/// and a stream opened on another API node while the job runs sees it finish within 500 ms of
+/// its `finished` time. Removing the trigger or the relay leaves both waiting for the 30 s polls.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn job_events_cross_nodes_by_the_database_announcements_within_half_a_second() {
+    const SLOW_POLLS: &str = "lease_s = 30\nheartbeat_ms = 2000\npoll_interval_ms = 30000\nfollow_poll_ms = 30000\nshutdown_grace_s = 1\n";
+    let dir = TempDir::new("notify");
+    let db = postgres::database().await;
+    let api = ["serve", "--bind", "127.0.0.1:0", "--workers", "0"];
+    let submitter = Node::spawn_with(&dir.0, &db, "api-a", &api, SLOW_POLLS);
+    let follower = Node::spawn_with(&dir.0, &db, "api-b", &api, SLOW_POLLS);
+    let _worker = Node::spawn_with(
+        &dir.0,
+        &db,
+        "worker-w",
+        &["worker", "--workers", "1"],
+        SLOW_POLLS,
+    );
+    // The worker's first look at the empty queue is over: from now on only a wake-up or its
+    // 30 s poll makes it look again.
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    for round in 0..2 {
+        let id = submit(submitter.addr(), "pde", &long_pde()).await;
+        let events = get(follower.addr(), &format!("/jobs/{id}/events")).await;
+        let received = time::OffsetDateTime::now_utc();
+        let job = get(follower.addr(), &format!("/jobs/{id}")).await.json();
+        assert_eq!(job["status"], "successful", "{job}");
+        let statuses: Vec<Value> = events
+            .body
+            .lines()
+            .filter_map(|l| l.strip_prefix("data: "))
+            .map(|d| serde_json::from_str(d).unwrap())
+            .collect();
+        // The stream was open while the job ran: it began before the end.
+        assert!(
+            statuses.len() >= 2 && statuses[0]["status"] != "successful",
+            "{statuses:?}"
+        );
+        assert_eq!(statuses.last().unwrap()["status"], "successful");
+        let claimed = instant(&job, "started") - instant(&job, "created");
+        let delivered = received - instant(&job, "finished");
+        eprintln!("round {round}: claimed after {claimed}, the end delivered after {delivered}");
+        assert!(
+            claimed < time::Duration::milliseconds(500),
+            "claimed after {claimed}"
+        );
+        assert!(
+            delivered < time::Duration::milliseconds(500),
+            "delivered after {delivered}"
+        );
     }
 }
 

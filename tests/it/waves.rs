@@ -48,13 +48,91 @@ fn spectra_hold_the_variance_of_their_significant_wave_height() {
                 "JONSWAP γ {gamma}: area ratio {ratio}"
             );
             let dnv = 1.0 - 0.287 * f64::ln(gamma);
-            assert!((j.normalisation() / dnv - 1.0).abs() < 0.02, "γ {gamma}");
+            // Measured (exact factor / DNV's − 1, the same on every sea state): +0.2176 %,
+            // −0.2410 %, −0.0003 %, +1.7848 % (Simpson in Python, 4·10⁵ panels); held to 1e-5.
+            let measured = match gamma {
+                2.0 => 2.1764e-3,
+                3.3 => -2.4104e-3,
+                5.0 => -2.7e-6,
+                _ => 1.78478e-2,
+            };
+            let deviation = j.normalisation() / dnv - 1.0;
+            assert!(
+                (deviation - measured).abs() < 1e-5,
+                "γ {gamma}: {deviation:e}"
+            );
             // The peak is enhanced by γ (times the normalisation).
             let wp = j.peak_rad_per_s();
             let enhanced = j.psd_per_rad_per_s(wp) / pm.psd_per_rad_per_s(wp);
             assert!((enhanced - j.normalisation() * gamma).abs() < 1e-12);
         }
     }
+}
+
+/// JONSWAP written out independently (DNV-RP-C205 eq. 3.5.5: S_PM(ω)·γ^exp(−(ω − ω_p)²/(2σ²ω_p²)),
+/// σ 0.07 at and below the peak, 0.09 above, S_PM = 5/16 H_s² ω_p⁴ ω⁻⁵ exp(−5/4 (ω/ω_p)⁻⁴)), its
+/// normalisation by composite Simpson on [0.2, 60] ω_p (split at ω_p) plus the ω⁻⁵ tail beyond
+/// in closed form: the product's S(ω) point by point from 0.5 to 4 ω_p, within 1e-8 relative.
+/// Both peak widths at 0.08 moves S by up to ±10 % near the peak.
+#[test]
+fn jonswap_equals_the_formula_point_by_point() {
+    fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        let inner: f64 = (1..n)
+            .map(|i| f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        (f(a) + f(b) + inner) * h / 3.0
+    }
+    for (hs, tp, gamma) in [(6.0f64, 10.0f64, 3.3f64), (2.5, 7.0, 2.0), (9.0, 13.0, 5.0)] {
+        let wp = 2.0 * PI / tp;
+        let pm = |w: f64| {
+            5.0 / 16.0 * hs * hs * wp.powi(4) * w.powi(-5) * (-1.25 * (wp / w).powi(4)).exp()
+        };
+        let shape = |w: f64| {
+            let sigma = if w <= wp { 0.07 } else { 0.09 };
+            pm(w) * gamma.powf((-(w - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp())
+        };
+        let area = simpson(shape, 0.2 * wp, wp, 20_000)
+            + simpson(shape, wp, 60.0 * wp, 400_000)
+            + 5.0 / 64.0 * hs * hs * 60f64.powi(-4);
+        let norm = hs * hs / 16.0 / area;
+        let sea = SeaState::jonswap(hs, tp, gamma);
+        assert!(
+            (sea.normalisation() / norm - 1.0).abs() < 1e-8,
+            "{hs} {tp} {gamma}"
+        );
+        for k in 0..=70 {
+            let w = wp * (0.5 + 0.05 * k as f64);
+            let expected = norm * shape(w);
+            let got = sea.psd_per_rad_per_s(w);
+            assert!(
+                (got / expected - 1.0).abs() < 1e-8,
+                "H_s {hs} T_p {tp} γ {gamma} at {:.2} ω_p: {got} against {expected}",
+                w / wp
+            );
+        }
+    }
+}
+
+/// DNV-RP-C205's γ from T_p/√H_s on its three branches and at both joints: 5 at and below 3.6,
+/// exp(5.75 − 1.15 r) between (e^0.805 = 2.23670… at r = 4.3), 1 at and above 5.
+#[test]
+fn dnv_peak_enhancement_follows_its_three_branches() {
+    use stochtower::waves::spectrum::dnv_peak_enhancement;
+    let at = |r: f64| dnv_peak_enhancement(4.0, 2.0 * r);
+    assert_eq!(at(2.0), 5.0);
+    assert_eq!(at(3.6), 5.0);
+    assert!((at(3.6 + 1e-9) - (5.75 - 1.15 * (3.6 + 1e-9f64)).exp()).abs() < 1e-12);
+    assert!(
+        (at(4.3) - 2.236_696_498_819_988).abs() < 1e-12,
+        "{}",
+        at(4.3)
+    );
+    assert!((at(4.999_999) - (5.75 - 1.15 * 4.999_999f64).exp()).abs() < 1e-12);
+    assert_eq!(at(5.0), 1.0);
+    assert_eq!(at(8.0), 1.0);
+    // H_s enters as √H_s: the same ratio from another sea state.
+    assert!((dnv_peak_enhancement(9.0, 3.0 * 4.3) - at(4.3)).abs() < 1e-12);
 }
 
 /// The thesis' example sea state (H_s 2.19 m, T_p 6.37 s, its figure 14): the spectrum peaks at

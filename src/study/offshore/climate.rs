@@ -175,7 +175,8 @@ impl ClimateProblem {
         (
             m.l0.sqrt(),
             damage_rate(Method::Dirlik, &m, &self.fatigue.curve, factor),
-            range_moment_rate(Method::Dirlik, &m, wohler) * factor.powf(wohler),
+            // The DEL is a load measure: the nominal range, as onshore (no SCF, no thickness).
+            range_moment_rate(Method::Dirlik, &m, wohler),
         )
     }
 
@@ -332,7 +333,7 @@ impl ClimateProblem {
             scf: f.scf,
             wohler_exponent: f.wohler_exponent,
             reference_cycles: f.reference_cycles,
-            method: "Dirlik on the stress spectrum (analytic route per case: Borgman-linearised waves, Kaimal thrust), thickness-corrected (t/25 mm)^0.2 above 25 mm".into(),
+            method: "Dirlik on the stress spectrum (analytic route per case: Borgman-linearised waves, Kaimal thrust); damage on the nominal range x SCF x the thickness factor (t/25 mm)^0.2 above 25 mm; DEL on the nominal range (no SCF, no thickness factor), as onshore".into(),
         }
     }
 
