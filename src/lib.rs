@@ -3,7 +3,8 @@
 //! Layers, arrows pointing down only (ARCHITECTURE.md; `tests/it/architecture.rs` enforces them):
 //! - [`model`]: physics and numerics (MODEL.md), pure functions, no I/O;
 //! - [`observe`]: the one observer of progress and cancellation; [`problem`]: RFC 9457 problem
-//!   details shared by the CLI and the service; [`config`], [`dashboard`]: the service's
+//!   details shared by the CLI and the service; [`finite`]: where a document holds a non-finite
+//!   number; [`config`], [`dashboard`]: the service's
 //!   configuration and embedded assets;
 //! - [`pde`], [`montecarlo`], [`waves`], [`fatigue`]: the engines, on the model;
 //! - [`study`]: typed problem → engines → typed outcome, each study's needs stated before it
@@ -18,6 +19,7 @@
 pub mod config;
 pub mod dashboard;
 pub mod fatigue;
+pub mod finite;
 pub mod http;
 pub mod jobs;
 pub mod model;

@@ -9,7 +9,6 @@
 pub mod analytic;
 pub mod ar1_fit;
 pub mod declare;
-pub mod finite;
 pub mod input;
 pub mod lifetime;
 pub mod modal;

@@ -261,7 +261,7 @@ pub fn components_of<I: utoipa::ToSchema, R: utoipa::ToSchema>() -> Components {
 /// The results document of a typed outcome, refused as a solver failure when it holds a number
 /// that is not finite (JSON has none: it would read `null` where the schema promises a number).
 pub fn document<T: serde::Serialize>(results: &T) -> Result<Value, ProcessError> {
-    if let Some(pointer) = super::finite::non_finite(results) {
+    if let Some(pointer) = crate::finite::non_finite(results) {
         return Err(ProcessError::Solver(ModelError::InvalidParameter(format!(
             "the result at {pointer} is not a finite number: the inputs lie outside what the model holds"
         ))));

@@ -20,7 +20,7 @@ const BIN: &str = "<bin>";
 fn allowed(layer: &str) -> Option<&'static [&'static str]> {
     const ENGINES: &[&str] = &["model", "observe", "pde", "montecarlo", "waves", "fatigue"];
     Some(match layer {
-        "model" | "observe" | "problem" | "config" | "dashboard" => &[],
+        "model" | "observe" | "problem" | "finite" | "config" | "dashboard" => &[],
         "pde" | "montecarlo" | "waves" | "fatigue" => ENGINES,
         "study" => &["model", "observe", "pde", "montecarlo", "waves", "fatigue"],
         "processes" => &[
@@ -32,6 +32,7 @@ fn allowed(layer: &str) -> Option<&'static [&'static str]> {
             "fatigue",
             "study",
             "problem",
+            "finite",
         ],
         "jobs" => &["processes", "observe", "problem", "config", "model"],
         "http" => &[

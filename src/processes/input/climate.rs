@@ -8,7 +8,7 @@
 use serde::Deserialize;
 use utoipa::ToSchema;
 
-use super::sections::{resolve_fatigue, FatigueInput, SnCurveInput};
+use super::sections::{fatigue_members, resolve_fatigue, FatigueInput};
 use super::structure::MAX_WIND_SPEED_M_PER_S;
 use super::validate::Checks;
 use crate::fatigue::assess::FatigueSettings;
@@ -190,39 +190,27 @@ pub struct SeaStateRowInput {
     pub probability: f64,
 }
 
-/// `climate` of process `offshore`: the load cases of a lifetime (instead of `load`).
-#[derive(Debug, Clone, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ClimateInput {
-    /// Sea states conditional on the wind speed (needs `wind_distribution`).
-    #[schema(min_items = 1, max_items = 200)]
-    pub sea_states: Option<Vec<SeaStateRowInput>>,
-    /// Or: cases with their share of all time (sum at most 1).
-    #[schema(min_items = 1, max_items = 200)]
-    pub cases: Option<Vec<SeaStateRowInput>>,
-    /// The long-term wind of `sea_states`: Rayleigh (mean or IEC class) or Weibull.
-    pub wind_distribution: Option<WindDistributionInput>,
-    /// [cut-in, cut-out], default [3, 25] m/s.
-    pub operating_range_m_per_s: Option<Vec<f64>>,
-    /// Default 20.
-    #[schema(exclusive_minimum = 0.0, maximum = 200.0)]
-    pub design_life_years: Option<f64>,
-    /// Default 1.
-    #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
-    pub availability: Option<f64>,
-    /// `dnv-d` (default), `dnv-e` or a user curve, as the sections' `fatigue.sn_curve`.
-    pub sn_curve: Option<SnCurveInput>,
-    /// Stress concentration factor (default 1, at most 20).
-    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
-    pub scf: Option<f64>,
-    /// The DNV-RP-C203 thickness correction (t/25 mm)^k above 25 mm (default true).
-    pub thickness_correction: Option<bool>,
-    /// Wöhler exponent of the damage-equivalent range (default 4).
-    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
-    pub wohler_exponent: Option<f64>,
-    /// N_eq of the damage-equivalent range (default 10⁷).
-    #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
-    pub reference_cycles: Option<f64>,
+fatigue_members! {
+    /// `climate` of process `offshore`: the load cases of a lifetime (instead of `load`), and
+    /// their fatigue members.
+    ClimateInput {
+        /// Sea states conditional on the wind speed (needs `wind_distribution`).
+        #[schema(min_items = 1, max_items = 200)]
+        sea_states: Option<Vec<SeaStateRowInput>>,
+        /// Or: cases with their share of all time (sum at most 1).
+        #[schema(min_items = 1, max_items = 200)]
+        cases: Option<Vec<SeaStateRowInput>>,
+        /// The long-term wind of `sea_states`: Rayleigh (mean or IEC class) or Weibull.
+        wind_distribution: Option<WindDistributionInput>,
+        /// [cut-in, cut-out], default [3, 25] m/s.
+        operating_range_m_per_s: Option<Vec<f64>>,
+        /// Default 20.
+        #[schema(exclusive_minimum = 0.0, maximum = 200.0)]
+        design_life_years: Option<f64>,
+        /// Default 1.
+        #[schema(exclusive_minimum = 0.0, maximum = 1.0)]
+        availability: Option<f64>,
+    }
 }
 
 /// A climate's inputs wherever they sit, each with its pointer.
@@ -259,16 +247,7 @@ impl ClimateInput {
             ),
             design_life_years: (self.design_life_years, "/inputs/climate/design_life_years"),
             availability: (self.availability, "/inputs/climate/availability"),
-            fatigue: (
-                FatigueInput {
-                    sn_curve: self.sn_curve.clone(),
-                    scf: self.scf,
-                    thickness_correction: self.thickness_correction,
-                    wohler_exponent: self.wohler_exponent,
-                    reference_cycles: self.reference_cycles,
-                },
-                p,
-            ),
+            fatigue: (self.fatigue(), p),
         }
     }
 }

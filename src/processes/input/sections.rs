@@ -109,23 +109,52 @@ pub struct CustomSnCurve {
     pub thickness_exponent: Option<f64>,
 }
 
-/// `fatigue`: S–N curve, factors and the DEL's convention.
-#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
-#[serde(deny_unknown_fields)]
-pub struct FatigueInput {
-    /// Default `"dnv-d"`.
-    pub sn_curve: Option<SnCurveInput>,
-    /// Stress-concentration factor on the nominal range (default 1, at most 20).
-    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
-    pub scf: Option<f64>,
-    /// DNV-RP-C203 thickness correction (t/25 mm)^k for walls over 25 mm (default true).
-    pub thickness_correction: Option<bool>,
-    /// Wöhler exponent m of the DEL (default 4).
-    #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
-    pub wohler_exponent: Option<f64>,
-    /// N_eq of the lifetime DEL (default 10⁷).
-    #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
-    pub reference_cycles: Option<f64>,
+/// Declares an input that holds the fatigue members — `sn_curve`, `scf`,
+/// `thickness_correction`, `wohler_exponent`, `reference_cycles` — after its own, with
+/// `fatigue()` giving them as a [`FatigueInput`].
+macro_rules! fatigue_members {
+    ($(#[$meta:meta])* $name:ident { $($(#[$fmeta:meta])* $field:ident: $ty:ty,)* }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Default, serde::Deserialize, utoipa::ToSchema)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $($(#[$fmeta])* pub $field: $ty,)*
+            /// `"dnv-d"` (default), `"dnv-e"` or a user curve.
+            pub sn_curve: Option<$crate::processes::input::sections::SnCurveInput>,
+            /// Stress-concentration factor on the nominal range of the damage (default 1, at
+            /// most 20).
+            #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
+            pub scf: Option<f64>,
+            /// DNV-RP-C203 thickness correction (t/25 mm)^k of the damage for walls over 25 mm
+            /// (default true).
+            pub thickness_correction: Option<bool>,
+            /// Wöhler exponent m of the DEL (default 4).
+            #[schema(exclusive_minimum = 0.0, maximum = 20.0)]
+            pub wohler_exponent: Option<f64>,
+            /// N_eq of the DEL (default 10⁷).
+            #[schema(exclusive_minimum = 0.0, maximum = 1e15)]
+            pub reference_cycles: Option<f64>,
+        }
+
+        impl $name {
+            /// The fatigue members.
+            pub fn fatigue(&self) -> $crate::processes::input::sections::FatigueInput {
+                $crate::processes::input::sections::FatigueInput {
+                    sn_curve: self.sn_curve.clone(),
+                    scf: self.scf,
+                    thickness_correction: self.thickness_correction,
+                    wohler_exponent: self.wohler_exponent,
+                    reference_cycles: self.reference_cycles,
+                }
+            }
+        }
+    };
+}
+pub(crate) use fatigue_members;
+
+fatigue_members! {
+    /// `fatigue`: S–N curve, factors and the DEL's convention.
+    FatigueInput {}
 }
 
 /// `extremes`: the short-term period and the quantiles of its maximum.
