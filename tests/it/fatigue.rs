@@ -560,3 +560,162 @@ fn return_levels_solve_the_long_term_rate_against_an_independent_root() {
         );
     }
 }
+
+/// Dirlik and Tovo–Benasciutti (the 2005 weight b, Benasciutti & Tovo, FLife's "method 2")
+/// against FLife 2.3 (PyPI; `FLife.Dirlik`, `FLife.TovoBenasciutti(...).get_life(C, k,
+/// method="method 2")`, run once in a scratch venv on the band-limited PSDs named below, sampled
+/// on 0–20 Hz at 10⁻⁴ Hz): seven spectra, α₂ from 0.28 to 0.96, unimodal and bimodal. FLife's
+/// moments (∫ ωⁱ S df, ω = 2πf: our λᵢ) are the inputs here, and its damage per second 1/life
+/// for N = C s_a^−k (amplitudes, C = 10¹²) is ours for N = C 2^k ΔS^−k (ranges).
+#[test]
+fn dirlik_and_tovo_benasciutti_match_flife_over_unimodal_and_bimodal_spectra() {
+    // (name, [m0, m1, m2, m3, m4], α₂, [(k, Dirlik 1/s, TB 1/s)], b)
+    #[allow(clippy::type_complexity)]
+    let cases: [(&str, [f64; 5], f64, [(f64, f64, f64); 2], f64); 7] = [
+        (
+            "narrow unimodal 0.8-1.4 Hz",
+            [
+                25.000000000000004,
+                172.77974196580476,
+                1223.722381731603,
+                8866.64173118015,
+                65584.91805816036,
+            ],
+            0.9556765042962382,
+            [
+                (3.0, 5.123212178259601e-10, 5.051899715840482e-10),
+                (5.0, 6.320175076981595e-08, 6.107681144446728e-08),
+            ],
+            0.5999350644276343,
+        ),
+        (
+            "bimodal 0.1-0.15 + 5-6 Hz",
+            [
+                25.04050000000001,
+                188.54425390151826,
+                6000.689210720435,
+                208083.36158703011,
+                7249551.65243521,
+            ],
+            0.44537318115609387,
+            [
+                (3.0, 3.069842576646323e-10, 3.3594257491468824e-10),
+                (5.0, 1.8367864541840666e-08, 2.1576489937617554e-08),
+            ],
+            0.1135881870898182,
+        ),
+        (
+            "wide unimodal 0.2-4 Hz",
+            [
+                25.00065789473684,
+                329.8759093434711,
+                5540.346239387909,
+                104446.76519755549,
+                2100065.523633457,
+            ],
+            0.7646184358510167,
+            [
+                (3.0, 9.28805452887043e-10, 9.265052707880206e-10),
+                (5.0, 1.0963107813311266e-07, 1.0214443272999247e-07),
+            ],
+            0.595545733258162,
+        ),
+        (
+            "bimodal 0.1-0.12 + 4-4.5 Hz",
+            [
+                25.000400000000013,
+                69.30698969010982,
+                1439.096112563296,
+                38230.577714527746,
+                1024216.2723823481,
+            ],
+            0.2843940366690329,
+            [
+                (3.0, 1.1299536624557048e-10, 1.2850965803178085e-10),
+                (5.0, 1.0170750500619704e-08, 1.162534176496906e-08),
+            ],
+            0.15836291311061432,
+        ),
+        (
+            "bimodal 0.3-0.4 + 3-3.5 Hz",
+            [
+                25.021,
+                146.14846104132397,
+                2186.9645175306537,
+                43053.35561028844,
+                880368.9775264699,
+            ],
+            0.4659690164073243,
+            [
+                (3.0, 3.483815859380335e-10, 3.823116446834671e-10),
+                (5.0, 3.766202363949174e-08, 3.919386990687832e-08),
+            ],
+            0.4200814791922707,
+        ),
+        (
+            "bimodal 0.3-0.4 + 6-7 Hz",
+            [
+                24.0132,
+                516.5532304738483,
+                20115.536819571393,
+                822500.0155025625,
+                33784287.265688576,
+            ],
+            0.7062349847288096,
+            [
+                (3.0, 1.1548146246443418e-09, 1.1957386103050328e-09),
+                (5.0, 8.80010895772238e-08, 9.31250247844765e-08),
+            ],
+            0.1754400308104258,
+        ),
+        (
+            "bimodal 0.3-0.5 + 1.5-2 Hz",
+            [
+                25.006500000000006,
+                232.5281218481022,
+                2467.253386838071,
+                27220.51948561842,
+                304596.3790333363,
+            ],
+            0.8939740870349625,
+            [
+                (3.0, 6.571984116279693e-10, 6.454440342805389e-10),
+                (5.0, 7.470417611301428e-08, 7.092377150451584e-08),
+            ],
+            0.3444328279673056,
+        ),
+    ];
+    let mut worst: f64 = 0.0;
+    for (name, m, alpha2, rates, b) in cases {
+        let moments = Moments {
+            l0: m[0],
+            l1: m[1],
+            l2: m[2],
+            l4: m[4],
+        };
+        assert!((moments.alpha2() / alpha2 - 1.0).abs() < 1e-12, "{name}");
+        assert!(
+            (tovo_benasciutti_weight(&moments) / b - 1.0).abs() < 1e-9,
+            "{name}: b"
+        );
+        for (k, dirlik, tb) in rates {
+            let curve = SnCurve {
+                m1: k,
+                log10_a1: (1e12 * 2f64.powf(k)).log10(),
+                m2: None,
+                log10_a2: None,
+                ..SnCurve::dnv_d()
+            };
+            for (method, flife) in [(Method::Dirlik, dirlik), (Method::TovoBenasciutti, tb)] {
+                let ours = damage_rate(method, &moments, &curve, 1.0);
+                let error = (ours / flife - 1.0).abs();
+                worst = worst.max(error);
+                assert!(
+                    error < 1e-3,
+                    "{name}, k {k}, {method:?}: {ours:e} against FLife {flife:e}"
+                );
+            }
+        }
+    }
+    eprintln!("Dirlik and Tovo–Benasciutti against FLife: worst {worst:e}");
+}
