@@ -302,6 +302,21 @@ async fn read_execute_body(
             ));
         }
     }
+    // `outputs` and `subscriber` are accepted and ignored, but only in their documented shape.
+    for member in ["outputs", "subscriber"] {
+        if map
+            .get(member)
+            .is_some_and(|v| !v.is_null() && !v.is_object())
+        {
+            errors.push(FieldError::new(
+                format!("/{member}"),
+                "must be an object (or null): it is accepted and ignored",
+            ));
+        }
+    }
+    if map.get("inputs").is_some_and(|v| !v.is_object()) {
+        errors.push(FieldError::new("/inputs", "must be an object"));
+    }
     if let Some(r) = map.get("response").filter(|r| !r.is_null()) {
         if r != "document" && r != "raw" {
             errors.push(FieldError::new(

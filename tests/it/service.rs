@@ -1049,7 +1049,28 @@ async fn body_size_and_depth_limits_hold_at_their_value_and_refuse_one_beyond() 
     assert_eq!(beyond.status, 400, "{}", beyond.body);
     assert_eq!(beyond.json()["limit"], 32.0);
     assert_eq!(beyond.json()["requested"], 33.0);
-    assert_eq!(job_count(s.addr).await, 1);
+    // The ignored members in their documented shape only (schemathesis sent a string).
+    for (body, pointer) in [
+        (
+            r#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}}, "outputs": "x"}"#,
+            "/outputs",
+        ),
+        (
+            r#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}}, "subscriber": 3}"#,
+            "/subscriber",
+        ),
+        (r#"{"inputs": "nrel5mw-thesis"}"#, "/inputs"),
+    ] {
+        let r = post(body.as_bytes().to_vec()).await;
+        assert_eq!(r.status, 422, "{body}: {}", r.body);
+        assert_eq!(r.json()["errors"][0]["pointer"], pointer, "{body}");
+    }
+    let ok = post(
+        br#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}}, "outputs": {}, "subscriber": null}"#
+            .to_vec(),
+    ).await;
+    assert_eq!(ok.status, 200, "{}", ok.body);
+    assert_eq!(job_count(s.addr).await, 2);
     s.stop().await;
 }
 
