@@ -386,8 +386,9 @@ fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
         nu0 * (2.0 * 2f64.sqrt() * sigma_s).powi(3) * libm::tgamma(2.5) / 10f64.powf(12.164);
     let ours = lc_damage(&table, mean, c, &one_slope);
     // The rates are linear between levels 0.02σ apart: measured +6.7e-5 here, +3.2e-4 for
-    // curve D, +8.6e-5 with the cut-off.
-    assert!((ours / closed - 1.0).abs() < 1e-3, "{ours:e} vs {closed:e}");
+    // curve D, +8.6e-5 with the cut-off (deterministic quadrature errors: held to about twice
+    // each).
+    assert!((ours / closed - 1.0).abs() < 1.5e-4, "{ours:e} vs {closed:e}");
     // Curve D against the narrow-band spectral integral of a PSD with the same σ and ν₀.
     let w0 = 2.0 * PI * nu0;
     let m = Moments {
@@ -400,7 +401,7 @@ fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
     let spectral = damage_rate(Method::NarrowBand, &m, &d, 1.0);
     let ours = lc_damage(&table, mean, c, &d);
     assert!(
-        (ours / spectral - 1.0).abs() < 1e-3,
+        (ours / spectral - 1.0).abs() < 6e-4,
         "{ours:e} vs {spectral:e}"
     );
     // A cut-off at the knee: only the first slope's share remains (the upper incomplete Γ).
@@ -412,7 +413,7 @@ fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
     let upper = nu0 * (2.0 * 2f64.sqrt() * sigma_s).powi(3) / 10f64.powf(12.164)
         * upper_gamma_half_integer(2.5, z);
     let ours = lc_damage(&table, mean, c, &cut);
-    assert!((ours / upper - 1.0).abs() < 1e-3, "{ours:e} vs {upper:e}");
+    assert!((ours / upper - 1.0).abs() < 2e-4, "{ours:e} vs {upper:e}");
 }
 
 /// The rest of the level-crossing route on the same Gaussian table (Rice's rates on ±8σ, 801
