@@ -388,7 +388,10 @@ fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
     // The rates are linear between levels 0.02σ apart: measured +6.7e-5 here, +3.2e-4 for
     // curve D, +8.6e-5 with the cut-off (deterministic quadrature errors: held to about twice
     // each).
-    assert!((ours / closed - 1.0).abs() < 1.5e-4, "{ours:e} vs {closed:e}");
+    assert!(
+        (ours / closed - 1.0).abs() < 1.5e-4,
+        "{ours:e} vs {closed:e}"
+    );
     // Curve D against the narrow-band spectral integral of a PSD with the same σ and ν₀.
     let w0 = 2.0 * PI * nu0;
     let m = Moments {
