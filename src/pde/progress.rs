@@ -70,10 +70,14 @@ impl<'a> Iterations<'a> {
             self.first.set(residual);
         }
         let r0 = self.first.get();
-        let fraction = if residual > 0.0 && r0 > target {
-            ((r0 / residual).ln() / (r0 / target).ln()).clamp(0.0, 0.99)
-        } else {
+        // Nothing to measure against until a first residual above the target; a residual of
+        // exactly zero has converged.
+        let fraction = if r0.is_nan() || r0 <= target {
             0.0
+        } else if residual <= 0.0 {
+            0.99
+        } else {
+            ((r0 / residual).ln() / (r0 / target).ln()).clamp(0.0, 0.99)
         };
         let fraction = fraction.max(self.furthest.get());
         self.furthest.set(fraction);
@@ -131,6 +135,29 @@ mod tests {
             assert!((g - w).abs() < 1e-12, "{got:?}");
         }
         assert_eq!(got.len(), 4);
+    }
+
+    /// A first residual of zero (or none) is no start to measure from; a later zero residual
+    /// has converged: the end, less the last stage.
+    #[test]
+    fn zero_residuals_neither_start_the_measure_nor_hold_it_back() {
+        let record = Record::default();
+        let it = Iterations::new(&record, 1e-6);
+        it.iteration(1, 0.0);
+        it.iteration(2, 1.0);
+        it.iteration(3, 1e-3);
+        it.iteration(4, 0.0);
+        let got = record.0.lock().unwrap().clone();
+        let want = [0.1, 0.1, 0.1 + 0.85 * 0.5, 0.1 + 0.85 * 0.99];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{got:?}");
+        }
+        // Already below the tolerance at the first residual: nothing to report but the start.
+        let record = Record::default();
+        let it = Iterations::new(&record, 1e-6);
+        it.iteration(1, 1e-9);
+        it.iteration(2, 1e-12);
+        assert_eq!(*record.0.lock().unwrap(), vec![0.1, 0.1]);
     }
 
     #[test]
