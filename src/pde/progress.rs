@@ -158,6 +158,12 @@ mod tests {
         it.iteration(1, 1e-9);
         it.iteration(2, 1e-12);
         assert_eq!(*record.0.lock().unwrap(), vec![0.1, 0.1]);
+        // Exactly at the tolerance: no way to go, so none gone.
+        let record = Record::default();
+        let it = Iterations::new(&record, 1e-6);
+        it.iteration(1, 1e-6);
+        it.iteration(2, 1e-7);
+        assert_eq!(*record.0.lock().unwrap(), vec![0.1, 0.1]);
     }
 
     #[test]
