@@ -166,6 +166,30 @@ mod tests {
         assert_eq!(*record.0.lock().unwrap(), vec![0.1, 0.1]);
     }
 
+    /// A transient's steps fill 10 % to 95 % in proportion, inside the part they belong to.
+    #[test]
+    fn transient_steps_fill_their_share_in_proportion() {
+        let record = Record::default();
+        let whole = Iterations::new(&record, 1e-6);
+        let part = whole.part(0.5, 0.5);
+        part.step(0, 4);
+        part.step(1, 4);
+        part.step(4, 4);
+        whole.step(3, 0);
+        let got = record.0.lock().unwrap().clone();
+        let want = [
+            0.5 + 0.5 * 0.1,
+            0.5 + 0.5 * (0.1 + 0.85 * 0.25),
+            0.5 + 0.5 * 0.95,
+            // No step count: the step over one, clamped to the whole.
+            1.0,
+        ];
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{got:?}");
+        }
+    }
+
     #[test]
     fn a_part_fills_its_share_of_the_whole() {
         let record = Record::default();
