@@ -166,6 +166,20 @@ mod tests {
         assert_eq!(*record.0.lock().unwrap(), vec![0.1, 0.1]);
     }
 
+    /// The observer's cancellation passes through, to every part.
+    #[test]
+    fn cancellation_is_the_observers() {
+        struct Cancelled;
+        impl Observer for Cancelled {
+            fn report(&self, _: f64, _: &str) {}
+            fn is_cancelled(&self) -> bool {
+                true
+            }
+        }
+        assert!(Iterations::new(&Cancelled, 1e-6).part(0.2, 0.5).cancelled());
+        assert!(!Iterations::new(&Record::default(), 1e-6).cancelled());
+    }
+
     /// A transient's steps fill 10 % to 95 % in proportion, inside the part they belong to.
     #[test]
     fn transient_steps_fill_their_share_in_proportion() {
