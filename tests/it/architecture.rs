@@ -619,7 +619,7 @@ fn literals(line: &str) -> Vec<&str> {
     line.split('"').skip(1).step_by(2).collect()
 }
 
-/// A clone has no `../shared` beside it: no test, bench or source file reads a path that leaves
+/// A user's clone has nothing beside it: no test, bench or source file reads a path that leaves
 /// the repository. Each string literal with a `..` in it is resolved as a path (see [`leaves`]).
 #[test]
 fn nothing_reads_a_path_outside_the_repository() {
@@ -660,8 +660,8 @@ fn nothing_reads_a_path_outside_the_repository() {
         root,
         &here,
         "include_str!(",
-        "../../../shared/x.json"
+        "../../../elsewhere/x.json"
     ));
-    assert!(leaves(root, &here, "concat!(", "/../shared/data/x.json"));
+    assert!(leaves(root, &here, "concat!(", "/../elsewhere/data/x.json"));
     assert!(!leaves(root, &here, "read(", "tests/data/x.json"));
 }

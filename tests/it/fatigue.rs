@@ -355,23 +355,30 @@ fn the_maximum_over_a_duration_follows_rice_poisson_and_davenport() {
     );
 }
 
+/// Rice's Gaussian up-crossing rates tabulated on ±8σ about the mean, 801 levels (the shape of
+/// a PDE's tabulated rates).
+fn rice_table(mean: f64, std: f64, nu0: f64) -> (Vec<f64>, Vec<f64>) {
+    use stochtower::fatigue::extremes::gaussian_upcrossing_rate_hz;
+    let levels: Vec<f64> = (0..=801)
+        .map(|i| mean - 8.0 * std + 16.0 * std * i as f64 / 801.0)
+        .collect();
+    let rates = levels
+        .iter()
+        .map(|x| gaussian_upcrossing_rate_hz(mean, std, nu0, *x))
+        .collect();
+    (levels, rates)
+}
+
 /// Level-crossing damage (the PDE's route): with Rice's Gaussian rates tabulated on ±8σ it is
 /// the narrow-band damage, in closed form for one slope and against the spectral integral for
 /// curve D; a cut-off removes what lies below it.
 #[test]
 fn level_crossing_damage_of_gaussian_rates_is_the_narrow_band_damage() {
-    use stochtower::fatigue::extremes::gaussian_upcrossing_rate_hz;
     use stochtower::fatigue::level_crossing::{damage_rate as lc_damage, CrossingRates};
     let (mean, std, nu0) = (0.2, 0.08, 0.34);
     // 1 m of top displacement ↦ 250 MPa at the section.
     let c = 250.0;
-    let levels: Vec<f64> = (0..=801)
-        .map(|i| mean - 8.0 * std + 16.0 * std * i as f64 / 801.0)
-        .collect();
-    let rates: Vec<f64> = levels
-        .iter()
-        .map(|x| gaussian_upcrossing_rate_hz(mean, std, nu0, *x))
-        .collect();
+    let (levels, rates) = rice_table(mean, std, nu0);
     let table = CrossingRates {
         levels: &levels,
         rates_hz: &rates,
@@ -435,13 +442,7 @@ fn level_crossing_moments_densities_tails_and_maxima_of_gaussian_rates() {
     let (mean, std, nu0) = (0.2, 0.08, 0.34);
     let c = 250.0;
     let sigma_s = c * std;
-    let levels: Vec<f64> = (0..=801)
-        .map(|i| mean - 8.0 * std + 16.0 * std * i as f64 / 801.0)
-        .collect();
-    let rates: Vec<f64> = levels
-        .iter()
-        .map(|x| gaussian_upcrossing_rate_hz(mean, std, nu0, *x))
-        .collect();
+    let (levels, rates) = rice_table(mean, std, nu0);
     let table = CrossingRates {
         levels: &levels,
         rates_hz: &rates,
