@@ -35,6 +35,14 @@ fn defaults_and_overlays() {
     assert_eq!(api_only.retention(), Some(Duration::from_secs(43_200)));
     assert_eq!(c.auth_token.as_deref(), Some("t"));
     assert_eq!(c.lease_s, d.lease_s, "keys left out keep their defaults");
+    assert_eq!(d.follow_poll_ms, 1000);
+    // The smallest interval is accepted.
+    assert_eq!(
+        Config::from_overlay("follow_poll_ms = 1\n", "test")
+            .unwrap()
+            .follow_poll_ms,
+        1
+    );
 }
 
 #[test]
@@ -48,6 +56,8 @@ fn bad_configurations_are_refused_with_their_origin() {
         ("retention_days = -1", "retention_days"),
         ("node_name = \"a b\"", "node_name"),
         ("node_name = \"\"", "node_name"),
+        ("follow_poll_ms = 0", "follow_poll_ms"),
+        ("poll_interval_ms = 0", "poll_interval_ms"),
     ] {
         match Config::from_overlay(text, "my.toml") {
             Err(ConfigError::Invalid { origin, message }) => {
