@@ -725,3 +725,99 @@ fn a_climate_of_200_cases_is_accepted_and_201_refused() {
         other => panic!("{:?}", other.map(|_| ())),
     }
 }
+
+/// Dirlik's range density (per MPa) of a stress spectrum's moments m0, m1, m2, m4 (rad/s),
+/// written out from Dirlik (1985) as in FATIGUE.md, with the rate of peaks.
+fn dirlik_written_out(m: [f64; 4]) -> (impl Fn(f64) -> f64, f64) {
+    let [m0, m1, m2, m4] = m;
+    let xm = m1 / m0 * (m2 / m4).sqrt();
+    let g = m2 / (m0 * m4).sqrt();
+    let d1 = 2.0 * (xm - g * g) / (1.0 + g * g);
+    let r = (g - xm - d1 * d1) / (1.0 - g - d1 + d1 * d1);
+    let d2 = (1.0 - g - d1 + d1 * d1) / (1.0 - r);
+    let d3 = 1.0 - d1 - d2;
+    let q = 1.25 * (g - d3 - d2 * r) / d1;
+    let s0 = m0.sqrt();
+    let pdf = move |s: f64| {
+        let z = s / (2.0 * s0);
+        (d1 / q * (-z / q).exp()
+            + d2 * z / (r * r) * (-z * z / (2.0 * r * r)).exp()
+            + d3 * z * (-z * z / 2.0).exp())
+            / (2.0 * s0)
+    };
+    (pdf, (m4 / m2).sqrt() / (2.0 * std::f64::consts::PI))
+}
+
+/// One climate case's damage against an independent calculation: the analytic route's spectra
+/// of the same sea state and wind (the offshore process without a climate), scaled to the
+/// mudline stress by the section's stress per modal displacement, Dirlik's density written out
+/// above, DNV-RP-C203's curve D (log a 12.164 / 15.606, m 3 / 5, knee at 10⁷ cycles) on the
+/// range × (60/25)^0.2 (the 60 mm wall's thickness factor), integrated here. The analytic
+/// spectra sit on 400 log-spaced points from the sea's band (no wind below it, the resonance at
+/// a few points), the case on its own grid from 1e-5 rad/s; measured: the case +1.5 % above the
+/// integral here (the wind below the sea band is missing from those spectra), tolerance 3 %. Breaking
+/// the knee, the thickness factor or a slope moves it by tens of per cent.
+#[test]
+fn a_climate_case_damage_is_dirlik_on_its_stress_spectrum_against_an_independent_integral() {
+    let gamma = (5.75 - 1.15 * 8.5 / 3f64.sqrt()).exp();
+    let climate = offshore(json!({"climate": {"cases": [
+        {"v_ref_m_per_s": 16, "significant_wave_height_m": 3.0, "peak_period_s": 8.5, "probability": 1.0}]}}))
+    .unwrap();
+    let life = &climate["climate"]["lifetime"];
+    assert_eq!(life["sn_curve"], "dnv-d");
+    let mudline = &life["sections"][0];
+    assert_eq!(mudline["section"], "mudline");
+    let per_year = f(&climate["climate"]["cases"][0]["sections"][0]["damage_per_year"]);
+    let single = offshore(json!({"load": {
+        "waves": {"significant_wave_height_m": 3.0, "peak_period_s": 8.5, "peak_enhancement": gamma},
+        "wind": {"v_ref_m_per_s": 16}}}))
+    .unwrap();
+    let s = &single["spectra"];
+    let vec = |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(f).collect() };
+    let (omega, waves, wind) = (
+        vec(&s["omega_rad_per_s"]),
+        vec(&s["top_displacement_waves_m2_s_per_rad"]),
+        vec(&s["top_displacement_wind_m2_s_per_rad"]),
+    );
+    let c =
+        f(&mudline["stress_per_modal_displacement_mpa_per_m"]) / f(&single["mode"]["shape_top"]);
+    let stress: Vec<f64> = waves
+        .iter()
+        .zip(&wind)
+        .map(|(a, b)| c * c * (a + b))
+        .collect();
+    let moment = |k: i32| {
+        (1..omega.len())
+            .map(|i| {
+                let (a, b) = (omega[i - 1], omega[i]);
+                0.5 * (b - a) * (a.powi(k) * stress[i - 1] + b.powi(k) * stress[i])
+            })
+            .sum::<f64>()
+    };
+    let (pdf, peaks_per_s) = dirlik_written_out([moment(0), moment(1), moment(2), moment(4)]);
+    let thickness = (0.060f64 / 0.025).powf(0.2);
+    let knee = 10f64.powf((12.164 - 7.0) / 3.0);
+    let damage_per_cycle = |range: f64| {
+        let r = thickness * range;
+        if r >= knee {
+            r.powi(3) / 10f64.powf(12.164)
+        } else {
+            r.powi(5) / 10f64.powf(15.606)
+        }
+    };
+    let top = 40.0 * moment(0).sqrt();
+    let n = 200_000;
+    let h = top / n as f64;
+    let integral: f64 = (0..n)
+        .map(|i| {
+            let r = (i as f64 + 0.5) * h;
+            pdf(r) * damage_per_cycle(r) * h
+        })
+        .sum();
+    let want = peaks_per_s * integral * 3600.0 * 8766.0;
+    eprintln!(
+        "climate case damage/yr {per_year:e}, written out {want:e}, {:+e}",
+        per_year / want - 1.0
+    );
+    assert!((per_year / want - 1.0).abs() < 0.03, "{per_year} vs {want}");
+}
