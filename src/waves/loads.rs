@@ -10,12 +10,15 @@ use super::morison::Morison;
 use super::spectrum::SeaState;
 use crate::model::quadrature::{integrate, QuadratureConfig, Upper};
 
-/// One wet level of the cylinder: its elevation (≤ 0), the length it stands for, the mode's
-/// value there and the cylinder's Morison coefficients there.
+/// One wet level of the cylinder: its elevation (≤ 0), the length it stands for (a quadrature
+/// weight), the part of the pile it stands for (Wheeler stretching loads its wet part), the
+/// mode's value there and the cylinder's Morison coefficients there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WetLevel {
     pub z_m: f64,
     pub length_m: f64,
+    /// [z_low, z_high], m: `length_m` long, `z_m` inside.
+    pub span_m: [f64; 2],
     pub mode_shape: f64,
     pub morison: Morison,
 }
@@ -53,14 +56,16 @@ fn spectral_integral(sea: &SeaState, g: impl Fn(f64) -> f64) -> f64 {
 }
 
 impl ModalWaveForce {
+    /// σ_u of the undisturbed horizontal flow at elevation `z_m` (−d ≤ z ≤ 0), m/s.
+    pub fn flow_std_at_m_per_s(sea: &SeaState, depth_m: f64, z_m: f64) -> f64 {
+        spectral_integral(sea, |w| transfer(w, z_m, depth_m).velocity_per_s.powi(2)).sqrt()
+    }
+
     /// Linearises the drag at every level from the flow's σ_u.
     pub fn new(sea: SeaState, depth_m: f64, levels: Vec<WetLevel>) -> Self {
         let flow_std_m_per_s: Vec<f64> = levels
             .iter()
-            .map(|l| {
-                spectral_integral(&sea, |w| transfer(w, l.z_m, depth_m).velocity_per_s.powi(2))
-                    .sqrt()
-            })
+            .map(|l| Self::flow_std_at_m_per_s(&sea, depth_m, l.z_m))
             .collect();
         let linear_drag_kg_per_m_s = levels
             .iter()
@@ -173,31 +178,94 @@ impl ModalWaveForce {
     }
 }
 
-/// The wet levels of a monopile beam's mesh for a mode: every node at or below the still water
-/// level with its trapezoidal share of the wet length, the mode's value there and the pile's
-/// Morison coefficients.
+/// Gauss–Legendre's 4 points on [−1, 1] and their weights (exact for degree 7).
+const GAUSS_LEGENDRE_4: [(f64, f64); 4] = [
+    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
+    (0.861_136_311_594_052_6, 0.347_854_845_137_453_9),
+];
+
+/// The depth quadrature's first interval below the still water level, m.
+pub const DEPTH_QUADRATURE_FIRST_M: f64 = 0.05;
+/// Its longest interval, m.
+pub const DEPTH_QUADRATURE_LONGEST_M: f64 = 8.0;
+
+/// The depth quadrature of the wet length [−d, 0], independent of any mesh: intervals from the
+/// still water level down, 5 cm first and doubling to at most 8 m (the last ends at the
+/// mudline), 4 Gauss–Legendre points on each, as (z, weight, [z_low, z_high] of the weight's
+/// share of the interval), ascending. e^{kz} decays over 1/k, so an interval at depth ≈ its
+/// width Δ carries e^{−kΔ} of the surface's weight and Gauss–Legendre's relative error there is
+/// ≈ 5.6e-10 (kΔ)⁸: at most ≈ 3e-6 for any k, against ≈ (kh)²/12 per node spacing h of the
+/// trapezoid rule on a mesh (+2 % at the tower's frequency on OC3's 0.9 m nodes, several times
+/// too high at 4–6 rad/s). 36 points on 20 m of water, 52 on 50 m.
+pub fn depth_quadrature(depth_m: f64) -> Vec<(f64, f64, [f64; 2])> {
+    let mut out = Vec::new();
+    let (mut top, mut width) = (0.0f64, DEPTH_QUADRATURE_FIRST_M);
+    while top > -depth_m {
+        let bottom = (top - width).max(-depth_m);
+        if top - bottom <= 1e-12 * depth_m.max(1.0) {
+            break;
+        }
+        let (centre, half) = (0.5 * (top + bottom), 0.5 * (top - bottom));
+        let mut upper = top;
+        for (x, w) in GAUSS_LEGENDRE_4.iter().rev() {
+            let weight = w * half;
+            out.push((centre + x * half, weight, [upper - weight, upper]));
+            upper -= weight;
+        }
+        top = bottom;
+        width = (2.0 * width).min(DEPTH_QUADRATURE_LONGEST_M);
+    }
+    out.reverse();
+    out
+}
+
+/// The mode's value at height `z_m` above the base by the cubic through the 4 nodes around it
+/// (the nearest 4 at the ends): the mode shape between the element nodes, to O(h⁴).
+pub fn mode_shape_at(node_heights_m: &[f64], mode_shape: &[f64], z_m: f64) -> f64 {
+    let (x, y) = (node_heights_m, mode_shape);
+    let n = x.len().min(y.len());
+    if n < 4 {
+        let j = x[..n].partition_point(|h| *h <= z_m).clamp(1, n.max(2) - 1);
+        if n < 2 {
+            return y.first().copied().unwrap_or(0.0);
+        }
+        let t = (z_m - x[j - 1]) / (x[j] - x[j - 1]);
+        return y[j - 1] + t * (y[j] - y[j - 1]);
+    }
+    let j = x[..n].partition_point(|h| *h <= z_m).clamp(2, n - 2);
+    let nodes = j - 2..j + 2;
+    nodes
+        .clone()
+        .map(|a| {
+            let basis: f64 = nodes
+                .clone()
+                .filter(|b| *b != a)
+                .map(|b| (z_m - x[b]) / (x[a] - x[b]))
+                .product();
+            basis * y[a]
+        })
+        .sum()
+}
+
+/// The wet levels of a monopile for a mode given at a beam's nodes (heights above the
+/// mudline): the [`depth_quadrature`] of the water depth, the mode between the nodes by
+/// [`mode_shape_at`], the pile's Morison coefficients at every level.
 pub fn monopile_wet_levels(
     node_heights_m: &[f64],
     mode_shape: &[f64],
     water_depth_m: f64,
     morison: Morison,
 ) -> Vec<WetLevel> {
-    let z = node_heights_m;
-    let wet = |h: f64| h <= water_depth_m + 1e-9;
-    (0..z.len())
-        .filter(|&j| wet(z[j]))
-        .map(|j| {
-            let below = if j > 0 { 0.5 * (z[j] - z[j - 1]) } else { 0.0 };
-            let above = match z.get(j + 1) {
-                Some(next) if wet(*next) => 0.5 * (next - z[j]),
-                _ => 0.0,
-            };
-            WetLevel {
-                z_m: z[j] - water_depth_m,
-                length_m: below + above,
-                mode_shape: mode_shape[j],
-                morison,
-            }
+    depth_quadrature(water_depth_m)
+        .into_iter()
+        .map(|(z, weight, span)| WetLevel {
+            z_m: z,
+            length_m: weight,
+            span_m: span,
+            mode_shape: mode_shape_at(node_heights_m, mode_shape, water_depth_m + z),
+            morison,
         })
         .collect()
 }
@@ -218,9 +286,11 @@ pub fn monopile_splash_levels(
         return Vec::new();
     }
     let in_zone = |h: f64| h > water_depth_m + 1e-9 && h <= water_depth_m + top_m + 1e-9;
+    let first = 0.5 * (z[swl] - z[swl - 1]).min(2.0 * top_m);
     let mut out = vec![WetLevel {
         z_m: 0.0,
-        length_m: 0.5 * (z[swl] - z[swl - 1]).min(2.0 * top_m),
+        length_m: first,
+        span_m: [0.0, first],
         mode_shape: mode_shape[swl - 1],
         morison,
     }];
@@ -233,9 +303,11 @@ pub fn monopile_splash_levels(
             Some(next) if in_zone(*next) => 0.5 * (next - z[j]),
             _ => 0.0,
         };
+        let zj = z[j] - water_depth_m;
         out.push(WetLevel {
-            z_m: z[j] - water_depth_m,
+            z_m: zj,
             length_m: below + above,
+            span_m: [zj - below, zj + above],
             mode_shape: mode_shape[j],
             morison,
         });
@@ -243,18 +315,9 @@ pub fn monopile_splash_levels(
     out
 }
 
-/// [z_low, z_high] of contiguous ascending levels: the upper share half the gap to the next
-/// level (none for the last), the lower share the rest of the level's length.
+/// [z_low, z_high] of each level.
 fn intervals(levels: &[WetLevel]) -> Vec<(f64, f64)> {
-    (0..levels.len())
-        .map(|j| {
-            let above = levels.get(j + 1).map_or(0.0, |n| {
-                (0.5 * (n.z_m - levels[j].z_m)).min(levels[j].length_m)
-            });
-            let below = levels[j].length_m - above;
-            (levels[j].z_m - below, levels[j].z_m + above)
-        })
-        .collect()
+    levels.iter().map(|l| (l.span_m[0], l.span_m[1])).collect()
 }
 
 impl ModalWaveForce {

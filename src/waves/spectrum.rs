@@ -139,6 +139,21 @@ impl SeaState {
         (0.4 * wp, 12.0 * wp)
     }
 
+    /// The elevation variance outside [`SeaState::band_rad_per_s`] (below it and the tail
+    /// beyond it, by quadrature), m²: what every route leaves out.
+    pub fn variance_outside_band_m2(&self) -> f64 {
+        let (lo, hi) = self.band_rad_per_s();
+        let config = QuadratureConfig {
+            relative_tolerance: 1e-10,
+            ..QuadratureConfig::default()
+        };
+        let part = |points: &[f64], upper| {
+            integrate(|w| self.psd_per_rad_per_s(w), points, upper, config)
+                .map_or(f64::NAN, |i| i.value)
+        };
+        part(&[0.0, 0.5 * lo, lo], Upper::AtLastBreakpoint) + part(&[hi, 2.0 * hi], Upper::Infinity)
+    }
+
     /// Peak wavelength λ_p = 2π/k(ω_p) at depth `depth_m`.
     pub fn peak_wavelength_m(&self, depth_m: f64) -> f64 {
         2.0 * PI / wave_number_rad_per_m(self.peak_rad_per_s(), depth_m)

@@ -260,6 +260,9 @@ fn the_pde_route_agrees_with_the_analytic_route_and_the_nonlinear_monte_carlo() 
         pde["combined"]["std_m"]
     );
     assert_eq!(pde["grid"]["cells"]["wind"], 1);
+    // Waves alone: the block says so, and its `waves` is the density's (the same as combined).
+    assert_eq!(pde["loads"], "waves");
+    assert_eq!(pde["waves"], pde["combined"]);
     assert!(f(&pde["force_states"]["waves"]["response_variance_ratio"]) - 1.0 < 1e-9);
     let quadratic =
         offshore(json!({"load": sea, "options": {"route": "pde", "drag_coefficient": 2}})).unwrap();
@@ -319,6 +322,9 @@ fn wind_and_waves_together_on_the_pde_route() {
     let states = &r["pde"]["force_states"];
     assert!(f(&states["wind"]["phi"]) > 0.9 && f(&states["wind"]["phi"]) < 1.0);
     assert_eq!(r["pde"]["grid"]["state_cells"], 31 * 31 * 21 * 21);
+    // With wind the density is joint: no waves-only part.
+    assert_eq!(r["pde"]["loads"], "wind and waves");
+    assert!(r["pde"].get("waves").is_none());
     assert!(f(&r["pde"]["grid"]["force_state_probability_on_grid"]) > 1.0 - 1e-6);
 }
 

@@ -707,3 +707,54 @@ fn the_offshore_monte_carlo_reports_its_realisations_and_stops_when_dismissed() 
         reports.iter().take(6).collect::<Vec<_>>()
     );
 }
+
+/// What an offshore result states about its numerics: the elements used beside those requested
+/// (the mesh puts nodes on the mudline, the still water level and the transition piece: 120 →
+/// 113 on OC3), the mode's shape at the nodes, the wave load's levels, the band every route
+/// resolves and the variance it leaves out — for Pierson–Moskowitz exactly
+/// 1 − exp(−5/4·12⁻⁴) + exp(−5/4·0.4⁻⁴), its spectrum's cumulative distribution being
+/// exp(−5/4 (ω_p/ω)⁴) — and the waves' mean (0). And the top's σ no longer moves with the mesh:
+/// 120 and 400 elements within 2e-4 (measured 2e-5; the trapezoid rule on the nodes had it +1.2 %
+/// at 120, 0.1 % at 400).
+#[test]
+fn offshore_results_state_their_mesh_mode_levels_and_the_band_left_out() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let run = |extra: serde_json::Value| {
+        let mut inputs = json!({"load": {"waves": {"significant_wave_height_m": 4, "peak_period_s": 9,
+            "spectrum": "pierson-moskowitz"}}});
+        for (k, v) in extra.as_object().unwrap() {
+            inputs[k] = v.clone();
+        }
+        run_to_completion("offshore", &inputs, &Silent).unwrap()
+    };
+    let doc = run(json!({}));
+    let settings = &doc["settings"];
+    assert_eq!(settings["elements_requested"], 120);
+    assert_eq!(settings["elements"], 113);
+    assert_eq!(settings["wet_levels"], 36);
+    let heights = doc["mode"]["heights_m"].as_array().unwrap();
+    let shape = doc["mode"]["shape"].as_array().unwrap();
+    assert_eq!(heights.len(), 114);
+    assert_eq!(shape.len(), 114);
+    assert_eq!(shape[0], 0.0);
+    assert_eq!(shape[113], doc["mode"]["shape_top"]);
+    let sea = &doc["sea_state"];
+    let wp = 2.0 * PI / 9.0;
+    assert!((sea["band_rad_per_s"][0].as_f64().unwrap() / (0.4 * wp) - 1.0).abs() < 1e-12);
+    assert!((sea["band_rad_per_s"][1].as_f64().unwrap() / (12.0 * wp) - 1.0).abs() < 1e-12);
+    let want = -(-1.25 / 12f64.powi(4)).exp_m1() + (-1.25 / 0.4f64.powi(4)).exp();
+    let got = sea["elevation_variance_outside_band_fraction"]
+        .as_f64()
+        .unwrap();
+    assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
+    assert_eq!(doc["waves"]["mean_m"], 0.0);
+    let fine = run(json!({"options": {"elements": 400}}));
+    let (a, b) = (
+        doc["waves"]["std_m"].as_f64().unwrap(),
+        fine["waves"]["std_m"].as_f64().unwrap(),
+    );
+    eprintln!("σ 120 vs 400 elements {:+e}", a / b - 1.0);
+    assert!((a / b - 1.0).abs() < 2e-4, "{a} vs {b}");
+}

@@ -493,6 +493,7 @@ fn quadratic_drag_has_the_variance_the_linearisation_trades_away() {
     let level = WetLevel {
         z_m: -6.0,
         length_m: 1.0,
+        span_m: [-6.0, -5.0],
         mode_shape: 1.0,
         morison: drag_only,
     };
@@ -514,7 +515,11 @@ fn quadratic_drag_has_the_variance_the_linearisation_trades_away() {
     );
 
     // Wheeler: a level 0.5 m below the still water level is dry whenever η < −0.5 m.
-    let near = WetLevel { z_m: -0.5, ..level };
+    let near = WetLevel {
+        z_m: -0.5,
+        span_m: [-1.5, -0.5],
+        ..level
+    };
     let force = ModalWaveForce::new(sea, 30.0, vec![level, near]);
     let mut rng = ChaCha8Rng::seed_from_u64(77);
     let waves = RandomWaves::new(&mut rng, &sea, 0.25, 1 << 15);
@@ -524,15 +529,16 @@ fn quadratic_drag_has_the_variance_the_linearisation_trades_away() {
         let m3 = f.iter().map(|x| (x - mean).powi(3)).sum::<f64>() / f.len() as f64;
         m3 / m2.powf(1.5)
     };
-    // Measured: 1.60 stretched; unstretched −0.22 on this one record, whose sampling error
-    // (u|u| has heavy tails) is too wide for a sharper claim than this margin.
+    // Measured on this record (seed 77): 1.21 stretched, −0.22 unstretched. Over 12 records
+    // (seeds 77–88): stretched 1.30 ± 0.085 (one standard deviation), unstretched 0.00 ± 0.13
+    // (u|u| has heavy tails). Windows ≈ 4 standard deviations.
     let stretched = skewness(&force.nonlinear_series(&waves, true));
     let fixed = skewness(&force.nonlinear_series(&waves, false));
-    assert!(stretched > 0.5, "stretched drag force skewness {stretched}");
     assert!(
-        stretched > fixed + 1.0,
-        "stretching adds skewness: {stretched} vs {fixed}"
+        stretched > 0.95 && stretched < 1.65,
+        "stretched drag force skewness {stretched}"
     );
+    assert!(fixed.abs() < 0.5, "unstretched drag force skewness {fixed}");
 }
 
 /// The quadratic drag's exact second-order statistics (waves::loads::QuadraticDrag) on the OC3
@@ -605,11 +611,23 @@ fn the_quadratic_drag_statistics_match_its_time_series() {
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let (md, mr) = (mean(&var_d), mean(&var_res));
+    // The standard error of each mean from the 16 series' own spread.
+    let se = |v: &[f64], m: f64| {
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64 / v.len() as f64)
+            .sqrt()
+            / m
+    };
     eprintln!(
-        "Var D {md:e} vs {:e}; residual response {mr:e} vs {:e}",
-        drag.variance_n2, drag.residual_response_variance_m2
+        "Var D {:+e} (SE {:e}); residual response {:+e} (SE {:e})",
+        md / drag.variance_n2 - 1.0,
+        se(&var_d, md),
+        mr / drag.residual_response_variance_m2 - 1.0,
+        se(&var_res, mr)
     );
-    // Measured: −1.7 % and +0.15 %.
+    // Measured: −1.7 % (standard error 0.6 %) and +0.19 % (standard error 5.0 %: the response
+    // to the residual is a narrow-band process, 16 series of 55 min hold it no better). The
+    // tolerances are ≈ 5 and 2 standard errors; a tighter residual check needs ~25 times the
+    // series, a benchmark's budget, not a test's.
     assert!((md / drag.variance_n2 - 1.0).abs() < 0.03, "Var D");
     assert!(
         (mr / drag.residual_response_variance_m2 - 1.0).abs() < 0.1,
@@ -619,9 +637,12 @@ fn the_quadratic_drag_statistics_match_its_time_series() {
 
 /// Wheeler stretching with partial wetting and the crests on the pile above the still water
 /// level (OC3 levels of mode 1, 11 levels up to the transition at +10 m): in the linear limit
-/// (H_s 0.25 m) the stretched modal force's σ tends to the unstretched one (measured −0.47 %,
-/// the wet parts' midpoints against the nodes); at H_s 6 m the crests carry what the
-/// unstretched column cannot: +3.2 % against −11.9 % without them.
+/// (H_s 0.25 m) the stretched modal force's σ tends to the unstretched one (measured −0.057 %,
+/// the wet parts' midpoints against the depth quadrature's points; −0.47 % when the levels were
+/// the mesh's nodes); at H_s 6 m the crests carry what the unstretched column cannot: +4.2 %
+/// against −11.7 % without them. Over 12 records (seeds 0–11): −0.055 % ± 0.011 %, +4.21 % ±
+/// 0.37 %, −11.71 % ± 0.14 % (one standard deviation); windows ≈ 3–4 standard deviations
+/// around them (the linear limit's from its bias).
 #[test]
 fn wheeler_stretching_with_the_crests_tends_to_the_linear_column() {
     use stochtower::model::monopile::Monopile;
@@ -658,8 +679,121 @@ fn wheeler_stretching_with_the_crests_tends_to_the_linear_column() {
         )
     };
     let (small, _) = ratios(0.25);
-    assert!((small - 1.0).abs() < 0.01, "linear limit {small}");
+    assert!((small - 1.0).abs() < 1.5e-3, "linear limit {small}");
     let (with, without) = ratios(6.0);
-    assert!(with > 1.0 && with < 1.08, "with the crests {with}");
-    assert!(without < 0.93, "without {without}");
+    assert!(with > 1.03 && with < 1.055, "with the crests {with}");
+    assert!(without > 0.877 && without < 0.889, "without {without}");
+}
+
+/// The wave load's depth quadrature resolves e^{kz} independently of the beam's mesh: the
+/// inertia part of the modal force transfer Σ φ L ρC_M A ω H_u(z) (drag left out: its Borgman
+/// coefficient is itself a spectral integral per level) against Simpson's rule on 20 000
+/// intervals of the wet length, with the dispersion relation and cosh k(z+d)/sinh kd written out
+/// here and the 400-element mode between its nodes (0.27 m apart) by the cubic through 4.
+/// On the reference's own mode the quadrature agrees to 5e-6 at every ω up to 8 rad/s (measured
+/// 2e-7 at 2 rad/s, 1.5e-6 at 8: Gauss–Legendre's (kΔ)⁸ on the intervals a few metres down); on the
+/// 120-element mode to 1e-4 (measured −2.7e-5 at every ω alike: the two meshes' mode shapes,
+/// not the depth integral); the trapezoid rule on the 120-element nodes that the levels were before
+/// is off by +0.5 % at 2 rad/s and by tens of per cent at 6 rad/s (measured here, and asserted,
+/// so that the reference can tell).
+#[test]
+fn the_depth_quadrature_of_the_wave_load_is_independent_of_the_mesh() {
+    use stochtower::model::monopile::Monopile;
+    use stochtower::waves::loads::{
+        depth_quadrature, mode_shape_at, monopile_wet_levels, ModalWaveForce,
+    };
+
+    let oc3 = Monopile::oc3();
+    let beam = oc3.beam(20);
+    let depth = oc3.water_depth_m;
+    let pile = Morison {
+        density_kg_per_m3: 1025.0,
+        diameter_m: 6.0,
+        inertia_coefficient: 2.0,
+        drag_coefficient: 0.0,
+    };
+    let inertia = 1025.0 * 2.0 * PI * 9.0; // ρ C_M π D²/4 with D = 6 m
+    let fine_z = beam.node_heights_m(400);
+    let fine = &beam.modes(400, 1).unwrap()[0].shape;
+    // Linear interpolation would be off by h²/4z² of φ ∝ z² near the clamped base (4e-4 at
+    // 5 m): the cubic through 4 nodes (the library's, on the other mesh) is within 1e-6.
+    let phi = |h: f64| mode_shape_at(&fine_z, fine, h);
+    let k_of = |w: f64| {
+        let mut k = w * w / 9.80665;
+        for _ in 0..100 {
+            let f = 9.80665 * k * (k * depth).tanh() - w * w;
+            let df = 9.80665 * ((k * depth).tanh() + k * depth / (k * depth).cosh().powi(2));
+            k -= f / df;
+        }
+        k
+    };
+    let reference = |w: f64| {
+        let k = k_of(w);
+        let n = 20_000;
+        let h = depth / n as f64;
+        let g = |i: usize| {
+            let height = i as f64 * h; // above the mudline
+            phi(height) * inertia * w * w * (k * height).cosh() / (k * depth).sinh()
+        };
+        (0..=n)
+            .map(|i| {
+                let c = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                c * g(i)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0
+    };
+    let mode = &beam.modes(120, 1).unwrap()[0];
+    let z = beam.node_heights_m(120);
+    let levels = monopile_wet_levels(&z, &mode.shape, depth, pile);
+    assert_eq!(levels.len(), depth_quadrature(depth).len());
+    let force = ModalWaveForce::new(SeaState::jonswap(3.0, 8.0, 3.3), depth, levels);
+    let trapezoid = |w: f64| {
+        let k = k_of(w);
+        let wet: Vec<usize> = (0..z.len()).filter(|&j| z[j] <= depth + 1e-9).collect();
+        wet.iter()
+            .map(|&j| {
+                let below = if j > 0 { 0.5 * (z[j] - z[j - 1]) } else { 0.0 };
+                let above = if j + 1 < z.len() && z[j + 1] <= depth + 1e-9 {
+                    0.5 * (z[j + 1] - z[j])
+                } else {
+                    0.0
+                };
+                (below + above) * mode.shape[j] * inertia * w * w * (k * z[j]).cosh()
+                    / (k * depth).sinh()
+            })
+            .sum::<f64>()
+    };
+    let same_mesh = ModalWaveForce::new(
+        SeaState::jonswap(3.0, 8.0, 3.3),
+        depth,
+        monopile_wet_levels(&fine_z, fine, depth, pile),
+    );
+    let (mut worst, mut worst_same): (f64, f64) = (0.0, 0.0);
+    for w in [0.3, 0.6, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0] {
+        let want = reference(w);
+        let got = force.transfer(w).norm();
+        worst = worst.max((got / want - 1.0).abs());
+        let same = same_mesh.transfer(w).norm() / want - 1.0;
+        worst_same = worst_same.max(same.abs());
+        eprintln!(
+            "ω {w}: quadrature {same:+.2e} (400 elements), {:+.2e} (120), trapezoid on the 120 nodes {:+.2e}",
+            got / want - 1.0,
+            trapezoid(w) / want - 1.0
+        );
+    }
+    assert!(
+        worst_same < 5e-6,
+        "quadrature on the reference's mode: {worst_same:e}"
+    );
+    assert!(worst < 1e-4, "worst {worst:e}");
+    assert!(trapezoid(2.0) / reference(2.0) - 1.0 > 2e-3);
+    assert!(trapezoid(6.0) / reference(6.0) - 1.0 > 0.1);
 }

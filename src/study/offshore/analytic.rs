@@ -32,12 +32,19 @@ pub struct SeaStateBlock {
     pub steepness: f64,
     pub flow_std_at_still_water_level_m_per_s: f64,
     pub flow_std_at_mudline_m_per_s: f64,
+    /// [0.4 ω_p, 12 ω_p]: the band every route resolves.
+    pub band_rad_per_s: [f64; 2],
+    /// The share of H_s²/16 outside the band (left out of every route; ≈ 6e-5 for
+    /// Pierson–Moskowitz, the ω⁻⁵ tail).
+    pub elevation_variance_outside_band_fraction: f64,
 }
 
 /// The top displacement from the waves alone.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct WavesBlock {
     pub modal_force_std_n: f64,
+    /// 0: the linear (and the linearised) wave force has no mean.
+    pub mean_m: f64,
     pub std_m: f64,
 }
 
@@ -96,7 +103,13 @@ pub struct MorisonSettings {
 #[derive(Debug, Clone, Serialize)]
 pub struct CaseSettings {
     pub structure: BeamStructure,
+    /// The elements used: the mesh puts nodes on every station (the mudline, the still water
+    /// level, the transition piece), so it may differ from those requested.
     pub elements: usize,
+    pub elements_requested: usize,
+    /// The wave load's levels over the wet length and how they were placed.
+    pub wet_levels: usize,
+    pub depth_quadrature: &'static str,
     pub morison: MorisonSettings,
     pub superposition: &'static str,
     pub wind: Option<WindSettings>,
@@ -251,8 +264,8 @@ pub fn blocks(problem: &OffshoreProblem, case: &CaseAnalysis) -> Result<CaseBloc
     let total_var = wave_var + wind_var;
     let omega = 2.0 * std::f64::consts::PI * mode.frequency_hz;
     let spectra = spectra(&sea, force, (osc, omega), top, problem.wind.as_ref());
-    let wet_top = force.flow_std_m_per_s.last().copied().unwrap_or(f64::NAN);
-    let wet_bottom = force.flow_std_m_per_s.first().copied().unwrap_or(f64::NAN);
+    let wet_top = ModalWaveForce::flow_std_at_m_per_s(&sea, depth, 0.0);
+    let wet_bottom = ModalWaveForce::flow_std_at_m_per_s(&sea, depth, -depth);
     let morison = support.morison;
     Ok(CaseBlocks {
         mode: ModeBlock {
@@ -264,6 +277,8 @@ pub fn blocks(problem: &OffshoreProblem, case: &CaseAnalysis) -> Result<CaseBloc
             structural_damping_ratio: Some(support.structure.damping_ratio),
             hydrodynamic_damping_kg_per_s: Some(case.hydrodynamic_damping_kg_per_s),
             shape_top: top,
+            heights_m: case.modal.heights_m.clone(),
+            shape: mode.shape.clone(),
         },
         sea_state: SeaStateBlock {
             significant_wave_height_m: sea.significant_wave_height_m,
@@ -276,9 +291,16 @@ pub fn blocks(problem: &OffshoreProblem, case: &CaseAnalysis) -> Result<CaseBloc
             steepness: sea.steepness(depth),
             flow_std_at_still_water_level_m_per_s: wet_top,
             flow_std_at_mudline_m_per_s: wet_bottom,
+            band_rad_per_s: {
+                let (lo, hi) = sea.band_rad_per_s();
+                [lo, hi]
+            },
+            elevation_variance_outside_band_fraction: sea.variance_outside_band_m2()
+                / sea.elevation_variance_m2(),
         },
         waves: WavesBlock {
             modal_force_std_n: force.variance_n2().sqrt(),
+            mean_m: 0.0,
             std_m: wave_var.sqrt(),
         },
         wind: case.wind.as_ref().map(|(w, m)| WindBlock {
@@ -302,6 +324,9 @@ pub fn blocks(problem: &OffshoreProblem, case: &CaseAnalysis) -> Result<CaseBloc
         settings: CaseSettings {
             structure: support.structure.clone(),
             elements: case.modal.heights_m.len() - 1,
+            elements_requested: support.elements,
+            wet_levels: case.modal.levels.len(),
+            depth_quadrature: super::problem::DEPTH_QUADRATURE,
             morison: MorisonSettings {
                 inertia_coefficient: morison.inertia_coefficient,
                 drag_coefficient: morison.drag_coefficient,

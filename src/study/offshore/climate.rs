@@ -124,7 +124,11 @@ pub struct ClimateMorison {
 #[derive(Debug, Clone, Serialize)]
 pub struct SeaClimateSettings {
     pub structure: BeamStructure,
+    /// The elements used (nodes on every station) and those requested.
     pub elements: usize,
+    pub elements_requested: usize,
+    pub wet_levels: usize,
+    pub depth_quadrature: &'static str,
     pub morison: ClimateMorison,
     pub sea_states: &'static str,
     pub wind: &'static str,
@@ -384,11 +388,16 @@ impl ClimateProblem {
                 structural_damping_ratio: None,
                 hydrodynamic_damping_kg_per_s: None,
                 shape_top: top,
+                heights_m: modal.heights_m.clone(),
+                shape: mode.shape.clone(),
             },
             ClimateBlock { cases, lifetime },
             SeaClimateSettings {
                 structure: self.support.structure.clone(),
-                elements: self.support.elements,
+                elements: modal.heights_m.len() - 1,
+                elements_requested: self.support.elements,
+                wet_levels: modal.levels.len(),
+                depth_quadrature: super::problem::DEPTH_QUADRATURE,
                 morison: ClimateMorison {
                     inertia_coefficient: morison.inertia_coefficient,
                     drag_coefficient: morison.drag_coefficient,

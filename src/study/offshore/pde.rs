@@ -118,6 +118,13 @@ pub struct DensitySettingsBlock {
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct PdeBlock {
     pub warnings: Vec<String>,
+    /// What the density holds: `"waves"` (no wind) or `"wind and waves"`.
+    pub loads: &'static str,
+    /// The top displacement by the waves alone: present when the case has no wind (then the
+    /// same as `combined`); with wind the 4-D density is joint and has no waves-only part.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub waves: Option<DensityMoments>,
+    /// The top displacement by every load of the case.
     pub combined: DensityMoments,
     pub pdf: TopPdf,
     pub force_states: ForceStates,
@@ -231,23 +238,30 @@ pub fn density(
         ));
     }
     let cells = p.cells_used(wind.is_some());
+    let combined = DensityMoments {
+        mean_m: mean,
+        std_m: std,
+        skewness,
+        excess_kurtosis: kurtosis,
+        quantiles_m: Quantiles {
+            p_0_00001: q(0.00001),
+            p_0_001: q(0.001),
+            p_0_5: q(0.5),
+            p_0_999: q(0.999),
+            p_0_99999: q(0.99999),
+        },
+        velocity_std_m_per_s: std_v,
+        linear_equivalent_std_m: top.abs() * plan.linear_cov[(0, 0)].sqrt(),
+    };
     Ok(PdeBlock {
         warnings,
-        combined: DensityMoments {
-            mean_m: mean,
-            std_m: std,
-            skewness,
-            excess_kurtosis: kurtosis,
-            quantiles_m: Quantiles {
-                p_0_00001: q(0.00001),
-                p_0_001: q(0.001),
-                p_0_5: q(0.5),
-                p_0_999: q(0.999),
-                p_0_99999: q(0.99999),
-            },
-            velocity_std_m_per_s: std_v,
-            linear_equivalent_std_m: top.abs() * plan.linear_cov[(0, 0)].sqrt(),
+        loads: if wind.is_some() {
+            "wind and waves"
+        } else {
+            "waves"
         },
+        waves: wind.is_none().then(|| combined.clone()),
+        combined,
         pdf: TopPdf {
             top_displacement_m: xs,
             density_per_m: density,

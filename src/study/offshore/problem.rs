@@ -121,7 +121,14 @@ pub struct ModeBlock {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hydrodynamic_damping_kg_per_s: Option<f64>,
     pub shape_top: f64,
+    /// The beam's nodes, m above the mudline.
+    pub heights_m: Vec<f64>,
+    /// The mode at the nodes (max |φ| = 1, that entry positive).
+    pub shape: Vec<f64>,
 }
+
+/// How the wave load is integrated over the wet length, as results state it.
+pub const DEPTH_QUADRATURE: &str = "Gauss-Legendre, 4 points on each interval below the still water level, the first 5 cm and doubling to at most 8 m (independent of the mesh); the mode between the nodes by the cubic through 4";
 
 impl Support {
     /// The monopile behind the beam.
@@ -246,14 +253,7 @@ impl OffshoreProblem {
             });
         }
         let depth = self.support.monopile()?.water_depth_m;
-        let wet = self
-            .support
-            .structure
-            .beam
-            .node_heights_m(self.support.elements)
-            .iter()
-            .filter(|z| **z <= depth + 1e-9)
-            .count();
+        let wet = crate::waves::loads::depth_quadrature(depth).len();
         let side_by_side = rayon::current_num_threads().min(m.realisations).max(1) as f64;
         let need =
             crate::waves::simulate::bytes_per_step(wet) as f64 * per_realisation * side_by_side;
