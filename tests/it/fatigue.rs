@@ -724,3 +724,128 @@ fn dirlik_and_tovo_benasciutti_match_flife_over_unimodal_and_bimodal_spectra() {
     }
     eprintln!("Dirlik and Tovo–Benasciutti against FLife: worst {worst:e}");
 }
+
+/// `fatigue::assess`, the layer every route's section fatigue goes through, on values written
+/// out here: the damage factor SCF × (t/25 mm)^0.2 above 25 mm (1 at or below it, and without
+/// the correction); the methods' names in order and their arithmetic (a·x + y where both are
+/// present, a·x on the first term, x/y); one-slope narrow-band damage, cycles, life and DEL in
+/// closed form (ν₀ (2√2 σ f)^m Γ(1 + m/2) / a, DEL^m′ = ν₀ (2√2 σ)^m′ Γ(1 + m′/2) without the
+/// factor); rainflow of a cycle list by hand, its range density normalised with the first bin
+/// half as wide.
+#[test]
+fn assessment_scales_records_and_names_every_method_as_written_out() {
+    use stochtower::fatigue::assess::{FatigueSettings, MethodValues, SectionFatigue};
+    let curve = SnCurve {
+        m1: 3.0,
+        log10_a1: 12.0,
+        m2: None,
+        log10_a2: None,
+        knee_cycles: 1e7,
+        cutoff_mpa: None,
+    };
+    let settings = FatigueSettings {
+        curve,
+        scf: 1.3,
+        thickness_exponent: Some(0.2),
+        wohler_exponent: 4.0,
+        reference_cycles: 1e7,
+    };
+    let thick = 1.3 * 2.4f64.powf(0.2);
+    assert!((settings.damage_factor(0.06) / thick - 1.0).abs() < 1e-14);
+    assert!((settings.damage_factor(0.02) - 1.3).abs() < 1e-14);
+    let plain = FatigueSettings {
+        thickness_exponent: None,
+        ..settings
+    };
+    assert!((plain.damage_factor(0.06) - 1.3).abs() < 1e-14);
+
+    let x = MethodValues {
+        narrow_band: Some(2.0),
+        dirlik: Some(3.0),
+        rainflow: Some(5.0),
+        ..MethodValues::default()
+    };
+    let y = MethodValues {
+        narrow_band: Some(10.0),
+        dirlik: Some(20.0),
+        tovo_benasciutti: Some(7.0),
+        ..MethodValues::default()
+    };
+    assert_eq!(
+        x.entries(),
+        vec![("narrow_band", 2.0), ("dirlik", 3.0), ("rainflow", 5.0)]
+    );
+    let sum = MethodValues::axpy(0.5, &x, &y, false);
+    assert_eq!(sum.entries(), vec![("narrow_band", 11.0), ("dirlik", 21.5)]);
+    let first = MethodValues::axpy(0.5, &x, &y, true);
+    assert_eq!(
+        first.entries(),
+        vec![("narrow_band", 1.0), ("dirlik", 1.5), ("rainflow", 2.5)]
+    );
+    let r = MethodValues::ratio(&x, &y);
+    assert_eq!(r.entries(), vec![("narrow_band", 0.2), ("dirlik", 0.15)]);
+    assert_eq!(
+        x.map(|v| (v > 2.5).then_some(v * 2.0)).entries(),
+        vec![("dirlik", 6.0), ("rainflow", 10.0)]
+    );
+
+    // A narrow band at 0.3 Hz, σ² = 400·√(2π)·2π·0.01 MPa².
+    let (omega, psd) = band(&[(0.3, 0.01, 400.0)]);
+    let m = Moments::of_psd(&omega, &psd);
+    let s = SectionFatigue::spectral(&m, &settings, 0.06, true);
+    let (sd, nu0) = (m.l0.sqrt(), m.zero_upcrossing_rate_hz());
+    let gamma_5_2 = 0.75 * PI.sqrt(); // Γ(1 + 3/2)
+    let damage_s = nu0 * (2.0 * 2f64.sqrt() * sd * thick).powi(3) * gamma_5_2 / 1e12;
+    let nb = |v: &MethodValues| v.narrow_band.unwrap();
+    assert!((nb(&s.damage_per_hour) / (3600.0 * damage_s) - 1.0).abs() < 1e-9);
+    assert!((nb(&s.cycles_per_hour) / (3600.0 * nu0) - 1.0).abs() < 1e-9);
+    assert!((nb(&s.life_years) * 3600.0 * damage_s * 8766.0 - 1.0).abs() < 1e-9);
+    let del = (nu0 * (2.0 * 2f64.sqrt() * sd).powi(4) * 2.0).powf(0.25); // Γ(3) = 2
+    assert!((nb(&s.del_mpa) / del - 1.0).abs() < 1e-9);
+    assert_eq!(s.irregularity_factor, Some(m.alpha2()));
+    let density = s.range_pdf.density.narrow_band.as_ref().unwrap();
+    let axis = &s.range_pdf.range_mpa;
+    let rayleigh = |r: f64| r / (4.0 * sd * sd) * (-r * r / (8.0 * sd * sd)).exp();
+    assert!((density[30] / rayleigh(axis[30]) - 1.0).abs() < 1e-9);
+
+    // Rainflow: two full cycles of 10 MPa, a half of 30 MPa and one of 1 MPa in 100 s.
+    let mut rf = SectionFatigue::new(None, 0.0, (0..=10).map(|k| 5.0 * k as f64).collect());
+    let cycles = [
+        Cycle {
+            range: 10.0,
+            mean: 0.0,
+            count: 1.0,
+        },
+        Cycle {
+            range: 10.0,
+            mean: 1.0,
+            count: 1.0,
+        },
+        Cycle {
+            range: 30.0,
+            mean: 0.0,
+            count: 0.5,
+        },
+        Cycle {
+            range: 1.0,
+            mean: 0.0,
+            count: 1.0,
+        },
+    ];
+    rf.add_rainflow(&cycles, 100.0, &settings, 0.06);
+    let per_hour = |d: f64| 3600.0 * d / 100.0;
+    let damage =
+        (2.0 * (10.0 * thick).powi(3) + 0.5 * (30.0 * thick).powi(3) + thick.powi(3)) / 1e12;
+    assert!((rf.damage_per_hour.rainflow.unwrap() / per_hour(damage) - 1.0).abs() < 1e-12);
+    assert!((rf.cycles_per_hour.rainflow.unwrap() / per_hour(3.5) - 1.0).abs() < 1e-12);
+    let del = ((2.0 * 1e4 + 0.5 * 30f64.powi(4) + 1.0) / 100.0).powf(0.25);
+    assert!((rf.del_mpa.rainflow.unwrap() / del - 1.0).abs() < 1e-12);
+    let d = rf.range_pdf.density.rainflow.unwrap();
+    // 2 of 3.5 cycles in the 5 MPa-wide bin at 10 MPa, 0.5 in the one at 30 MPa, 1 in the
+    // first, 2.5 MPa wide.
+    assert!((d[2] - 2.0 / 3.5 / 5.0).abs() < 1e-12);
+    assert!((d[6] - 0.5 / 3.5 / 5.0).abs() < 1e-12);
+    assert!((d[0] - 1.0 / 3.5 / 2.5).abs() < 1e-12);
+    assert_eq!(d[1], 0.0);
+    assert_eq!(rf.damage_per_hour.entries().len(), 1);
+}
