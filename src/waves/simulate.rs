@@ -28,7 +28,7 @@ pub struct TopWind {
 /// Bytes a realisation holds per time step at its peak with `wet_levels` levels (u, u̇ of every
 /// level and their stretched copies, forces, turbulence and records), for the memory budget.
 pub fn bytes_per_step(wet_levels: usize) -> u64 {
-    8 * (4 * wet_levels as u64 + 12)
+    8 * (4 * wet_levels as u64 + 13)
 }
 
 /// What to simulate.
@@ -53,12 +53,13 @@ pub struct Simulation {
 }
 
 /// Top displacement records of one realisation: waves alone, wind alone (empty without wind),
-/// both.
+/// both; and the top velocity under both.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Records {
     pub waves_m: Vec<f64>,
     pub wind_m: Vec<f64>,
     pub combined_m: Vec<f64>,
+    pub combined_velocity_m_per_s: Vec<f64>,
 }
 
 impl Simulation {
@@ -79,17 +80,19 @@ impl Simulation {
         check(observer)?;
         observer.report(0.6, "response");
         let top = self.top_shape;
-        let respond = |force: &[f64]| -> Vec<f64> {
+        let respond_both = |force: &[f64]| -> (Vec<f64>, Vec<f64>) {
             let r = zoh(
                 &self.oscillator,
                 self.time_step_s,
                 force,
                 self.transient_steps,
             );
-            r.displacement_m.iter().map(|eta| top * eta).collect()
+            let scale = |v: Vec<f64>| v.iter().map(|e| top * e).collect();
+            (scale(r.displacement_m), scale(r.velocity_m_per_s))
         };
-        let waves_m = respond(&wave_force);
-        let (wind_m, combined_m) = match &self.wind {
+        let respond = |force: &[f64]| respond_both(force).0;
+        let (waves_m, waves_velocity) = respond_both(&wave_force);
+        let (wind_m, (combined_m, combined_velocity_m_per_s)) = match &self.wind {
             Some(w) => {
                 let mut wind_rng = stream(self.seed, 2 * k as u64 + 1);
                 let v = kaimal_series(&mut wind_rng, &w.kaimal, self.time_step_s, n);
@@ -102,15 +105,16 @@ impl Simulation {
                     .zip(&wave_force)
                     .map(|(a, b)| a + b)
                     .collect();
-                (respond(&wind_force), respond(&total))
+                (respond(&wind_force), respond_both(&total))
             }
-            None => (Vec::new(), waves_m.clone()),
+            None => (Vec::new(), (waves_m.clone(), waves_velocity)),
         };
         check(observer)?;
         Ok(Records {
             waves_m,
             wind_m,
             combined_m,
+            combined_velocity_m_per_s,
         })
     }
 

@@ -263,7 +263,7 @@ fn the_pde_route_agrees_with_the_analytic_route_and_the_nonlinear_monte_carlo() 
     // Waves alone: the block says so, and its `waves` is the density's (the same as combined).
     assert_eq!(pde["loads"], "waves");
     assert_eq!(pde["waves"], pde["combined"]);
-    assert!(f(&pde["force_states"]["waves"]["response_variance_ratio"]) - 1.0 < 1e-9);
+    assert!((f(&pde["force_states"]["waves"]["response_variance_ratio"]) - 1.0).abs() < 1e-9);
     let quadratic =
         offshore(json!({"load": sea, "options": {"route": "pde", "drag_coefficient": 2}})).unwrap();
     let mc = offshore(
@@ -293,6 +293,20 @@ fn the_pde_route_agrees_with_the_analytic_route_and_the_nonlinear_monte_carlo() 
     }
     assert!(f(&quadratic["pde"]["force_states"]["waves"]["force_excess_kurtosis"]) > 0.1);
     assert!(f(&quadratic["pde"]["grid"]["frame_fraction"]) < 1e-3);
+    // What the force fit does not hold: the velocity's σ, the shape and the far tails, against
+    // the 32 h of Morison time series. Measured: velocity σ +1.5 % (the AR(1) force state holds
+    // the displacement's variance, not the velocity's; the records' sampling error is ≈ 0.4 %),
+    // excess kurtosis 0.004 against 0.042 (sampling error ≈ 0.035), the 10⁻⁵ and 1 − 10⁻⁵
+    // quantiles −1.5 % and +4.6 % (a dozen samples beyond each in 32 h).
+    let mc_all = &mc["monte_carlo"]["combined"];
+    let velocity = f(&p["velocity_std_m_per_s"]) / f(&mc_all["velocity_std_m_per_s"]) - 1.0;
+    assert!(velocity.abs() < 0.025, "velocity σ {velocity:+e}");
+    let kurtosis = f(&p["excess_kurtosis"]) - f(&m["excess_kurtosis"]);
+    assert!(kurtosis.abs() < 0.1, "excess kurtosis {kurtosis:+e}");
+    for q in ["0.00001", "0.99999"] {
+        let (a, b) = (f(&p["quantiles_m"][q]), f(&m["quantiles_m"][q]));
+        assert!((a / b - 1.0).abs() < 0.08, "quantile {q}: {a} vs {b}");
+    }
 }
 
 #[test]
@@ -322,6 +336,33 @@ fn wind_and_waves_together_on_the_pde_route() {
     let states = &r["pde"]["force_states"];
     assert!(f(&states["wind"]["phi"]) > 0.9 && f(&states["wind"]["phi"]) < 1.0);
     assert_eq!(r["pde"]["grid"]["state_cells"], 31 * 31 * 21 * 21);
+    let mc = offshore(
+        json!({"load": {"waves": {"significant_wave_height_m": 6, "peak_period_s": 10},
+            "wind": {"v_ref_m_per_s": 12}},
+        "options": {"route": "monte-carlo"},
+        "discretisation": {"realisations": 32, "duration_s": 3600, "seed": 5}}),
+    )
+    .unwrap();
+    // Against 32 h of Monte Carlo (quadratic drag, seed 5), what the fits do not hold: measured
+    // σ +0.03 % (fitted), velocity σ −0.74 %, skewness 0 against −0.010, excess kurtosis −0.001
+    // against −0.054, the 10⁻³ and 0.999 quantiles −0.05 σ and +0.14 σ. The wind's minutes-long
+    // correlation leaves the records ≈ 1 000 independent samples: the shape's sampling error is
+    // ≈ 0.08 (skewness), 0.14 (kurtosis), 0.15 σ (those quantiles); the tolerances follow.
+    let m = &mc["monte_carlo"]["combined"];
+    let velocity = f(&p["velocity_std_m_per_s"]) / f(&m["velocity_std_m_per_s"]) - 1.0;
+    assert!(velocity.abs() < 0.02, "velocity σ {velocity:+e}");
+    assert!(
+        (f(&p["skewness"]) - f(&m["skewness"])).abs() < 0.2,
+        "skewness"
+    );
+    assert!(
+        (f(&p["excess_kurtosis"]) - f(&m["excess_kurtosis"])).abs() < 0.35,
+        "kurtosis"
+    );
+    for q in ["0.001", "0.999"] {
+        let gap = (f(&p["quantiles_m"][q]) - f(&m["quantiles_m"][q])) / f(&m["std_m"]);
+        assert!(gap.abs() < 0.35, "quantile {q}: {gap:+e} σ");
+    }
     // With wind the density is joint: no waves-only part.
     assert_eq!(r["pde"]["loads"], "wind and waves");
     assert!(r["pde"].get("waves").is_none());

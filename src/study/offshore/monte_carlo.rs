@@ -54,6 +54,9 @@ pub struct RecordSummary {
     pub excess_kurtosis: f64,
     pub quantiles_m: Quantiles,
     pub samples: usize,
+    /// σ of the top velocity (the combined records only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub velocity_std_m_per_s: Option<f64>,
 }
 
 /// How the records were made.
@@ -119,13 +122,25 @@ pub fn simulate(
             excess_kurtosis: mo.kurtosis,
             quantiles_m: Quantiles::of(&q),
             samples: records.iter().map(|r| pick(r).len()).sum::<usize>(),
+            velocity_std_m_per_s: None,
         }
     };
     Ok(MonteCarloBlock {
         warnings: Vec::new(),
         waves: block(|r| &r.waves_m),
         wind: wind.is_some().then(|| block(|r| &r.wind_m)),
-        combined: block(|r| &r.combined_m),
+        combined: RecordSummary {
+            velocity_std_m_per_s: Some(
+                crate::montecarlo::estimators::moments(
+                    &records
+                        .iter()
+                        .flat_map(|r| r.combined_velocity_m_per_s.iter().copied())
+                        .collect::<Vec<f64>>(),
+                )
+                .std,
+            ),
+            ..block(|r| &r.combined_m)
+        },
         settings: SimulationSettings {
             time_step_s: dt,
             duration_s: m.duration_s,
