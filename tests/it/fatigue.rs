@@ -715,8 +715,9 @@ fn dirlik_and_tovo_benasciutti_match_flife_over_unimodal_and_bimodal_spectra() {
                 let ours = damage_rate(method, &moments, &curve, 1.0);
                 let error = (ours / flife - 1.0).abs();
                 worst = worst.max(error);
+                // Measured 2.3e-11 at worst (the quadratures' agreement).
                 assert!(
-                    error < 1e-3,
+                    error < 1e-9,
                     "{name}, k {k}, {method:?}: {ours:e} against FLife {flife:e}"
                 );
             }
