@@ -6,7 +6,7 @@
 //!   details shared by the CLI and the service; [`finite`]: where a document holds a non-finite
 //!   number; [`config`], [`dashboard`]: the service's
 //!   configuration and embedded assets;
-//! - [`pde`], [`montecarlo`], [`waves`], [`fatigue`]: the engines, on the model;
+//! - [`pde`], [`montecarlo`], [`waves`], [`fatigue`], [`rotor`]: the engines, on the model;
 //! - [`study`]: typed problem → engines → typed outcome, each study's needs stated before it
 //!   runs; [`study::load`] is the one load model every route reads;
 //! - [`processes`]: one thin adapter per process: typed inputs, validation by pointer, the
@@ -26,6 +26,7 @@ pub mod model;
 pub mod observe;
 pub mod problem;
 pub mod processes;
+pub mod rotor;
 pub mod server;
 pub mod study;
 

@@ -18,11 +18,19 @@ const BIN: &str = "<bin>";
 /// What each top-level module may import besides itself. The engines may use each other as long
 /// as no cycle forms (checked separately).
 fn allowed(layer: &str) -> Option<&'static [&'static str]> {
-    const ENGINES: &[&str] = &["model", "observe", "pde", "montecarlo", "waves", "fatigue"];
+    const ENGINES: &[&str] = &[
+        "model",
+        "observe",
+        "pde",
+        "montecarlo",
+        "waves",
+        "fatigue",
+        "rotor",
+    ];
     Some(match layer {
         "model" | "observe" | "problem" | "finite" | "config" | "dashboard" => &[],
-        "pde" | "montecarlo" | "waves" | "fatigue" => ENGINES,
-        "study" => &["model", "observe", "pde", "montecarlo", "waves", "fatigue"],
+        "pde" | "montecarlo" | "waves" | "fatigue" | "rotor" => ENGINES,
+        "study" => ENGINES,
         "processes" => &[
             "model",
             "observe",
@@ -30,6 +38,7 @@ fn allowed(layer: &str) -> Option<&'static [&'static str]> {
             "montecarlo",
             "waves",
             "fatigue",
+            "rotor",
             "study",
             "problem",
             "finite",

@@ -1,0 +1,16 @@
+//! The rotor engine: a rotor's geometry and airfoil polars, steady blade-element momentum (BEM)
+//! theory with Prandtl's tip and hub losses, Buhl's high-induction correction and tangential
+//! induction (Ning's one-variable residual in the inflow angle, bracketed, so every station
+//! converges or is reported), precone and shaft tilt; thrust, torque, power and their
+//! coefficients at any (V, Ω, θ). The NREL 5-MW rotor is built in ([`nrel5mw`]).
+
+pub mod bem;
+pub mod error;
+pub mod geometry;
+pub mod nrel5mw;
+pub mod polar;
+
+pub use bem::{OperatingPoint, RotorLoads, StationLoads};
+pub use error::RotorError;
+pub use geometry::{Rotor, Station};
+pub use polar::Polar;
