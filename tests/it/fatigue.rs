@@ -806,6 +806,9 @@ fn assessment_scales_records_and_names_every_method_as_written_out() {
     assert_eq!(s.irregularity_factor, Some(m.alpha2()));
     let density = s.range_pdf.density.narrow_band.as_ref().unwrap();
     let axis = &s.range_pdf.range_mpa;
+    // The ranges' axis: 101 points from 0 to 10 σ.
+    assert_eq!(axis.len(), 101);
+    assert!((axis[100] / (10.0 * sd) - 1.0).abs() < 1e-12 && axis[0] == 0.0);
     let rayleigh = |r: f64| r / (4.0 * sd * sd) * (-r * r / (8.0 * sd * sd)).exp();
     assert!((density[30] / rayleigh(axis[30]) - 1.0).abs() < 1e-9);
 
@@ -849,4 +852,68 @@ fn assessment_scales_records_and_names_every_method_as_written_out() {
     assert!((d[0] - 1.0 / 3.5 / 2.5).abs() < 1e-12);
     assert_eq!(d[1], 0.0);
     assert_eq!(rf.damage_per_hour.entries().len(), 1);
+
+    // Level crossing through the assessment: Rice's rates of a response x (σ 0.08, ν₀ 0.34 Hz)
+    // at 250 MPa per unit, damage with the factor, the DEL without it, both in closed form
+    // (the rates' table holds them to 1.5e-4).
+    let (mean, std, nu0) = (0.2, 0.08, 0.34);
+    let (levels, rates) = rice_table(mean, std, nu0);
+    let table = stochtower::fatigue::level_crossing::CrossingRates {
+        levels: &levels,
+        rates_hz: &rates,
+    };
+    let mut lc = SectionFatigue::new(None, nu0, (0..=10).map(|k| 10.0 * k as f64).collect());
+    lc.add_level_crossing(&table, mean, 250.0, &settings, 0.06);
+    let sigma_s = 250.0 * std;
+    let want = nu0 * (2.0 * 2f64.sqrt() * sigma_s * thick).powi(3) * gamma_5_2 / 1e12;
+    let got = lc.damage_per_hour.level_crossing.unwrap() / 3600.0;
+    assert!((got / want - 1.0).abs() < 1.5e-4, "{got:e} vs {want:e}");
+    let del = (nu0 * (2.0 * 2f64.sqrt() * sigma_s).powi(4) * 2.0).powf(0.25);
+    assert!((lc.del_mpa.level_crossing.unwrap() / del - 1.0).abs() < 1.5e-4);
+    // ν⁺ at the mean, linear between levels 0.02σ apart about the peak: (h/σ)²/8 = 5e-5.
+    assert!((lc.cycles_per_hour.level_crossing.unwrap() / (3600.0 * nu0) - 1.0).abs() < 1e-4);
+
+    // No stress: no cycles, no damage and no life (not an infinite one) for every method.
+    let quiet = SectionFatigue::spectral(
+        &Moments {
+            l0: 0.0,
+            l1: 0.0,
+            l2: 0.0,
+            l4: 0.0,
+        },
+        &settings,
+        0.06,
+        false,
+    );
+    assert_eq!(
+        quiet.damage_per_hour.entries(),
+        vec![
+            ("narrow_band", 0.0),
+            ("dirlik", 0.0),
+            ("tovo_benasciutti", 0.0)
+        ]
+    );
+    assert!(quiet.life_years.entries().is_empty());
+}
+
+/// The tabulated crossing model's tail reads the last two *positive* rates (a table ending in
+/// zero rates extrapolates from before them), and two equal last rates give no tail (no
+/// decay to extrapolate) rather than a constant one.
+#[test]
+fn the_tabulated_tail_starts_from_the_last_positive_rates() {
+    use stochtower::fatigue::extremes::CrossingModel;
+    let table = CrossingModel::Tabulated {
+        levels: vec![0.0, 1.0, 2.0, 3.0, 4.0],
+        rates_hz: vec![1.0, 0.5, 0.25, 0.0, 0.0],
+    };
+    // Beyond 2 (the last positive), ν = 0.25 · (0.25/0.5)^(a − 2).
+    for a in [2.5, 3.0, 5.0] {
+        let want = 0.25 * 0.5f64.powf(a - 2.0);
+        assert!((table.rate_hz(a) / want - 1.0).abs() < 1e-12, "{a}");
+    }
+    let flat = CrossingModel::Tabulated {
+        levels: vec![0.0, 1.0, 2.0],
+        rates_hz: vec![1.0, 0.5, 0.5],
+    };
+    assert_eq!(flat.rate_hz(3.0), 0.0);
 }
