@@ -346,6 +346,17 @@ fn the_maximum_over_a_duration_follows_rice_poisson_and_davenport() {
         let a = lo + (i as f64 + 0.5) * h;
         expected += h * (1.0 - max_cdf(rate(a), t));
     }
+    // The library's mean maximum of the same Gaussian crossing model (its quadrature).
+    let model = stochtower::fatigue::extremes::CrossingModel::Gaussian {
+        mean,
+        std,
+        nu0_hz: nu0,
+    };
+    let library = model.expected_max(t);
+    assert!(
+        ((library - expected) / (expected - mean)).abs() < 1e-6,
+        "{library} vs {expected}"
+    );
     let davenport = davenport_expected_max(mean, std, nu0, t);
     // Davenport's formula is the first two terms of the asymptotic expansion in 1/√(2 ln ν₀T):
     // measured −0.71 % of the mean excursion here.
@@ -916,4 +927,22 @@ fn the_tabulated_tail_starts_from_the_last_positive_rates() {
         rates_hz: vec![1.0, 0.5, 0.5],
     };
     assert_eq!(flat.rate_hz(3.0), 0.0);
+}
+
+/// Block maxima by hand: records cut into whole blocks (a shorter tail dropped), the maxima's
+/// mean, and quantiles interpolated between order statistics.
+#[test]
+fn block_maxima_of_a_short_record_by_hand() {
+    use stochtower::fatigue::extremes::block_maxima;
+    let a = [1.0, 3.0, 2.0, 5.0, 4.0, 0.0, 7.0];
+    let b = [-1.0, -2.0, -3.0];
+    let d = block_maxima(&[&a, &b], 3, &[0.25, 1.0]).unwrap();
+    // Maxima 3, 5 (the 7 is a partial block) and −1, sorted −1, 3, 5.
+    assert_eq!(d.blocks, Some(3));
+    assert!((d.mean - 7.0 / 3.0).abs() < 1e-15);
+    assert_eq!(d.median, 3.0);
+    assert_eq!(d.quantiles[0].value, 1.0); // between −1 and 3, halfway
+    assert_eq!(d.quantiles[1].value, 5.0);
+    assert!(block_maxima(&[&b], 4, &[0.5]).is_none());
+    assert!(block_maxima(&[&a], 0, &[0.5]).is_none());
 }
