@@ -946,3 +946,69 @@ fn block_maxima_of_a_short_record_by_hand() {
     assert!(block_maxima(&[&b], 4, &[0.5]).is_none());
     assert!(block_maxima(&[&a], 0, &[0.5]).is_none());
 }
+
+/// `fatigue::lifetime`'s sums by hand: Σ p_k x_k over the methods every case has, damage over
+/// T · availability hours, the lifetime DEL (T · availability · Σ p_k DEL_k^m / N_eq)^(1/m);
+/// and the level-crossing range density on a two-point axis (the shortest it takes).
+#[test]
+fn lifetime_sums_by_hand() {
+    use stochtower::fatigue::assess::MethodValues;
+    use stochtower::fatigue::lifetime::{
+        damage_over_life, del_over_life, lifetime_damage, lifetime_del, weighted_sum,
+    };
+    let p = [0.25, 0.75];
+    let values = [
+        MethodValues {
+            narrow_band: Some(2.0),
+            dirlik: Some(4.0),
+            ..MethodValues::default()
+        },
+        MethodValues {
+            narrow_band: Some(6.0),
+            dirlik: Some(8.0),
+            rainflow: Some(1.0),
+            ..MethodValues::default()
+        },
+    ];
+    assert_eq!(
+        weighted_sum(&p, &values).entries(),
+        vec![("narrow_band", 5.0), ("dirlik", 7.0)]
+    );
+    let hours = 20.0 * 365.25 * 24.0 * 0.9;
+    let life = lifetime_damage(20.0, 0.9, &p, &values);
+    assert!((life.narrow_band.unwrap() / (5.0 * hours) - 1.0).abs() < 1e-14);
+    let one = damage_over_life(20.0, 0.9, &p, &[2.0, 6.0]);
+    assert!((one / (5.0 * hours) - 1.0).abs() < 1e-14);
+    let seconds = hours * 3600.0;
+    let del = del_over_life(20.0, 0.9, &p, &[16.0, 81.0], 4.0, 1e7);
+    let want = (seconds * (0.25 * 16.0 + 0.75 * 81.0) / 1e7).powf(0.25);
+    assert!((del / want - 1.0).abs() < 1e-14);
+    let dels = [
+        MethodValues {
+            dirlik: Some(2.0),
+            ..MethodValues::default()
+        },
+        MethodValues {
+            dirlik: Some(3.0),
+            ..MethodValues::default()
+        },
+    ];
+    let lifetime = lifetime_del(20.0, 0.9, &p, &dels, 4.0, 1e7);
+    assert!((lifetime.dirlik.unwrap() / want - 1.0).abs() < 1e-14);
+
+    // Range density on a two-point axis: Rice's rates, the first cell's density is positive.
+    use stochtower::fatigue::level_crossing::{range_density, CrossingRates};
+    let (levels, rates) = rice_table(0.0, 1.0, 0.3);
+    let table = CrossingRates {
+        levels: &levels,
+        rates_hz: &rates,
+    };
+    let d = range_density(&table, 0.0, 1.0, &[1.0, 2.0]);
+    // −G′(S)/G(0) by the central difference over S ± 0.5 (half the spacing), G(S) = e^{−S²/8}
+    // for ranges of 2 × amplitude; the table's linear rates hold it to 1e-3.
+    for (s, v) in [1.0f64, 2.0].iter().zip(&d) {
+        let (a, b) = (s - 0.5, s + 0.5);
+        let want = ((-a * a / 8.0).exp() - (-b * b / 8.0).exp()) / (b - a);
+        assert!((v / want - 1.0).abs() < 1e-3, "{s}: {v} vs {want}");
+    }
+}
