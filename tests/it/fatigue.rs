@@ -948,7 +948,8 @@ fn block_maxima_of_a_short_record_by_hand() {
 }
 
 /// `fatigue::lifetime`'s sums by hand: Σ p_k x_k over the methods every case has, damage over
-/// T · availability hours, the lifetime DEL (T · availability · Σ p_k DEL_k^m / N_eq)^(1/m);
+/// T · availability hours, the lifetime DEL (T · availability · Σ p_k DEL_k^m / N_eq)^(1/m),
+/// the long-term mixture of tabulated densities;
 /// and the level-crossing range density on a two-point axis (the shortest it takes).
 #[test]
 fn lifetime_sums_by_hand() {
@@ -995,6 +996,34 @@ fn lifetime_sums_by_hand() {
     ];
     let lifetime = lifetime_del(20.0, 0.9, &p, &dels, 4.0, 1e7);
     assert!((lifetime.dirlik.unwrap() / want - 1.0).abs() < 1e-14);
+
+    // The mixture Σ w f / Σ w of two tabulated densities on the span of both, by hand: a box
+    // of height 0.5 on [0, 2] (weight 1) and a ramp 0 → 1 on [1, 3] (weight 3), 5 points.
+    use stochtower::fatigue::lifetime::mixture_pdf;
+    let (x, f) = mixture_pdf(
+        &[
+            (1.0, &[0.0, 2.0], &[0.5, 0.5]),
+            (3.0, &[1.0, 3.0], &[0.0, 1.0]),
+        ],
+        5,
+    );
+    assert_eq!(x, vec![0.0, 0.75, 1.5, 2.25, 3.0]);
+    let want = [
+        0.5 / 4.0,
+        0.5 / 4.0,
+        (0.5 + 3.0 * 0.25) / 4.0,
+        3.0 * 0.625 / 4.0,
+        3.0 / 4.0,
+    ];
+    for (a, b) in f.iter().zip(want) {
+        assert!((a - b).abs() < 1e-15, "{f:?}");
+    }
+    assert!(mixture_pdf(&[(0.0, &[0.0, 1.0], &[1.0, 1.0])], 5)
+        .0
+        .is_empty());
+    assert!(mixture_pdf(&[(1.0, &[0.0, 1.0], &[1.0, 1.0])], 1)
+        .0
+        .is_empty());
 
     // Range density on a two-point axis: Rice's rates, the first cell's density is positive.
     use stochtower::fatigue::level_crossing::{range_density, CrossingRates};
