@@ -253,6 +253,8 @@ impl Rotor {
                 "the operating point must be finite".into(),
             ));
         }
+        // A rotor built by hand could hold an airfoil index out of range: refuse, never panic.
+        self.check()?;
         // CCBlade's conventions: precone positive downwind, tilt positive up.
         let (sc, cc) = (-self.precone_rad).sin_cos();
         let st = (-self.shaft_tilt_rad).sin();

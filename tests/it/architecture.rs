@@ -18,6 +18,7 @@ const BIN: &str = "<bin>";
 /// What each top-level module may import besides itself. The engines may use each other as long
 /// as no cycle forms (checked separately).
 fn allowed(layer: &str) -> Option<&'static [&'static str]> {
+    // The engines and the layers below them; a process adds the study tier and two leaves.
     const ENGINES: &[&str] = &[
         "model",
         "observe",
@@ -27,22 +28,22 @@ fn allowed(layer: &str) -> Option<&'static [&'static str]> {
         "fatigue",
         "rotor",
     ];
+    const PROCESSES: &[&str] = &[
+        "model",
+        "observe",
+        "pde",
+        "montecarlo",
+        "waves",
+        "fatigue",
+        "rotor",
+        "study",
+        "problem",
+        "finite",
+    ];
     Some(match layer {
         "model" | "observe" | "problem" | "finite" | "config" | "dashboard" => &[],
-        "pde" | "montecarlo" | "waves" | "fatigue" | "rotor" => ENGINES,
-        "study" => ENGINES,
-        "processes" => &[
-            "model",
-            "observe",
-            "pde",
-            "montecarlo",
-            "waves",
-            "fatigue",
-            "rotor",
-            "study",
-            "problem",
-            "finite",
-        ],
+        "pde" | "montecarlo" | "waves" | "fatigue" | "rotor" | "study" => ENGINES,
+        "processes" => PROCESSES,
         "jobs" => &["processes", "observe", "problem", "config", "model"],
         "http" => &[
             "jobs",

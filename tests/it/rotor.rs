@@ -138,3 +138,30 @@ fn bem_reproduces_the_cp_ct_table() {
     );
     assert!((best.power_coefficient / 0.4851 - 1.0).abs() < 0.01);
 }
+
+/// A rotor built with an airfoil index out of range, or a tip inside the hub, is refused with
+/// its station named, never a panic; the loads of a non-finite operating point likewise.
+#[test]
+fn a_bad_rotor_is_refused_not_a_panic() {
+    use stochtower::rotor::RotorError;
+    let op = OperatingPoint {
+        wind_m_per_s: 8.0,
+        rotor_speed_rad_per_s: 1.0,
+        pitch_rad: 0.0,
+        shear_exponent: 0.0,
+    };
+    let mut bad = nrel5mw::rotor().clone();
+    bad.stations[5].airfoil = 99;
+    match bad.loads(&op) {
+        Err(RotorError::Invalid(m)) => assert!(m.contains("station 6"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+    let mut inside = nrel5mw::rotor().clone();
+    inside.tip_radius_m = 1.0;
+    assert!(matches!(inside.loads(&op), Err(RotorError::Invalid(_))));
+    let nan = OperatingPoint {
+        wind_m_per_s: f64::NAN,
+        ..op
+    };
+    assert!(nrel5mw::rotor().loads(&nan).is_err());
+}
