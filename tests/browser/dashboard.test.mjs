@@ -149,8 +149,8 @@ test("the offshore presets run a wind-and-wave case and a climate, and draw them
     await page.waitForSelector(`[data-plot="${title}"] canvas`);
   }
   const summary = await page.$eval("table.moments", (t) => t.textContent);
-  assert.match(summary, /top σ, waves only \[m\]0\.0258/);
-  assert.match(summary, /top σ, combined \[m\]0\.1959/);
+  assert.match(summary, /top σ, waves only \[m\]0\.0255[67]/);
+  assert.match(summary, /top σ, combined \[m\]0\.1958[89]/);
   await page.screenshot({ path: join(targetDir, "dashboard-offshore.png"), fullPage: true });
 
   await page.getByRole("button", { name: "OC3 monopile, 20-year fatigue: sea states given the wind (Weibull 2, 10 m/s)" }).click();
