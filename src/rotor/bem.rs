@@ -67,6 +67,26 @@ pub struct RotorLoads {
     pub stations: Vec<StationLoads>,
 }
 
+/// The partial derivatives of thrust and torque at one operating point, each with the other two
+/// of (V, Ω, θ) held: by the implicit function theorem on each station's residual,
+/// dφ/dx = −(∂R/∂x)/(∂R/∂φ), and dL/dx = ∂L/∂x + ∂L/∂φ · dφ/dx for its forces L, the partials
+/// at fixed φ by central differences (no re-solve, so no solver tolerance in them).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Derivatives {
+    /// ∂T/∂V, N/(m/s).
+    pub thrust_per_wind_n_s_per_m: f64,
+    /// ∂T/∂Ω, N/(rad/s).
+    pub thrust_per_rotor_speed_n_s_per_rad: f64,
+    /// ∂T/∂θ, N/rad.
+    pub thrust_per_pitch_n_per_rad: f64,
+    /// ∂Q/∂V, N·m/(m/s).
+    pub torque_per_wind_n_s: f64,
+    /// ∂Q/∂Ω, N·m/(rad/s).
+    pub torque_per_rotor_speed_n_m_s_per_rad: f64,
+    /// ∂Q/∂θ, N·m/rad.
+    pub torque_per_pitch_n_m_per_rad: f64,
+}
+
 /// The flow at a station: axial (normal to the rotor plane) and tangential speeds.
 #[derive(Debug, Clone, Copy)]
 struct Inflow {
@@ -120,8 +140,14 @@ fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> At
     let ct = cl * s - cd * c;
     let f = loss(rotor, st.r_m, phi);
     let sigma = rotor.blades as f64 * st.chord_m / (2.0 * PI * st.r_m);
-    let k = sigma * cn / (4.0 * f * s * s);
-    let kp = sigma * ct / (4.0 * f * s * c);
+    // The induction's force coefficients: with or without the drag (AIDrag, TIDrag).
+    let (cn_i, ct_i) = if rotor.drag_in_induction {
+        (cn, ct)
+    } else {
+        (cl * c, cl * s)
+    };
+    let k = sigma * cn_i / (4.0 * f * s * s);
+    let kp = sigma * ct_i / (4.0 * f * s * c);
     let lambda = flow.vy / flow.vx;
     let (a, residual) = if phi > 0.0 {
         let a = if k <= 2.0 / 3.0 {
@@ -156,6 +182,54 @@ fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> At
     }
 }
 
+/// The residual and the forces per unit length (normal, tangential) at inflow angle φ.
+fn forces(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> [f64; 3] {
+    let s = at_phi(rotor, st, pitch, flow, phi);
+    let w2 = (flow.vx * (1.0 - s.a)).powi(2) + (flow.vy * (1.0 + s.ap)).powi(2);
+    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
+    [s.residual, s.cn * q, s.ct * q]
+}
+
+/// The total derivatives of a station's forces with respect to (V, Ω, θ): [dN/dV, dN/dΩ,
+/// dN/dθ, dT/dV, dT/dΩ, dT/dθ], `flow_at(V, Ω)` giving its inflow.
+fn station_derivatives(
+    rotor: &Rotor,
+    st: &Station,
+    op: &OperatingPoint,
+    phi: f64,
+    flow_at: &dyn Fn(f64, f64) -> Inflow,
+) -> [f64; 6] {
+    let (v, w, th) = (op.wind_m_per_s, op.rotor_speed_rad_per_s, op.pitch_rad);
+    let at = |v: f64, w: f64, th: f64, phi: f64| forces(rotor, st, th, flow_at(v, w), phi);
+    let central = |plus: [f64; 3], minus: [f64; 3], h: f64| {
+        [
+            (plus[0] - minus[0]) / (2.0 * h),
+            (plus[1] - minus[1]) / (2.0 * h),
+            (plus[2] - minus[2]) / (2.0 * h),
+        ]
+    };
+    let hp = 1e-6;
+    let d_phi = central(at(v, w, th, phi + hp), at(v, w, th, phi - hp), hp);
+    let hv = 1e-6 * v.abs().max(1.0);
+    let hw = 1e-6 * w.abs().max(0.1);
+    let ht = 1e-6;
+    let d_x = [
+        central(at(v + hv, w, th, phi), at(v - hv, w, th, phi), hv),
+        central(at(v, w + hw, th, phi), at(v, w - hw, th, phi), hw),
+        central(at(v, w, th + ht, phi), at(v, w, th - ht, phi), ht),
+    ];
+    let mut out = [0.0; 6];
+    if d_phi[0] == 0.0 || !d_phi[0].is_finite() {
+        return out;
+    }
+    for (k, dx) in d_x.iter().enumerate() {
+        let dphi_dx = -dx[0] / d_phi[0];
+        out[k] = dx[1] + d_phi[1] * dphi_dx;
+        out[3 + k] = dx[2] + d_phi[2] * dphi_dx;
+    }
+    out
+}
+
 /// Brent's method on [lo, hi] (a sign change there).
 fn brent(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64) -> Option<f64> {
     let mut convergency = roots::SimpleConvergency {
@@ -171,7 +245,7 @@ fn station(
     index: usize,
     op: &OperatingPoint,
     flow: Inflow,
-) -> Result<StationLoads, RotorError> {
+) -> Result<(StationLoads, Option<f64>), RotorError> {
     let st = &rotor.stations[index];
     let r = st.r_m;
     let zero = StationLoads {
@@ -181,10 +255,10 @@ fn station(
     };
     // No load where the loss factor vanishes (the hub and the tip) or with no flow.
     if r <= rotor.hub_radius_m + 1e-9 || r >= rotor.tip_radius_m - 1e-9 {
-        return Ok(zero);
+        return Ok((zero, None));
     }
     if flow.vx.abs() < 1e-12 || flow.vy.abs() < 1e-12 {
-        return Ok(zero);
+        return Ok((zero, None));
     }
     let g = |phi: f64| at_phi(rotor, st, op.pitch_rad, flow, phi).residual;
     let eps = 1e-6;
@@ -213,18 +287,21 @@ fn station(
     }
     let w2 = (flow.vx * (1.0 - s.a)).powi(2) + (flow.vy * (1.0 + s.ap)).powi(2);
     let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
-    Ok(StationLoads {
-        r_m: r,
-        axial_induction: s.a,
-        tangential_induction: s.ap,
-        inflow_angle_rad: phi,
-        angle_of_attack_rad: s.alpha,
-        lift_coefficient: s.cl,
-        drag_coefficient: s.cd,
-        loss_factor: s.f,
-        normal_n_per_m: s.cn * q,
-        tangential_n_per_m: s.ct * q,
-    })
+    Ok((
+        StationLoads {
+            r_m: r,
+            axial_induction: s.a,
+            tangential_induction: s.ap,
+            inflow_angle_rad: phi,
+            angle_of_attack_rad: s.alpha,
+            lift_coefficient: s.cl,
+            drag_coefficient: s.cd,
+            loss_factor: s.f,
+            normal_n_per_m: s.cn * q,
+            tangential_n_per_m: s.ct * q,
+        },
+        Some(phi),
+    ))
 }
 
 /// ∫ y dr by the trapezoid rule on the stations, zero load at the hub and the tip beyond them.
@@ -243,8 +320,25 @@ fn along_blade(rotor: &Rotor, values: &[f64]) -> f64 {
 }
 
 impl Rotor {
-    /// The steady loads at `op` (hub-height wind uniform over the rotor, no yaw).
+    /// The steady loads at `op` (no yaw; the wind sheared by `op.shear_exponent`).
     pub fn loads(&self, op: &OperatingPoint) -> Result<RotorLoads, RotorError> {
+        Ok(self.solve(op, false)?.0)
+    }
+
+    /// The steady loads at `op` and the partial derivatives of thrust and torque.
+    pub fn loads_and_derivatives(
+        &self,
+        op: &OperatingPoint,
+    ) -> Result<(RotorLoads, Derivatives), RotorError> {
+        let (loads, d) = self.solve(op, true)?;
+        Ok((loads, d.unwrap_or_default()))
+    }
+
+    fn solve(
+        &self,
+        op: &OperatingPoint,
+        derivatives: bool,
+    ) -> Result<(RotorLoads, Option<Derivatives>), RotorError> {
         if !(op.wind_m_per_s.is_finite()
             && op.rotor_speed_rad_per_s.is_finite()
             && op.pitch_rad.is_finite())
@@ -267,23 +361,52 @@ impl Rotor {
         let n = self.stations.len();
         let mut sum = vec![StationLoads::default(); n];
         let (mut thrust, mut torque) = (0.0, 0.0);
+        let mut dsum = [0.0; 6];
         for k in 0..sectors {
             let psi = 2.0 * PI * k as f64 / sectors as f64;
             let (sa, ca) = psi.sin_cos();
             let mut loads = Vec::with_capacity(n);
+            let mut dloads = vec![[0.0; 6]; n];
             for (j, s) in self.stations.iter().enumerate() {
                 // The station's height above the hub (CCBlade's windComponents, no yaw).
                 let (x_az, z_az) = (-s.r_m * sc, s.r_m * cc);
                 let above_hub = z_az * ca * ct - x_az * st;
-                let v = op.wind_m_per_s
-                    * (1.0 + above_hub / self.hub_height_m)
-                        .max(0.0)
-                        .powf(op.shear_exponent);
-                let flow = Inflow {
-                    vx: v * (st * ca * sc + ct * cc),
-                    vy: v * st * sa + op.rotor_speed_rad_per_s * s.r_m * cc,
+                let profile = (1.0 + above_hub / self.hub_height_m)
+                    .max(0.0)
+                    .powf(op.shear_exponent);
+                let flow_at = |wind: f64, omega: f64| {
+                    let v = wind * profile;
+                    Inflow {
+                        vx: v * (st * ca * sc + ct * cc),
+                        vy: v * st * sa + omega * s.r_m * cc,
+                    }
                 };
-                loads.push(station(self, j, op, flow)?);
+                let (l, phi) = station(
+                    self,
+                    j,
+                    op,
+                    flow_at(op.wind_m_per_s, op.rotor_speed_rad_per_s),
+                )?;
+                if let (true, Some(phi)) = (derivatives, phi) {
+                    dloads[j] = station_derivatives(self, s, op, phi, &flow_at);
+                }
+                loads.push(l);
+            }
+            if derivatives {
+                for (k, d) in dsum.iter_mut().enumerate() {
+                    let y: Vec<f64> = dloads
+                        .iter()
+                        .zip(&self.stations)
+                        .map(|(dl, s)| {
+                            if k < 3 {
+                                dl[k] * cc
+                            } else {
+                                dl[k] * s.r_m * cc
+                            }
+                        })
+                        .collect();
+                    *d += self.blades as f64 * along_blade(self, &y);
+                }
             }
             let np: Vec<f64> = loads.iter().map(|l| l.normal_n_per_m * cc).collect();
             let tq: Vec<f64> = loads
@@ -331,7 +454,16 @@ impl Rotor {
         } else {
             (0.0, 0.0)
         };
-        Ok(RotorLoads {
+        let d = dsum.map(|x| x / m);
+        let derivs = derivatives.then_some(Derivatives {
+            thrust_per_wind_n_s_per_m: d[0],
+            thrust_per_rotor_speed_n_s_per_rad: d[1],
+            thrust_per_pitch_n_per_rad: d[2],
+            torque_per_wind_n_s: d[3],
+            torque_per_rotor_speed_n_m_s_per_rad: d[4],
+            torque_per_pitch_n_m_per_rad: d[5],
+        });
+        let loads = RotorLoads {
             thrust_n: thrust,
             torque_n_m: torque,
             power_w: power,
@@ -343,6 +475,7 @@ impl Rotor {
                 f64::INFINITY
             },
             stations,
-        })
+        };
+        Ok((loads, derivs))
     }
 }

@@ -29,6 +29,9 @@ pub struct Rotor {
     pub hub_height_m: f64,
     pub stations: Vec<Station>,
     pub polars: Vec<Polar>,
+    /// Drag in the induction equations (AeroDyn's `AIDrag` and `TIDrag`; CCBlade's `usecd`).
+    /// The loads always carry the drag. Off in OpenFAST's NREL 5-MW model.
+    pub drag_in_induction: bool,
 }
 
 impl Rotor {

@@ -5,12 +5,14 @@
 //! coefficients at any (V, Ω, θ). The NREL 5-MW rotor is built in ([`nrel5mw`]).
 
 pub mod bem;
+pub mod controller;
 pub mod error;
 pub mod geometry;
 pub mod nrel5mw;
 pub mod polar;
 
-pub use bem::{OperatingPoint, RotorLoads, StationLoads};
+pub use bem::{Derivatives, OperatingPoint, RotorLoads, StationLoads};
+pub use controller::{Controller, Drivetrain, Region, SteadyState, Turbine};
 pub use error::RotorError;
 pub use geometry::{Rotor, Station};
 pub use polar::Polar;

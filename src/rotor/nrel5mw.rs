@@ -7,6 +7,7 @@ use std::sync::OnceLock;
 
 use serde::Deserialize;
 
+use super::controller::{Controller, Drivetrain, Turbine};
 use super::geometry::{Rotor, Station};
 use super::polar::Polar;
 
@@ -17,6 +18,23 @@ struct File {
     rotor: RotorBlock,
     blade: BladeBlock,
     airfoils: Vec<AirfoilBlock>,
+    masses: Masses,
+    drivetrain: DrivetrainBlock,
+    controller: std::collections::BTreeMap<String, f64>,
+}
+
+#[derive(Deserialize)]
+struct Masses {
+    hub_inertia_kgm2: f64,
+    rotor_inertia_elastodyn_summary_kgm2: f64,
+}
+
+#[derive(Deserialize)]
+struct DrivetrainBlock {
+    gearbox_ratio: f64,
+    gearbox_efficiency_pct: f64,
+    generator_inertia_hss_kgm2: f64,
+    generator_efficiency_pct: f64,
 }
 
 #[derive(Deserialize)]
@@ -45,8 +63,12 @@ struct AirfoilBlock {
     cd: Vec<f64>,
 }
 
+fn file() -> File {
+    serde_json::from_str(ROTOR_JSON).expect("the built-in rotor parses")
+}
+
 fn build() -> Rotor {
-    let f: File = serde_json::from_str(ROTOR_JSON).expect("the built-in rotor parses");
+    let f = file();
     let b = &f.blade;
     Rotor {
         blades: f.rotor.blades,
@@ -68,6 +90,8 @@ fn build() -> Rotor {
             .iter()
             .map(|a| Polar::new(&a.name, &a.alpha_deg, &a.cl, &a.cd).expect("built-in polar"))
             .collect(),
+        // As the model's AeroDyn file: AIDrag and TIDrag False.
+        drag_in_induction: false,
     }
 }
 
@@ -75,4 +99,45 @@ fn build() -> Rotor {
 pub fn rotor() -> &'static Rotor {
     static ROTOR: OnceLock<Rotor> = OnceLock::new();
     ROTOR.get_or_init(build)
+}
+
+fn build_turbine() -> Turbine {
+    let f = file();
+    let k = |name: &str| f.controller[name];
+    Turbine {
+        rotor: rotor().clone(),
+        drivetrain: Drivetrain {
+            gearbox_ratio: f.drivetrain.gearbox_ratio,
+            gearbox_efficiency: f.drivetrain.gearbox_efficiency_pct / 100.0,
+            generator_efficiency: f.drivetrain.generator_efficiency_pct / 100.0,
+            generator_inertia_kg_m2: f.drivetrain.generator_inertia_hss_kgm2,
+            hub_inertia_kg_m2: f.masses.hub_inertia_kgm2,
+            rotor_inertia_kg_m2: f.masses.rotor_inertia_elastodyn_summary_kgm2,
+        },
+        controller: Controller {
+            corner_frequency_rad_per_s: k("CornerFreq"),
+            pitch_kp_s: k("PC_KP"),
+            pitch_ki: k("PC_KI"),
+            pitch_kk_rad: k("PC_KK"),
+            pitch_min_rad: k("PC_MinPit"),
+            pitch_max_rad: k("PC_MaxPit"),
+            pitch_max_rate_rad_per_s: k("PC_MaxRat"),
+            pitch_reference_speed_rad_per_s: k("PC_RefSpd"),
+            cut_in_speed_rad_per_s: k("VS_CtInSp"),
+            region2_start_rad_per_s: k("VS_Rgn2Sp"),
+            region2_gain: k("VS_Rgn2K"),
+            rated_speed_rad_per_s: k("VS_RtGnSp"),
+            rated_power_w: k("VS_RtPwr"),
+            slip_pct: k("VS_SlPc"),
+            max_torque_n_m: k("VS_MaxTq"),
+            region3_min_pitch_rad: k("VS_Rgn3MP"),
+        },
+    }
+}
+
+/// The built-in NREL 5-MW turbine: the rotor, its drivetrain (gearbox 97:1, generator 94.4 %)
+/// and the baseline controller.
+pub fn turbine() -> &'static Turbine {
+    static TURBINE: OnceLock<Turbine> = OnceLock::new();
+    TURBINE.get_or_init(build_turbine)
 }

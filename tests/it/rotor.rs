@@ -2,7 +2,7 @@
 //! 5-MW turbine (tests/data/nrel5mw_operating_points.json, welib's stepped-wind runs).
 
 use serde_json::Value;
-use stochtower::rotor::{nrel5mw, OperatingPoint};
+use stochtower::rotor::{nrel5mw, OperatingPoint, Region};
 
 fn operating_points() -> Value {
     let path = concat!(
@@ -69,12 +69,13 @@ fn bem_at_openfasts_rigid_operating_points_gives_its_thrust_and_torque() {
         worst_q = worst_q.max(dq.abs());
     }
     eprintln!("worst thrust {worst_t:.4}, torque {worst_q:.4}");
-    // Measured with the hub-height wind uniform over the rotor: thrust +3 … +10 %, torque +2 …
-    // +12 % (worst at 4 m/s). Not yet the issue's 3 %: OpenFAST's rotor-averaged wind is 0.992
-    // of the hub's (RtTSR against Ω R / V: shear or the tower's potential flow in that run), and
-    // with it folded in ~4 % remains. Pinned here as measured so that a change shows.
+    // Measured (the run's wind is uniform, no shear): thrust +4.7 … +10.6 %, torque +2.4 …
+    // +11.4 % (worst at 4 m/s). Not yet the issue's 3 %. OpenFAST's rotor-averaged wind is 0.992
+    // of the hub's (RtTSR against Ω R / V: the 5° tilt's cos 5° = 0.996 and the tower's
+    // potential flow); what remains is AeroDyn's model in that run against steady BEM (see the
+    // steady-state test). Pinned here as measured so that a change shows.
     assert!(
-        worst_t < 0.105 && worst_q < 0.125,
+        worst_t < 0.11 && worst_q < 0.12,
         "thrust {worst_t}, torque {worst_q}"
     );
 }
@@ -82,8 +83,8 @@ fn bem_at_openfasts_rigid_operating_points_gives_its_thrust_and_torque() {
 /// BEM against the NREL 5-MW Cp/Ct table (60 tip-speed ratios × 80 pitch angles; welib's copy,
 /// which does not say what computed it), every other point of both axes where the table's Cp >
 /// 0.2 and the pitch is at or above the controller's minimum (0°): measured 100 points, Cp within
-/// 2.5 % (the issue's aim 3 %), Ct within 3.4 % (aim 2 %: not met yet, at TSR 9.75 and pitch
-/// 6.4°, a lightly loaded rotor); at the table's optimum (TSR 7.524, pitch −0.443°) Cp 0.4821
+/// 1.45 % (the issue's aim 3 %), Ct within 3.55 % (aim 2 %: not met yet, at TSR 9.75 and pitch
+/// 6.4°, a lightly loaded rotor), drag left out of the inductions as in AeroDyn's file; at the table's optimum (TSR 7.524, pitch −0.443°) Cp 0.4821
 /// against 0.4851. Below 0° pitch at high TSR (a ≈ 0.9, the turbulent-wake state) Cp departs by up
 /// to 16 % while Ct stays within 0.5 %: the two tools' high-induction models differ there.
 #[test]
@@ -133,7 +134,7 @@ fn bem_reproduces_the_cp_ct_table() {
     );
     assert_eq!(n, 100);
     assert!(
-        worst_cp < 0.03 && worst_ct < 0.04,
+        worst_cp < 0.02 && worst_ct < 0.04,
         "Cp {worst_cp}, Ct {worst_ct}"
     );
     assert!((best.power_coefficient / 0.4851 - 1.0).abs() < 0.01);
@@ -164,4 +165,231 @@ fn a_bad_rotor_is_refused_not_a_panic() {
         ..op
     };
     assert!(nrel5mw::rotor().loads(&nan).is_err());
+}
+
+/// The controlled steady state against OpenFAST's rigid turbine (welib's stepped-wind run with
+/// DISCON), 2 to 25 m/s every 0.5 m/s: rotor speed, pitch, aerodynamic thrust and power,
+/// generator power.
+#[test]
+fn the_steady_state_follows_openfasts_rigid_turbine() {
+    let data = operating_points();
+    let rigid = &data["openfast_steady_state"]["rigid"];
+    let cols: Vec<String> = rigid["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap().to_string())
+        .collect();
+    let col = |name: &str| cols.iter().position(|c| c == name).unwrap();
+    let turbine = nrel5mw::turbine();
+    turbine.check().unwrap();
+    let (mut w_rpm, mut w_pitch, mut w_t, mut w_p, mut w_g): (f64, f64, f64, f64, f64) =
+        (0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut w_pitch3, mut w_g3): (f64, f64) = (0.0, 0.0);
+    for row in rigid["rows"].as_array().unwrap() {
+        let r: Vec<f64> = row
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let v = r[col("WS")];
+        if (v * 2.0).fract() != 0.0 {
+            continue;
+        }
+        let s = turbine.steady_state(v, 0.0).unwrap();
+        let rpm = s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI;
+        let d_rpm = rpm / r[col("RotSpeed")] - 1.0;
+        let d_pitch = s.pitch_rad.to_degrees() - r[col("BldPitch")];
+        let d_t = s.loads.thrust_n / (1e3 * r[col("RtAeroFxh")]) - 1.0;
+        let p_of = r[col("RtAeroMxh")] * 1e3 * r[col("RotSpeed")] * std::f64::consts::PI / 30.0;
+        let d_p = s.loads.power_w / p_of - 1.0;
+        let g_of = 1e3 * r[col("GenPower")];
+        let d_g = if g_of > 1e4 {
+            s.generator_power_w / g_of - 1.0
+        } else {
+            0.0
+        };
+        eprintln!(
+            "V {v:5}: region {:3} rpm {rpm:7.4} ({d_rpm:+.4}) pitch {:6.3}° ({d_pitch:+.3}) thrust {d_t:+.4} power {d_p:+.4} gen {d_g:+.4}",
+            s.region.name(),
+            s.pitch_rad.to_degrees()
+        );
+        if v >= 4.0 {
+            w_rpm = w_rpm.max(d_rpm.abs());
+            w_pitch = w_pitch.max(d_pitch.abs());
+            w_t = w_t.max(d_t.abs());
+            w_p = w_p.max(d_p.abs());
+            w_g = w_g.max(d_g.abs());
+        }
+        if v >= 13.0 {
+            w_pitch3 = w_pitch3.max(d_pitch.abs());
+            w_g3 = w_g3.max(d_g.abs());
+        }
+    }
+    eprintln!("worst 4-25 m/s: rpm {w_rpm:.4} pitch {w_pitch:.3}° thrust {w_t:.4} power {w_p:.4} gen {w_g:.4} (above rated: pitch {w_pitch3:.3}°, gen {w_g3:.2e})");
+    // Measured (issue 22's targets in brackets, not yet met below rated): rotor speed 1.83 %
+    // (1 %), worst in region 2; pitch 1.27° at 11.5 m/s where OpenFAST has just begun to pitch
+    // (0.37°), 0.50° from 13 m/s (0.5°); thrust 6.7 % (3 %); aerodynamic power 10.9 % at 4 m/s,
+    // +0.58 % in region 3 (3 %); generator power 10.7 % at 4 m/s (3 %) and exact in region 3
+    // (5 MW there by the torque law). Every difference below rated has one sign: this BEM
+    // (as the Cp/Ct table's tool) gives ~5 % more torque and thrust at OpenFAST's own speed and
+    // pitch than AeroDyn in that run (unsteady airfoil aerodynamics, dynamic BEM, Pitt/Peters
+    // skew and the tower's potential flow on, `AIDrag`/`TIDrag` off, DT 0.1 s).
+    assert!(w_rpm < 0.02, "rotor speed {w_rpm}");
+    assert!(
+        w_pitch < 1.3 && w_pitch3 < 0.5,
+        "pitch {w_pitch}, {w_pitch3} from 13 m/s"
+    );
+    assert!(w_t < 0.07, "thrust {w_t}");
+    assert!(w_p < 0.11, "aerodynamic power {w_p}");
+    assert!(
+        w_g < 0.11 && w_g3 < 1e-4,
+        "generator power {w_g}, {w_g3} above rated"
+    );
+}
+
+/// The six partial derivatives (implicit function theorem on each station's residual) against
+/// central differences of the whole BEM solve, below rated, near rated and pitched above it.
+#[test]
+fn the_partial_derivatives_match_central_differences_of_the_bem() {
+    let rotor = nrel5mw::rotor();
+    for (v, rpm, pitch_deg) in [(8.0, 9.0, 0.0), (11.4, 12.1, 0.0), (18.0, 12.1, 14.8)] {
+        let op = OperatingPoint {
+            wind_m_per_s: v,
+            rotor_speed_rad_per_s: rpm * std::f64::consts::PI / 30.0,
+            pitch_rad: f64::to_radians(pitch_deg),
+            shear_exponent: 0.0,
+        };
+        let (_, d) = rotor.loads_and_derivatives(&op).unwrap();
+        let tq = |op: OperatingPoint| {
+            let l = rotor.loads(&op).unwrap();
+            (l.thrust_n, l.torque_n_m)
+        };
+        let fd = |plus: OperatingPoint, minus: OperatingPoint, h: f64| {
+            let (a, b) = (tq(plus), tq(minus));
+            ((a.0 - b.0) / (2.0 * h), (a.1 - b.1) / (2.0 * h))
+        };
+        let (hv, hw, ht) = (1e-3, 1e-4, 1e-5);
+        let dv = fd(
+            OperatingPoint {
+                wind_m_per_s: v + hv,
+                ..op
+            },
+            OperatingPoint {
+                wind_m_per_s: v - hv,
+                ..op
+            },
+            hv,
+        );
+        let dw = fd(
+            OperatingPoint {
+                rotor_speed_rad_per_s: op.rotor_speed_rad_per_s + hw,
+                ..op
+            },
+            OperatingPoint {
+                rotor_speed_rad_per_s: op.rotor_speed_rad_per_s - hw,
+                ..op
+            },
+            hw,
+        );
+        let dt = fd(
+            OperatingPoint {
+                pitch_rad: op.pitch_rad + ht,
+                ..op
+            },
+            OperatingPoint {
+                pitch_rad: op.pitch_rad - ht,
+                ..op
+            },
+            ht,
+        );
+        let pairs = [
+            ("dT/dV", d.thrust_per_wind_n_s_per_m, dv.0),
+            ("dT/dOmega", d.thrust_per_rotor_speed_n_s_per_rad, dw.0),
+            ("dT/dtheta", d.thrust_per_pitch_n_per_rad, dt.0),
+            ("dQ/dV", d.torque_per_wind_n_s, dv.1),
+            ("dQ/dOmega", d.torque_per_rotor_speed_n_m_s_per_rad, dw.1),
+            ("dQ/dtheta", d.torque_per_pitch_n_m_per_rad, dt.1),
+        ];
+        // Measured: ≤ 4e-8 at 8 and 18 m/s; 7.9e-4 at 11.4 m/s, where a station's angle of
+        // attack lies within the differences' step of a node of its (linearly interpolated) polar.
+        let tol = if v == 11.4 { 2e-3 } else { 1e-6 };
+        for (name, got, want) in pairs {
+            let e = got / want - 1.0;
+            eprintln!("V {v}: {name} {got:.6e} fd {want:.6e} ({e:+.2e})");
+            assert!(e.abs() < tol, "V {v}: {name} {got} against {want}");
+        }
+    }
+}
+
+/// Every wind speed from 0 to 50 m/s has a steady state: at rest in still air, idling with no
+/// generator torque below cut-in (where the rotor's own torque vanishes), the torque law's
+/// regions in order, rated power held above rated with the pitch rising, past cut-out too.
+#[test]
+fn every_speed_from_0_to_50_m_per_s_has_a_steady_state() {
+    let turbine = nrel5mw::turbine();
+    let still = turbine.steady_state(0.0, 0.0).unwrap();
+    assert_eq!(still.rotor_speed_rad_per_s, 0.0);
+    assert_eq!(still.loads.thrust_n, 0.0);
+    let mut last_region = 0;
+    let mut last_pitch = 0.0;
+    for k in 1..=100 {
+        let v = 0.5 * k as f64;
+        let s = turbine.steady_state(v, 0.0).unwrap();
+        let order = match s.region {
+            Region::One => 1,
+            Region::OneAndHalf => 2,
+            Region::Two => 3,
+            Region::TwoAndHalf => 4,
+            Region::Three => 5,
+        };
+        assert!(
+            order >= last_region,
+            "V {v}: region {:?} after {last_region}",
+            s.region
+        );
+        last_region = order;
+        let shaft = s.generator_torque_n_m * turbine.drivetrain.gearbox_ratio;
+        match s.region {
+            Region::One => {
+                assert_eq!(s.generator_torque_n_m, 0.0);
+                assert!(
+                    s.loads.torque_n_m.abs() < 1.0,
+                    "V {v}: idle torque {}",
+                    s.loads.torque_n_m
+                );
+                assert!(s.rotor_speed_rad_per_s > 0.0);
+            }
+            _ => assert!(
+                (s.loads.torque_n_m / shaft - 1.0).abs() < 1e-8,
+                "V {v}: aerodynamic {} against shaft {shaft}",
+                s.loads.torque_n_m
+            ),
+        }
+        if s.region == Region::Three {
+            assert!(
+                (s.generator_power_w / 5.0e6 - 1.0).abs() < 1e-3,
+                "V {v}: {}",
+                s.generator_power_w
+            );
+            assert!(
+                s.pitch_rad > last_pitch,
+                "V {v}: pitch {} after {last_pitch}",
+                s.pitch_rad
+            );
+            last_pitch = s.pitch_rad;
+        }
+        if k % 10 == 0 {
+            eprintln!(
+                "V {v}: region {} rpm {:.3} pitch {:.2}° thrust {:.1} kN power {:.1} kW",
+                s.region.name(),
+                s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+                s.pitch_rad.to_degrees(),
+                s.loads.thrust_n / 1e3,
+                s.generator_power_w / 1e3
+            );
+        }
+    }
+    assert_eq!(last_region, 5);
 }
