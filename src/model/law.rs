@@ -180,4 +180,20 @@ mod tests {
         assert!((g.quantile(0.975) - (g.mean + 1.959963985 * g.std)).abs() < 1e-8 * g.std);
         assert!((g.quantile(1e-7) - (g.mean - 5.199337582 * g.std)).abs() < 1e-8 * g.std);
     }
+
+    /// The upper tail without cancellation: the Gaussian's Q(z) against published values, and
+    /// the trait's default (1 − F) on a tabulated density against its area by hand.
+    #[test]
+    fn survival_is_the_upper_tail() {
+        let g = Gaussian {
+            mean: 30.0,
+            std: 5.0,
+        };
+        // Standard normal Q(6) = 9.865876450377e-10, Q(−1) = 0.8413447460685429.
+        assert!((g.survival(60.0) / 9.865876450377e-10 - 1.0).abs() < 1e-9);
+        assert!((g.survival(25.0) - 0.8413447460685429).abs() < 1e-14);
+        // Piecewise linear through (0, 0), (1, 2), (4, 0.5): area 1 + 3.75, 3.75 of it above 1.
+        let t = TabulatedPdf::new(&[0.0, 1.0, 4.0], &[0.0, 2.0, 0.5]).unwrap();
+        assert!((t.survival(1.0) - 3.75 / 4.75).abs() < 1e-12);
+    }
 }

@@ -17,6 +17,7 @@ pub mod offshore;
 pub mod pde;
 pub mod process;
 pub mod registry;
+pub mod rotor;
 pub mod tower_drag;
 
 pub use process::{Limits, Locus, Prepared, Process, ProcessError};

@@ -15,6 +15,7 @@ static PROCESSES: &[&dyn Process] = &[
     &super::monte_carlo::MonteCarloProcess,
     &super::lifetime::LifetimeProcess,
     &super::offshore::OffshoreProcess,
+    &super::rotor::RotorProcess,
 ];
 
 /// All processes, in the order `GET /processes` lists them.

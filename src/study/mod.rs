@@ -9,7 +9,8 @@
 //! - [`lifetime`]: a wind climate's load cases by one route, weighted into a design life;
 //! - [`climate`]: the long-term wind at hub height and its bins;
 //! - [`offshore`]: a tower on a monopile under wind and waves, and its climate;
-//! - [`modal`], [`ar1_fit`], [`tower_drag`]: the modes, an AR(1) description, drag's modal force.
+//! - [`modal`], [`ar1_fit`], [`tower_drag`]: the modes, an AR(1) description, drag's modal force;
+//! - [`rotor`]: a rotor and its controller alone: the operating curve, Cp/Ct surfaces, spanwise loads.
 
 pub mod analytic;
 pub mod ar1_fit;
@@ -22,6 +23,7 @@ pub mod modal;
 pub mod monte_carlo;
 pub mod offshore;
 pub mod pde;
+pub mod rotor;
 pub mod sections;
 pub mod tower_drag;
 

@@ -393,3 +393,183 @@ fn every_speed_from_0_to_50_m_per_s_has_a_steady_state() {
     }
     assert_eq!(last_region, 5);
 }
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// The `rotor` process end to end: its curve is the engine's steady state at each speed, its
+/// surfaces the engine's coefficients, and its spanwise normal force integrates (B ∫ N cos β dr,
+/// zero at hub and tip) to the curve's thrust.
+#[test]
+fn the_rotor_process_reports_the_curve_the_surfaces_and_spanwise_loads() {
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let speeds = [2.0, 5.0, 8.0, 11.4, 15.0, 25.0, 40.0];
+    let r = run_to_completion(
+        "rotor",
+        &serde_json::json!({
+            "structure": {"rotor": "nrel5mw"},
+            "wind_speeds_m_per_s": speeds,
+            "options": {"surfaces": {"tip_speed_ratio": {"from": 3, "to": 12, "count": 4},
+                                     "pitch_deg": {"from": 0, "to": 10, "count": 3}},
+                        "spanwise_at_m_per_s": 8}
+        }),
+        &Silent,
+    )
+    .unwrap_or_else(|e| panic!("{:?}", e.to_problem()));
+    assert_eq!(r["process"], "rotor");
+    let turbine = nrel5mw::turbine();
+    let c = &r["operating_curve"];
+    for (k, v) in speeds.iter().enumerate() {
+        let s = turbine.steady_state(*v, 0.0).unwrap();
+        assert_eq!(num(&c["wind_speed_m_per_s"][k]), *v);
+        assert_eq!(c["region"][k], s.region.name());
+        let rpm = s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI;
+        assert!((num(&c["rotor_speed_rpm"][k]) - rpm).abs() < 1e-12 * rpm.max(1.0));
+        assert_eq!(num(&c["thrust_n"][k]), s.loads.thrust_n);
+        assert_eq!(num(&c["generator_power_w"][k]), s.generator_power_w);
+        assert!(num(&c["dthrust_dpitch_n_per_rad"][k]) < 0.0 || *v < 3.0);
+    }
+    // Rated power above rated, none below cut-in.
+    assert_eq!(num(&c["generator_power_w"][0]), 0.0);
+    assert!((num(&c["generator_power_w"][4]) / 5e6 - 1.0).abs() < 1e-3);
+    let surf = &r["surfaces"];
+    assert_eq!(surf["unsolved_points"], 0);
+    let rotor = nrel5mw::rotor();
+    for (i, l) in [3.0, 6.0, 9.0, 12.0].iter().enumerate() {
+        for (j, p) in [0.0f64, 5.0, 10.0].iter().enumerate() {
+            let loads = rotor
+                .loads(&OperatingPoint {
+                    wind_m_per_s: 10.0,
+                    rotor_speed_rad_per_s: l * 10.0
+                        / (rotor.tip_radius_m * rotor.precone_rad.cos()),
+                    pitch_rad: p.to_radians(),
+                    shear_exponent: 0.0,
+                })
+                .unwrap();
+            let got = num(&surf["power_coefficient"][i][j]);
+            assert!(
+                (got - loads.power_coefficient).abs() < 1e-12,
+                "{l} {p}: {got}"
+            );
+            assert!(
+                (num(&surf["thrust_coefficient"][i][j]) - loads.thrust_coefficient).abs() < 1e-12
+            );
+        }
+    }
+    let sp = &r["spanwise"];
+    let rs: Vec<f64> = sp["r_m"].as_array().unwrap().iter().map(num).collect();
+    let nf: Vec<f64> = sp["normal_force_n_per_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(num)
+        .collect();
+    let (mut x, mut y) = (vec![rotor.hub_radius_m], vec![0.0]);
+    x.extend(&rs);
+    y.extend(&nf);
+    x.push(rotor.tip_radius_m);
+    y.push(0.0);
+    let integral: f64 = (1..x.len())
+        .map(|i| 0.5 * (x[i] - x[i - 1]) * (y[i] + y[i - 1]))
+        .sum();
+    let thrust = 3.0 * integral * rotor.precone_rad.cos();
+    assert!(
+        (thrust / num(&c["thrust_n"][2]) - 1.0).abs() < 1e-9,
+        "{thrust}"
+    );
+    assert_eq!(r["settings"]["azimuth_sectors"], 8);
+    assert_eq!(r["settings"]["drag_in_induction"], false);
+}
+
+/// Bad inputs are refused at their field, nothing run: unknown rotor, speeds outside 0–50 m/s,
+/// a shear exponent out of range, axes too short, reversed or out of range; sizes over their
+/// limits named.
+#[test]
+fn bad_rotor_inputs_are_refused_by_pointer() {
+    use serde_json::json;
+    use stochtower::processes::{self, ProcessError};
+    let cases = [
+        (
+            json!({"structure": {"rotor": "iea15"}}),
+            "/inputs/structure/rotor",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": [8, 51]}),
+            "/inputs/wind_speeds_m_per_s/1",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": [-1]}),
+            "/inputs/wind_speeds_m_per_s/0",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": []}),
+            "/inputs/wind_speeds_m_per_s",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"shear_exponent": 1.5}}),
+            "/inputs/options/shear_exponent",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"spanwise_at_m_per_s": 60}}),
+            "/inputs/options/spanwise_at_m_per_s",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {"pitch_deg": {"from": 0, "to": 10, "count": 1}}}}),
+            "/inputs/options/surfaces/pitch_deg/count",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {"tip_speed_ratio": {"from": 9, "to": 3, "count": 5}}}}),
+            "/inputs/options/surfaces/tip_speed_ratio/to",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {"tip_speed_ratio": {"from": 0, "to": 3, "count": 5}}}}),
+            "/inputs/options/surfaces/tip_speed_ratio/from",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {"pitch_deg": {"from": -40, "to": 3, "count": 5}}}}),
+            "/inputs/options/surfaces/pitch_deg/from",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "extra": 1}),
+            "/inputs/extra",
+        ),
+    ];
+    for (inputs, pointer) in cases {
+        match processes::find("rotor")
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+        {
+            Err(ProcessError::InvalidInputs(errors)) => assert!(
+                errors.iter().any(|e| e.pointer == pointer),
+                "{inputs}: expected {pointer}, got {errors:?}"
+            ),
+            Err(other) => panic!("{inputs}: expected invalid inputs, got {other:?}"),
+            Ok(_) => panic!("{inputs}: accepted"),
+        }
+    }
+    let many: Vec<f64> = (0..=500).map(|k| k as f64 * 0.1).collect();
+    let big = [
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": many}),
+            500.0,
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {
+            "tip_speed_ratio": {"from": 1, "to": 20, "count": 200},
+            "pitch_deg": {"from": 0, "to": 40, "count": 101}}}}),
+            20_000.0,
+        ),
+    ];
+    for (inputs, limit) in big {
+        match processes::find("rotor")
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+        {
+            Err(ProcessError::LimitExceeded { limit: l, .. }) => assert_eq!(l, limit),
+            Err(other) => panic!("expected a limit, got {other:?}"),
+            Ok(_) => panic!("accepted"),
+        }
+    }
+}

@@ -52,6 +52,10 @@ fn cases() -> Vec<(&'static str, Value)> {
             json!({"inputs": {"load": {"waves": {"significant_wave_height_m": 4, "peak_period_s": 9},
                                        "wind": {"v_ref_m_per_s": 10}}}}),
         ),
+        (
+            "rotor",
+            json!({"inputs": {"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": [3, 8, 12, 20]}}),
+        ),
     ]
 }
 

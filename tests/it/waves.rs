@@ -797,3 +797,20 @@ fn the_depth_quadrature_of_the_wave_load_is_independent_of_the_mesh() {
     assert!(trapezoid(2.0) / reference(2.0) - 1.0 > 2e-3);
     assert!(trapezoid(6.0) / reference(6.0) - 1.0 > 0.1);
 }
+
+/// The band the engines resolve, [0.4 ω_p, 12 ω_p], and the variance outside it, against the
+/// Pierson–Moskowitz closed form ∫_ω^∞ S dω = (H_s²/16)(1 − e^{−1.25 (ω_p/ω)⁴}).
+#[test]
+fn the_variance_outside_the_band_is_the_closed_form_tail() {
+    let sea = SeaState::pierson_moskowitz(6.0, 10.0);
+    let wp = 2.0 * PI / 10.0;
+    let (lo, hi) = sea.band_rad_per_s();
+    assert!((lo / (0.4 * wp) - 1.0).abs() < 1e-15 && (hi / (12.0 * wp) - 1.0).abs() < 1e-15);
+    let m0 = 36.0 / 16.0;
+    let tail = |w: f64| m0 * (1.0 - (-1.25 * (wp / w).powi(4)).exp());
+    let want = (m0 - tail(lo)) + tail(hi);
+    let got = sea.variance_outside_band_m2();
+    assert!((got / want - 1.0).abs() < 1e-8, "{got} against {want}");
+    // 5/4 · 12⁻⁴ of the variance, as the band's documentation says.
+    assert!((got / m0 / (1.25 / 12f64.powi(4)) - 1.0).abs() < 1e-3);
+}
