@@ -196,4 +196,42 @@ mod tests {
         let t = TabulatedPdf::new(&[0.0, 1.0, 4.0], &[0.0, 2.0, 0.5]).unwrap();
         assert!((t.survival(1.0) - 3.75 / 4.75).abs() < 1e-12);
     }
+
+    /// A Gaussian's partial moments about a centre other than its mean, on a finite interval,
+    /// against Simpson's rule on its density (the check above takes c = mean, where the
+    /// cross terms vanish).
+    #[test]
+    fn gaussian_partial_moments_about_any_centre_match_quadrature() {
+        let g = Gaussian {
+            mean: 30.0,
+            std: 5.0,
+        };
+        let (a, b, c) = (25.0, 41.0, 22.0);
+        let n = 4000;
+        let h = (b - a) / n as f64;
+        let mut want = [0.0; 3];
+        for i in 0..=n {
+            let y = a + h * i as f64;
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            let f = normal_pdf(y, g.mean, g.std) * w * h / 3.0;
+            want[0] += f;
+            want[1] += f * (y - c);
+            want[2] += f * (y - c) * (y - c);
+        }
+        let got = g.partial_moments(a, b, c);
+        for k in 0..3 {
+            assert!(
+                (got[k] / want[k] - 1.0).abs() < 1e-12,
+                "{k}: {} against {}",
+                got[k],
+                want[k]
+            );
+        }
+    }
 }

@@ -132,16 +132,6 @@ impl ModalWaveForce {
         })
     }
 
-    /// The drag gain B of the quadratic modal drag Σ φ L ½ρC_D D u|u| ≈ B ξ|ξ| with the flow
-    /// at every level u = σ_u ξ (fully coherent over the wet length), N.
-    pub fn quadratic_drag_gain_n(&self) -> f64 {
-        self.levels
-            .iter()
-            .zip(&self.flow_std_m_per_s)
-            .map(|(l, s)| l.mode_shape * l.length_m * l.morison.drag_kg_per_m2() * s * s)
-            .sum()
-    }
-
     /// Variance of the modal force, N².
     pub fn variance_n2(&self) -> f64 {
         spectral_integral(&self.sea, |w| self.transfer(w).norm_sqr())

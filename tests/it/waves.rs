@@ -814,3 +814,31 @@ fn the_variance_outside_the_band_is_the_closed_form_tail() {
     // 5/4 · 12⁻⁴ of the variance, as the band's documentation says.
     assert!((got / m0 / (1.25 / 12f64.powi(4)) - 1.0).abs() < 1e-3);
 }
+
+/// The inertia part of the modal wave force alone: with no drag (C_D = 0) the whole linearised
+/// force is inertia, so `inertia_variance_n2` (its own sum over the levels) equals the force
+/// variance from the complex transfer H_F.
+#[test]
+fn without_drag_the_modal_force_is_its_inertia_part() {
+    use stochtower::model::monopile::Monopile;
+    use stochtower::waves::loads::{monopile_wet_levels, ModalWaveForce};
+    let beam = Monopile::oc3().beam(20);
+    let mode = &beam.modes(60, 1).unwrap()[0];
+    let pile = Morison {
+        density_kg_per_m3: 1025.0,
+        diameter_m: 6.0,
+        inertia_coefficient: 2.0,
+        drag_coefficient: 0.0,
+    };
+    let force = ModalWaveForce::new(
+        SeaState::jonswap(6.0, 10.0, 3.3),
+        20.0,
+        monopile_wet_levels(&beam.node_heights_m(60), &mode.shape, 20.0, pile),
+    );
+    let (inertia, total) = (force.inertia_variance_n2(), force.variance_n2());
+    assert!(total > 0.0);
+    assert!(
+        (inertia / total - 1.0).abs() < 1e-9,
+        "{inertia} against {total}"
+    );
+}
