@@ -160,6 +160,15 @@ const PRESETS = [
       { pointer: "/structure/monopile/rocking_spring_n_m_per_rad", label: "Mudline rocking spring", unit: "N·m/rad", range: "> 0 (with the lateral one)" }],
   },
   {
+    id: "rotor", title: "NREL 5-MW rotor and controller: operating curve against OpenFAST, Cp/Ct, spanwise loads", processes: ["rotor"],
+    inputs: { structure: { rotor: "nrel5mw" }, wind_speeds_m_per_s: Array.from({ length: 47 }, (_, k) => 2 + 0.5 * k),
+      options: { surfaces: {}, spanwise_at_m_per_s: 8 } },
+    fields: [
+      { pointer: "/wind_speeds_m_per_s", label: "Wind speeds", unit: "m/s", kind: "list", range: "0 … 50, at most 500" },
+      { pointer: "/options/spanwise_at_m_per_s", label: "Spanwise loads at", unit: "m/s", range: "0 … 50 (default 8)" },
+      { pointer: "/options/shear_exponent", label: "Wind shear exponent", unit: "–", range: "0 … 1 (default 0, as OpenFAST's run)", step: 0.01 }],
+  },
+  {
     id: "ar1-fit", title: "AR(1) fit to Kaimal (eq. 71)", processes: ["ar1-fit"],
     inputs: { load: { wind: { v_ref_m_per_s: 16, turbulence_class: "B" } }, discretisation: { time_step_s: 0.05 } },
     fields: [
@@ -201,7 +210,7 @@ const PROCESS_FIELDS = {
   ],
 };
 
-const state = { preset: null, inputs: {}, loadCases: [], selected: null, etags: {}, jobs: [], results: null, compare: null };
+const state = { preset: null, inputs: {}, loadCases: [], openfast: null, selected: null, etags: {}, jobs: [], results: null, compare: null };
 
 function renderPresets() {
   const box = $("#presets");
@@ -687,6 +696,45 @@ function reference(r) {
   return null;
 }
 
+// Process `rotor`: the operating curve (with OpenFAST's rigid steady states for the built-in
+// rotor), Cp and Ct against the tip-speed ratio at a few pitch angles, the spanwise loads.
+function rotorView(r, box, plots) {
+  const c = r.operating_curve, v = c.wind_speed_m_per_s;
+  const of = r.settings.rotor === "nrel5mw" ? state.openfast : null;
+  // OpenFAST's value at x, linear between its speeds, ends included; null outside them.
+  const at = (ys, x) => {
+    const xs = of.wind_speed_m_per_s, n = xs.length;
+    if (!(x >= xs[0] && x <= xs[n - 1])) return null;
+    const k = Math.min(Math.max(xs.findIndex((q) => q >= x), 1), n - 1);
+    const t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+    return ys[k - 1] + t * (ys[k] - ys[k - 1]);
+  };
+  const rated = c.region.indexOf("3");
+  box.append(table([["rotor", r.settings.rotor], ["first speed in region 3 [m/s]", rated >= 0 ? v[rated] : "none"],
+    ["max thrust [kN]", Math.max(...c.thrust_n) / 1e3], ["max Cp", Math.max(...c.power_coefficient)],
+    ["azimuth sectors", String(r.settings.azimuth_sectors)], ["drag in the inductions", String(r.settings.drag_in_induction)]]));
+  const curve = (title, y, ys, scale, unit) => {
+    const series = [{ label: "stochtower BEM + controller", y: y.map((q) => q * scale) }];
+    if (of) series.push({ label: "OpenFAST (rigid)", y: v.map((x) => { const q = at(ys, x); return q == null ? null : q * scale; }), dash: [6, 4] });
+    plots.append(linePlot(title, "wind speed [m/s]", unit, v, series));
+  };
+  curve("Rotor speed against wind speed", c.rotor_speed_rpm, of && of.rotor_speed_rpm, 1, "Ω [rpm]");
+  curve("Pitch against wind speed", c.pitch_deg, of && of.pitch_deg, 1, "θ [°]");
+  curve("Thrust against wind speed", c.thrust_n, of && of.aerodynamic_thrust_n, 1e-3, "T [kN]");
+  curve("Generator power against wind speed", c.generator_power_w, of && of.generator_power_w, 1e-3, "P [kW]");
+  if (r.surfaces) {
+    const s = r.surfaces, picks = [0, 0.25, 0.5, 0.75].map((f) => Math.round(f * (s.pitch_deg.length - 1)));
+    const cut = (m) => picks.map((j) => ({ label: `θ = ${s.pitch_deg[j].toFixed(1)}°`, y: s.tip_speed_ratio.map((_, i) => { const q = m[i][j]; return q == null ? null : Math.max(q, -0.5); }) }));
+    plots.append(linePlot("Cp against tip-speed ratio", "λ", "Cp", s.tip_speed_ratio, cut(s.power_coefficient)));
+    plots.append(linePlot("Ct against tip-speed ratio", "λ", "Ct", s.tip_speed_ratio, cut(s.thrust_coefficient)));
+  }
+  const sp = r.spanwise;
+  plots.append(linePlot(`Spanwise loads at ${sp.wind_speed_m_per_s} m/s`, "r [m]", "force [N/m]", sp.r_m,
+    [{ label: "normal to the rotor plane", y: sp.normal_force_n_per_m }, { label: "in the rotor plane", y: sp.tangential_force_n_per_m }]));
+  plots.append(linePlot(`Inductions at ${sp.wind_speed_m_per_s} m/s`, "r [m]", "–", sp.r_m,
+    [{ label: "axial a", y: sp.axial_induction }, { label: "tangential a′", y: sp.tangential_induction }, { label: "tip and hub loss F", y: sp.loss_factor }]));
+}
+
 function renderResults() {
   const r = state.results;
   const box = $("#results");
@@ -726,6 +774,8 @@ function renderResults() {
     lifetimeView(r, box, plots);
   } else if (r.process === "offshore") {
     offshoreView(r, box, plots);
+  } else if (r.process === "rotor") {
+    rotorView(r, box, plots);
   } else if (r.process === "modal") {
     box.append(table(r.modes.slice(0, 6).map((m) => [`mode ${m.mode}`, `${m.frequency_hz.toFixed(4)} Hz, M̃ = ${m.modal_mass_kg.toFixed(1)} kg, K̃ = ${m.modal_stiffness_n_per_m.toExponential(5)} N/m`])));
     if (r.warnings.length) box.append(el("p", { class: "problem" }, r.warnings.join("\n")));
@@ -764,6 +814,11 @@ function csv(r) {
     for (let i = 0; i < n; i++) lines.push([r.displacement.pdf.x_m[i] ?? "", r.displacement.pdf.density[i] ?? "", r.velocity.pdf.v_m_per_s[i] ?? "", r.velocity.pdf.density[i] ?? ""].join(","));
     return lines.join("\n");
   }
+  if (r.process === "rotor") {
+    const c = r.operating_curve;
+    const cols = ["wind_speed_m_per_s", "rotor_speed_rpm", "pitch_deg", "region", "thrust_n", "aerodynamic_power_w", "generator_power_w", "power_coefficient", "thrust_coefficient", "tip_speed_ratio"];
+    return [cols.join(","), ...c.wind_speed_m_per_s.map((_, i) => cols.map((k) => c[k][i]).join(","))].join("\n");
+  }
   if (r.modes) return ["height_m," + r.modes.map((m) => `mode${m.mode}`).join(","), ...r.heights_m.map((z, i) => [z, ...r.modes.map((m) => m.shape[i])].join(","))].join("\n");
   if (r.process === "offshore" && r.spectra) {
     const sp = r.spectra;
@@ -783,6 +838,7 @@ function csv(r) {
 async function init() {
   const presets = await api("/presets");
   state.loadCases = presets.status === 200 ? presets.body.load_cases_iec_class_b : [];
+  state.openfast = presets.status === 200 ? presets.body.openfast_nrel5mw_rigid : null;
   const procs = await api("/processes");
   for (const p of procs.body.processes) $("#f-process").append(el("option", { value: p.id }, p.id));
   choosePreset(PRESETS[0]);

@@ -206,12 +206,15 @@ pub async fn healthz(State(state): State<AppState>) -> Result<Json<Health>, ApiE
     }))
 }
 
-/// Built-in presets: the towers and the thesis' IEC class B load cases.
+/// Built-in presets: the towers, the thesis' IEC class B load cases, the rotors and OpenFAST's
+/// steady states of the NREL 5-MW rotor (rigid turbine) to compare the `rotor` process with.
 #[derive(Debug, Serialize, ToSchema)]
 pub struct Presets {
     pub towers: Vec<String>,
     #[schema(value_type = Vec<Object>)]
     pub load_cases_iec_class_b: Vec<crate::model::presets::LoadCase>,
+    pub rotors: Vec<String>,
+    pub openfast_nrel5mw_rigid: crate::processes::rotor::OpenFastRigid,
 }
 
 #[utoipa::path(get, path = "/presets", tag = "landing",
@@ -223,5 +226,7 @@ pub async fn presets() -> Json<Presets> {
             .map(|s| s.to_string())
             .collect(),
         load_cases_iec_class_b: crate::model::presets::iec_class_b_load_cases().to_vec(),
+        rotors: vec!["nrel5mw".into()],
+        openfast_nrel5mw_rigid: crate::processes::rotor::openfast_rigid().clone(),
     })
 }

@@ -11,6 +11,8 @@ use super::input::Checks;
 use super::process::{respond, Limits, Locus, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
 use crate::rotor::nrel5mw;
+/// OpenFAST's steady states of the built-in rotor, for the service's presets.
+pub use crate::rotor::nrel5mw::{openfast_rigid, OpenFastRigid};
 use crate::study::error::Part;
 use crate::study::rotor::{RotorOutcome, RotorProblem, SurfaceAxes};
 

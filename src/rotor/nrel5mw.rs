@@ -12,6 +12,7 @@ use super::geometry::{Rotor, Station};
 use super::polar::Polar;
 
 const ROTOR_JSON: &str = include_str!("../../presets/rotor_nrel5mw.json");
+const OPENFAST_RIGID_JSON: &str = include_str!("../../presets/rotor_nrel5mw_openfast_rigid.json");
 
 #[derive(Deserialize)]
 struct File {
@@ -140,4 +141,25 @@ fn build_turbine() -> Turbine {
 pub fn turbine() -> &'static Turbine {
     static TURBINE: OnceLock<Turbine> = OnceLock::new();
     TURBINE.get_or_init(build_turbine)
+}
+
+/// OpenFAST's steady states of the rigid NREL 5-MW turbine (welib's stepped-wind run with
+/// DISCON, every 0.5 m/s from 2 to 25 m/s; `presets/rotor_nrel5mw_openfast_rigid.json` names the
+/// source): what the dashboard draws beside the operating curve.
+#[derive(Debug, Clone, Deserialize, serde::Serialize, utoipa::ToSchema)]
+pub struct OpenFastRigid {
+    pub source: String,
+    pub wind_speed_m_per_s: Vec<f64>,
+    pub rotor_speed_rpm: Vec<f64>,
+    pub pitch_deg: Vec<f64>,
+    pub aerodynamic_thrust_n: Vec<f64>,
+    pub generator_power_w: Vec<f64>,
+}
+
+/// The reference steady states of the built-in rotor.
+pub fn openfast_rigid() -> &'static OpenFastRigid {
+    static REFERENCE: OnceLock<OpenFastRigid> = OnceLock::new();
+    REFERENCE.get_or_init(|| {
+        serde_json::from_str(OPENFAST_RIGID_JSON).expect("the built-in reference parses")
+    })
 }

@@ -163,6 +163,29 @@ test("the offshore presets run a wind-and-wave case and a climate, and draw them
   await page.close();
 });
 
+test("the rotor preset draws the operating curve against OpenFAST's, the Cp/Ct cuts and the spanwise loads", async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  const problems = [];
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  page.on("pageerror", (e) => problems.push(String(e)));
+  await page.goto(base + "/", { waitUntil: "networkidle" });
+  await page.getByRole("button", { name: "NREL 5-MW rotor and controller: operating curve against OpenFAST, Cp/Ct, spanwise loads" }).click();
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  for (const title of ["Rotor speed against wind speed", "Pitch against wind speed", "Thrust against wind speed", "Generator power against wind speed",
+    "Cp against tip-speed ratio", "Ct against tip-speed ratio", "Spanwise loads at 8 m/s", "Inductions at 8 m/s"]) {
+    await page.waitForSelector(`[data-plot="${title}"] canvas`);
+  }
+  const summary = await page.$eval("table.moments", (t) => t.textContent);
+  assert.match(summary, /first speed in region 3 \[m\/s\]11\.5/);
+  assert.match(summary, /max Cp0\.48/);
+  const legend = await page.$eval('[data-plot="Thrust against wind speed"]', (d) => d.textContent);
+  assert.match(legend, /OpenFAST \(rigid\)/);
+  await page.screenshot({ path: join(targetDir, "dashboard-rotor.png"), fullPage: true });
+  assert.deepEqual(problems, [], "console errors");
+  await page.close();
+});
+
 test("the landing page is JSON for API clients and HTML for browsers", async () => {
   const json = await fetch(base + "/", { headers: { Accept: "*/*" } });
   assert.match(json.headers.get("content-type"), /application\/json/);
