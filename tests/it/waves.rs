@@ -842,3 +842,18 @@ fn without_drag_the_modal_force_is_its_inertia_part() {
         "{inertia} against {total}"
     );
 }
+
+/// The mode between the nodes: linear on a mesh of fewer than 4 nodes, the cubic through the 4
+/// around the height otherwise (so a cubic is reproduced exactly, to rounding).
+#[test]
+fn the_mode_between_nodes_is_linear_on_short_meshes_and_cubic_otherwise() {
+    use stochtower::waves::loads::mode_shape_at;
+    assert!((mode_shape_at(&[0.0, 10.0, 20.0], &[0.0, 0.5, 2.0], 15.0) - 1.25).abs() < 1e-15);
+    assert!((mode_shape_at(&[0.0, 10.0], &[0.0, 1.0], 2.5) - 0.25).abs() < 1e-15);
+    let x: Vec<f64> = (0..8).map(|k| 3.0 * k as f64).collect();
+    let f = |z: f64| 0.1 + 0.02 * z - 0.003 * z * z + 1e-4 * z * z * z;
+    let y: Vec<f64> = x.iter().map(|&z| f(z)).collect();
+    for z in [0.5, 4.0, 10.7, 19.9, 20.5] {
+        assert!((mode_shape_at(&x, &y, z) - f(z)).abs() < 1e-12, "{z}");
+    }
+}
