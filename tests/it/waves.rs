@@ -856,4 +856,9 @@ fn the_mode_between_nodes_is_linear_on_short_meshes_and_cubic_otherwise() {
     for z in [0.5, 4.0, 10.7, 19.9, 20.5] {
         assert!((mode_shape_at(&x, &y, z) - f(z)).abs() < 1e-12, "{z}");
     }
+    // Only the 4 nodes around the height count: a far node changed moves nothing.
+    let mut far = y.clone();
+    far[0] += 1.0;
+    far[7] += 1.0;
+    assert_eq!(mode_shape_at(&x, &far, 10.7), mode_shape_at(&x, &y, 10.7));
 }
