@@ -862,3 +862,54 @@ fn the_mode_between_nodes_is_linear_on_short_meshes_and_cubic_otherwise() {
     far[7] += 1.0;
     assert_eq!(mode_shape_at(&x, &far, 10.7), mode_shape_at(&x, &y, 10.7));
 }
+
+/// The response variance integrates over the sea state's band only, as every route does: a
+/// mode resonating above the band (ω₀ = 20 ω_p) and one inside it, against Simpson's rule on
+/// [0.4 ω_p, 12 ω_p] (200 000 intervals) of |H|² S_F.
+#[test]
+fn the_response_variance_covers_the_band_and_its_resonance_only() {
+    use stochtower::model::monopile::Monopile;
+    use stochtower::model::oscillator::Oscillator;
+    use stochtower::waves::loads::{monopile_wet_levels, ModalWaveForce};
+    let beam = Monopile::oc3().beam(20);
+    let mode = &beam.modes(60, 1).unwrap()[0];
+    let pile = Morison {
+        density_kg_per_m3: 1025.0,
+        diameter_m: 6.0,
+        inertia_coefficient: 2.0,
+        drag_coefficient: 1.0,
+    };
+    let sea = SeaState::jonswap(6.0, 10.0, 3.3);
+    let force = ModalWaveForce::new(
+        sea,
+        20.0,
+        monopile_wet_levels(&beam.node_heights_m(60), &mode.shape, 20.0, pile),
+    );
+    let (lo, hi) = sea.band_rad_per_s();
+    let wp = sea.peak_rad_per_s();
+    for w0 in [2.9, 20.0 * wp] {
+        let osc = Oscillator::from_damping_ratio(4e5, w0 * w0 * 4e5, 0.05);
+        let n = 200_000;
+        let h = (hi - lo) / n as f64;
+        let want: f64 = (0..=n)
+            .map(|i| {
+                let w = lo + h * i as f64;
+                let c = if i == 0 || i == n {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                c * osc.transfer_squared(w) * force.psd(w)
+            })
+            .sum::<f64>()
+            * h
+            / 3.0;
+        let got = force.response_variance_m2(&osc);
+        assert!(
+            (got / want - 1.0).abs() < 1e-6,
+            "ω₀ {w0}: {got} against {want}"
+        );
+    }
+}
