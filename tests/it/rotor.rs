@@ -557,8 +557,8 @@ fn bad_rotor_inputs_are_refused_by_pointer() {
         ),
         (
             json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {
-            "tip_speed_ratio": {"from": 1, "to": 20, "count": 200},
-            "pitch_deg": {"from": 0, "to": 40, "count": 101}}}}),
+            "tip_speed_ratio": {"from": 1, "to": 20, "count": 177},
+            "pitch_deg": {"from": 0, "to": 40, "count": 113}}}}),
             20_000.0,
         ),
     ];
@@ -571,5 +571,19 @@ fn bad_rotor_inputs_are_refused_by_pointer() {
             Err(other) => panic!("expected a limit, got {other:?}"),
             Ok(_) => panic!("accepted"),
         }
+    }
+    // One past each limit is refused above (501 speeds; 177 × 113 = 20 001 points); at the
+    // limits the inputs are accepted.
+    let at_limit = [
+        json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": vec![8.0; 500]}),
+        json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {
+            "tip_speed_ratio": {"from": 1, "to": 20, "count": 200},
+            "pitch_deg": {"from": 0, "to": 40, "count": 100}}}}),
+    ];
+    for inputs in at_limit {
+        assert!(processes::find("rotor")
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+            .is_ok());
     }
 }

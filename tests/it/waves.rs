@@ -815,11 +815,9 @@ fn the_variance_outside_the_band_is_the_closed_form_tail() {
     assert!((got / m0 / (1.25 / 12f64.powi(4)) - 1.0).abs() < 1e-3);
 }
 
-/// The inertia part of the modal wave force alone: with no drag (C_D = 0) the whole linearised
-/// force is inertia, so `inertia_variance_n2` (its own sum over the levels) equals the force
-/// variance from the complex transfer H_F.
-#[test]
-fn without_drag_the_modal_force_is_its_inertia_part() {
+/// The OC3 monopile's first mode (60 elements) under a JONSWAP sea (H_s 6 m, T_p 10 s, γ 3.3),
+/// its pile with Morison's C_M 2 and the given C_D.
+fn oc3_modal_wave_force(drag_coefficient: f64) -> stochtower::waves::loads::ModalWaveForce {
     use stochtower::model::monopile::Monopile;
     use stochtower::waves::loads::{monopile_wet_levels, ModalWaveForce};
     let beam = Monopile::oc3().beam(20);
@@ -828,13 +826,21 @@ fn without_drag_the_modal_force_is_its_inertia_part() {
         density_kg_per_m3: 1025.0,
         diameter_m: 6.0,
         inertia_coefficient: 2.0,
-        drag_coefficient: 0.0,
+        drag_coefficient,
     };
-    let force = ModalWaveForce::new(
+    ModalWaveForce::new(
         SeaState::jonswap(6.0, 10.0, 3.3),
         20.0,
         monopile_wet_levels(&beam.node_heights_m(60), &mode.shape, 20.0, pile),
-    );
+    )
+}
+
+/// The inertia part of the modal wave force alone: with no drag (C_D = 0) the whole linearised
+/// force is inertia, so `inertia_variance_n2` (its own sum over the levels) equals the force
+/// variance from the complex transfer H_F.
+#[test]
+fn without_drag_the_modal_force_is_its_inertia_part() {
+    let force = oc3_modal_wave_force(0.0);
     let (inertia, total) = (force.inertia_variance_n2(), force.variance_n2());
     assert!(total > 0.0);
     assert!(
@@ -868,23 +874,9 @@ fn the_mode_between_nodes_is_linear_on_short_meshes_and_cubic_otherwise() {
 /// [0.4 ω_p, 12 ω_p] (200 000 intervals) of |H|² S_F.
 #[test]
 fn the_response_variance_covers_the_band_and_its_resonance_only() {
-    use stochtower::model::monopile::Monopile;
     use stochtower::model::oscillator::Oscillator;
-    use stochtower::waves::loads::{monopile_wet_levels, ModalWaveForce};
-    let beam = Monopile::oc3().beam(20);
-    let mode = &beam.modes(60, 1).unwrap()[0];
-    let pile = Morison {
-        density_kg_per_m3: 1025.0,
-        diameter_m: 6.0,
-        inertia_coefficient: 2.0,
-        drag_coefficient: 1.0,
-    };
-    let sea = SeaState::jonswap(6.0, 10.0, 3.3);
-    let force = ModalWaveForce::new(
-        sea,
-        20.0,
-        monopile_wet_levels(&beam.node_heights_m(60), &mode.shape, 20.0, pile),
-    );
+    let force = oc3_modal_wave_force(1.0);
+    let sea = force.sea;
     let (lo, hi) = sea.band_rad_per_s();
     let wp = sea.peak_rad_per_s();
     for w0 in [2.9, 20.0 * wp] {
