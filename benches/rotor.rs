@@ -13,6 +13,7 @@ use std::time::Instant;
 use serde_json::json;
 use stochtower::observe::Silent;
 use stochtower::processes::run_to_completion;
+use stochtower::rotor::bem::{Fidelity, WarmStart};
 use stochtower::rotor::{nrel5mw, OperatingPoint};
 
 fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
@@ -32,32 +33,29 @@ fn main() {
     let speeds: Vec<f64> = (0..30).map(|k| 3.0 + 22.0 * k as f64 / 29.0).collect();
     let curve = median_ms(15, || {
         for &v in &speeds {
-            let s = turbine.steady_state(v, 0.0).unwrap();
-            let d = turbine
-                .rotor
-                .loads_and_derivatives(&OperatingPoint {
-                    wind_m_per_s: v,
-                    rotor_speed_rad_per_s: s.rotor_speed_rad_per_s,
-                    pitch_rad: s.pitch_rad,
-                    shear_exponent: 0.0,
-                })
-                .unwrap();
-            black_box(d);
+            // The steady state carries its six derivatives.
+            black_box(turbine.steady_state(v, 0.0).unwrap());
         }
     });
     let rotor = &turbine.rotor;
+    // As the `rotor` process does: each row along the pitch, each point started from the last.
     let surface = median_ms(9, || {
         for i in 0..60 {
             let l = 0.1 + 21.9 * i as f64 / 59.0;
+            let mut warm = WarmStart::default();
             for j in 0..80 {
                 let p = -5.0 + 45.0 * j as f64 / 79.0;
-                let loads = rotor.loads(&OperatingPoint {
-                    wind_m_per_s: 10.0,
-                    rotor_speed_rad_per_s: l * 10.0
-                        / (rotor.tip_radius_m * rotor.precone_rad.cos()),
-                    pitch_rad: f64::to_radians(p),
-                    shear_exponent: 0.0,
-                });
+                let loads = rotor.loads_from(
+                    &OperatingPoint {
+                        wind_m_per_s: 10.0,
+                        rotor_speed_rad_per_s: l * 10.0
+                            / (rotor.tip_radius_m * rotor.precone_rad.cos()),
+                        pitch_rad: f64::to_radians(p),
+                        shear_exponent: 0.0,
+                    },
+                    Fidelity::Full,
+                    &mut warm,
+                );
                 black_box(loads.ok());
             }
         }

@@ -10,9 +10,9 @@ use super::declare::process;
 use super::input::Checks;
 use super::process::{respond, Limits, Locus, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
-use crate::rotor::nrel5mw;
 /// OpenFAST's steady states of the built-in rotor, for the service's presets.
 pub use crate::rotor::nrel5mw::{openfast_rigid, OpenFastRigid};
+use crate::rotor::{nrel5mw, AirfoilAerodynamics};
 use crate::study::error::Part;
 use crate::study::rotor::{RotorOutcome, RotorProblem, SurfaceAxes};
 
@@ -74,6 +74,12 @@ pub struct RotorOptions {
     /// The wind speed of the spanwise loads, 0 to 50 m/s (default 8).
     #[serde(default)]
     pub spanwise_at_m_per_s: Option<f64>,
+    /// The coefficients of the loads: "beddoes_leishman" (default: the steady limit of
+    /// AeroDyn's unsteady airfoil model, UA_Mod 3, on the airfoils that carry its coefficients,
+    /// as OpenFAST runs the NREL 5-MW) or "static" (the polars' tables, as AeroDyn with
+    /// AFAeroMod 1, CCBlade or WT_Perf). The inductions take the tables either way, as AeroDyn.
+    #[serde(default)]
+    pub airfoil_aerodynamics: Option<String>,
 }
 
 /// Most wind speeds in one operating curve.
@@ -126,7 +132,7 @@ fn axis(
 
 fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
     let mut checks = Checks::new();
-    let turbine = match raw.structure.rotor.as_str() {
+    let mut turbine = match raw.structure.rotor.as_str() {
         "nrel5mw" => Some(nrel5mw::turbine().clone()),
         other => {
             checks.error(
@@ -198,7 +204,21 @@ fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
             });
         }
     }
+    let model = match raw.options.airfoil_aerodynamics.as_deref() {
+        None | Some("beddoes_leishman") => Some(AirfoilAerodynamics::BeddoesLeishmanSteady),
+        Some("static") => Some(AirfoilAerodynamics::Static),
+        Some(other) => {
+            checks.error(
+                "/inputs/options/airfoil_aerodynamics",
+                format!("unknown airfoil model {other:?}: \"beddoes_leishman\" or \"static\""),
+            );
+            None
+        }
+    };
     checks.finish()?;
+    if let (Some(t), Some(m)) = (turbine.as_mut(), model) {
+        t.rotor.airfoil_aerodynamics = m;
+    }
     let turbine =
         turbine.ok_or_else(|| ProcessError::field("/inputs/structure/rotor", "no rotor"))?;
     Ok(Box::new(RotorProblem {

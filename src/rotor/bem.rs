@@ -21,8 +21,27 @@ use super::geometry::{Rotor, Station};
 /// Air density of AeroDyn's NREL 5-MW model (AirDens), kg/m³.
 pub const AIR_DENSITY_KG_PER_M3: f64 = 1.225;
 
-/// Azimuths averaged when the shaft is tilted or the wind sheared.
-pub const SECTORS: usize = 8;
+/// Azimuths averaged when the shaft is tilted or the wind sheared (CCBlade's default
+/// `nSector`; the loads are smooth and periodic in azimuth, so the trapezoid rule on 4 is exact
+/// to their 3rd harmonic: at 20 m/s, 8 sectors move the NREL 5-MW's loads by about 1e-4).
+pub const SECTORS: usize = 4;
+
+/// How finely a rotor is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fidelity {
+    /// Every azimuth sector, each inflow angle to 1e-12 rad: the answer.
+    Full,
+    /// One sector at the rotor's mean inflow, the angles to 1e-8 rad: a cheap estimate to
+    /// bracket roots with (the steady state's scans), never an answer.
+    Estimate,
+}
+
+/// The inflow angles of a previous solve (per sector and station), to start the next one from:
+/// close operating points then take a few residual evaluations instead of a bracket search.
+#[derive(Debug, Clone, Default)]
+pub struct WarmStart {
+    phi: Vec<f64>,
+}
 
 /// Where the rotor runs: hub-height wind, rotor speed, collective pitch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,17 +117,18 @@ struct Inflow {
 fn loss(rotor: &Rotor, r: f64, phi: f64) -> f64 {
     let b = rotor.blades as f64;
     let s = phi.sin().abs().max(1e-12);
-    let tip = 2.0 / PI
-        * (-(b / 2.0) * (rotor.tip_radius_m - r) / (r * s))
-            .exp()
-            .min(1.0)
-            .acos();
+    // 2/π acos(e^(−x)) = 1 − 2/π e^(−x) + …: 1 to within 1e-16 once x > 38.
+    let prandtl = |x: f64| {
+        if x > 38.0 {
+            1.0
+        } else {
+            2.0 / PI * (-x).exp().min(1.0).acos()
+        }
+    };
+    // AeroDyn's tip is the blade's last station (its zTip), not the tip radius.
+    let tip = prandtl((b / 2.0) * (rotor.loss_tip_m() - r) / (r * s));
     let hub = if rotor.hub_radius_m > 0.0 {
-        2.0 / PI
-            * (-(b / 2.0) * (r - rotor.hub_radius_m) / (rotor.hub_radius_m * s))
-                .exp()
-                .min(1.0)
-                .acos()
+        prandtl((b / 2.0) * (r - rotor.hub_radius_m) / (rotor.hub_radius_m * s))
     } else {
         1.0
     };
@@ -124,8 +144,6 @@ struct AtPhi {
     cl: f64,
     cd: f64,
     f: f64,
-    cn: f64,
-    ct: f64,
     inside_polar: bool,
 }
 
@@ -176,18 +194,56 @@ fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> At
         cl,
         cd,
         f,
-        cn,
-        ct,
         inside_polar,
     }
+}
+
+/// A station's loads from its inductions: the relative speed W, the load coefficients at α
+/// (the table's, or its airfoil model's from them), and the forces per unit length normal to
+/// and in the rotor plane, (c_l, c_d, N, T).
+fn loads_at(
+    rotor: &Rotor,
+    st: &Station,
+    flow: Inflow,
+    (phi, alpha): (f64, f64),
+    (a, ap): (f64, f64),
+    static_cl_cd: (f64, f64),
+) -> (f64, f64, f64, f64) {
+    let w2 = (flow.vx * (1.0 - a)).powi(2) + (flow.vy * (1.0 + ap)).powi(2);
+    let (cl, cd) = rotor.polars[st.airfoil].load_coefficients(
+        alpha,
+        static_cl_cd,
+        w2.sqrt(),
+        rotor.airfoil_aerodynamics,
+    );
+    let (s, c) = phi.sin_cos();
+    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
+    (cl, cd, q * (cl * c + cd * s), q * (cl * s - cd * c))
+}
+
+/// A station whose induction AeroDyn fixes (its `FixedInductions`: where the tip- or hub-loss
+/// constant is zero, the blade's last station and a first one at the hub radius): a = 1,
+/// a′ = 0, so φ is the in-plane wind's direction and W its speed; (φ, α, c_l, c_d, N, T).
+fn fixed_station(
+    rotor: &Rotor,
+    st: &Station,
+    pitch: f64,
+    flow: Inflow,
+) -> (f64, f64, f64, f64, f64, f64) {
+    let phi = 0.0f64.atan2(flow.vy);
+    let alpha = phi - (st.twist_rad + pitch);
+    let polar = &rotor.polars[st.airfoil];
+    let (lo, hi) = polar.range_rad();
+    let table = polar.at(alpha.clamp(lo, hi)).unwrap_or((0.0, 0.0));
+    let (cl, cd, n, t) = loads_at(rotor, st, flow, (phi, alpha), (1.0, 0.0), table);
+    (phi, alpha, cl, cd, n, t)
 }
 
 /// The residual and the forces per unit length (normal, tangential) at inflow angle φ.
 fn forces(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> [f64; 3] {
     let s = at_phi(rotor, st, pitch, flow, phi);
-    let w2 = (flow.vx * (1.0 - s.a)).powi(2) + (flow.vy * (1.0 + s.ap)).powi(2);
-    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
-    [s.residual, s.cn * q, s.ct * q]
+    let (_, _, n, t) = loads_at(rotor, st, flow, (phi, s.alpha), (s.a, s.ap), (s.cl, s.cd));
+    [s.residual, n, t]
 }
 
 /// The total derivatives of a station's forces with respect to (V, Ω, θ): [dN/dV, dN/dΩ,
@@ -219,7 +275,7 @@ fn station_derivatives(
         central(at(v, w, th + ht, phi), at(v, w, th - ht, phi), ht),
     ];
     let mut out = [0.0; 6];
-    if d_phi[0] == 0.0 || !d_phi[0].is_finite() {
+    if !(d_phi[0] != 0.0 && d_phi[0].is_finite()) {
         return out;
     }
     for (k, dx) in d_x.iter().enumerate() {
@@ -230,13 +286,87 @@ fn station_derivatives(
     out
 }
 
-/// Brent's method on [lo, hi] (a sign change there).
-fn brent(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64) -> Option<f64> {
+/// Brent's method on [a, b] where f(a) = fa and f(b) = fb change sign (the ends not evaluated
+/// again), to `tol`.
+pub(crate) fn brent_between(
+    mut f: impl FnMut(f64) -> f64,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    tol: f64,
+) -> Option<f64> {
     let mut convergency = roots::SimpleConvergency {
-        eps: 1e-12,
+        eps: tol,
         max_iter: 200,
     };
-    roots::find_root_brent(lo, hi, &mut f, &mut convergency).ok()
+    let mut g = |x: f64| {
+        if x == a {
+            fa
+        } else if x == b {
+            fb
+        } else {
+            f(x)
+        }
+    };
+    roots::find_root_brent(a.min(b), a.max(b), &mut g, &mut convergency).ok()
+}
+
+/// The root of a station's residual g: from `guess` (a nearby solution) by the secant method
+/// while it stays in (0, π/2) and converges within 8 steps, else stepping out from the guess to
+/// a sign change (steps growing from 2 mrad) and Brent's method there; without a guess, or when
+/// neither finds one, Ning's brackets (0, π/2], (−π/4, 0), (π/2, π) in turn.
+fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<f64>, tol: f64) -> Option<f64> {
+    const EPS: f64 = 1e-6;
+    if let Some(p0) = guess.filter(|p| *p > EPS && *p < PI / 2.0) {
+        let f0 = g(p0);
+        if f0 == 0.0 {
+            return Some(p0);
+        }
+        // The secant method from the guess and a point 10 µrad beside it.
+        let (mut x0, mut y0) = (p0, f0);
+        let mut x1 = p0 + 1e-5;
+        let mut y1 = g(x1);
+        for _ in 0..8 {
+            if y1 == 0.0 {
+                return Some(x1);
+            }
+            let slope = (y1 - y0) / (x1 - x0);
+            if !(slope.is_finite() && slope != 0.0) {
+                break;
+            }
+            let x2 = x1 - y1 / slope;
+            if !(x2 > EPS && x2 < PI / 2.0) {
+                break;
+            }
+            let y2 = g(x2);
+            // Converged: a step under the tolerance that does not raise the residual (the
+            // residual is continuous in φ, so no jump can pass for a root).
+            if y2 == 0.0 || (x2 - x1).abs() < tol && y2.abs() <= y1.abs() {
+                return Some(x2);
+            }
+            (x0, y0, x1, y1) = (x1, y1, x2, y2);
+        }
+        // The residual rises through its root on (0, π/2]: step up from below, down from above.
+        let dir = if f0 < 0.0 { 1.0 } else { -1.0 };
+        let (mut a, mut fa, mut step) = (p0, f0, 2e-3);
+        for _ in 0..10 {
+            let b = (a + dir * step).clamp(EPS, PI / 2.0);
+            let fb = g(b);
+            if fb.is_finite() && fa * fb <= 0.0 {
+                return brent_between(&g, (a, fa), (b, fb), tol);
+            }
+            if b == EPS || b == PI / 2.0 {
+                break;
+            }
+            (a, fa, step) = (b, fb, step * 3.0);
+        }
+    }
+    let brackets = [(EPS, PI / 2.0), (-PI / 4.0, -EPS), (PI / 2.0, PI - EPS)];
+    brackets.iter().find_map(|&(a, b)| {
+        let (fa, fb) = (g(a), g(b));
+        (fa.is_finite() && fb.is_finite() && fa * fb <= 0.0)
+            .then(|| brent_between(&g, (a, fa), (b, fb), tol))
+            .flatten()
+    })
 }
 
 /// Solves one station.
@@ -245,6 +375,8 @@ fn station(
     index: usize,
     op: &OperatingPoint,
     flow: Inflow,
+    guess: Option<f64>,
+    tol: f64,
 ) -> Result<(StationLoads, Option<f64>), RotorError> {
     let st = &rotor.stations[index];
     let r = st.r_m;
@@ -253,30 +385,42 @@ fn station(
         loss_factor: 0.0,
         ..StationLoads::default()
     };
-    // No load where the loss factor vanishes (the hub and the tip) or with no flow.
-    if r <= rotor.hub_radius_m + 1e-9 || r >= rotor.tip_radius_m - 1e-9 {
-        return Ok((zero, None));
+    if rotor.fixed_induction(index) {
+        let (phi, alpha, cl, cd, n, t) = fixed_station(rotor, st, op.pitch_rad, flow);
+        let (lo, hi) = rotor.polars[st.airfoil].range_rad();
+        if !(alpha >= lo - 1e-12 && alpha <= hi + 1e-12) {
+            return Err(RotorError::PolarRange {
+                airfoil: rotor.polars[st.airfoil].name.clone(),
+                station: index + 1,
+                alpha_deg: alpha.to_degrees(),
+            });
+        }
+        let loads = StationLoads {
+            r_m: r,
+            axial_induction: 1.0,
+            tangential_induction: 0.0,
+            inflow_angle_rad: phi,
+            angle_of_attack_rad: alpha,
+            lift_coefficient: cl,
+            drag_coefficient: cd,
+            loss_factor: 0.0,
+            normal_n_per_m: n,
+            tangential_n_per_m: t,
+        };
+        return Ok((loads, None));
     }
+    // No load with no flow.
     if flow.vx.abs() < 1e-12 || flow.vy.abs() < 1e-12 {
         return Ok((zero, None));
     }
     let g = |phi: f64| at_phi(rotor, st, op.pitch_rad, flow, phi).residual;
-    let eps = 1e-6;
-    let brackets = [(eps, PI / 2.0), (-PI / 4.0, -eps), (PI / 2.0, PI - eps)];
-    let phi = brackets
-        .iter()
-        .find(|(a, b)| {
-            let (fa, fb) = (g(*a), g(*b));
-            fa.is_finite() && fb.is_finite() && fa * fb <= 0.0
-        })
-        .and_then(|(a, b)| brent(g, *a, *b))
-        .ok_or(RotorError::NoSolution {
-            station: index + 1,
-            r_m: r,
-            wind_m_per_s: op.wind_m_per_s,
-            rotor_speed_rpm: op.rotor_speed_rad_per_s * 30.0 / PI,
-            pitch_deg: op.pitch_rad.to_degrees(),
-        })?;
+    let phi = inflow_angle(g, guess, tol).ok_or(RotorError::NoSolution {
+        station: index + 1,
+        r_m: r,
+        wind_m_per_s: op.wind_m_per_s,
+        rotor_speed_rpm: op.rotor_speed_rad_per_s * 30.0 / PI,
+        pitch_deg: op.pitch_rad.to_degrees(),
+    })?;
     let s = at_phi(rotor, st, op.pitch_rad, flow, phi);
     if !s.inside_polar {
         return Err(RotorError::PolarRange {
@@ -285,8 +429,7 @@ fn station(
             alpha_deg: s.alpha.to_degrees(),
         });
     }
-    let w2 = (flow.vx * (1.0 - s.a)).powi(2) + (flow.vy * (1.0 + s.ap)).powi(2);
-    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
+    let (cl, cd, n, t) = loads_at(rotor, st, flow, (phi, s.alpha), (s.a, s.ap), (s.cl, s.cd));
     Ok((
         StationLoads {
             r_m: r,
@@ -294,35 +437,70 @@ fn station(
             tangential_induction: s.ap,
             inflow_angle_rad: phi,
             angle_of_attack_rad: s.alpha,
-            lift_coefficient: s.cl,
-            drag_coefficient: s.cd,
+            lift_coefficient: cl,
+            drag_coefficient: cd,
             loss_factor: s.f,
-            normal_n_per_m: s.cn * q,
-            tangential_n_per_m: s.ct * q,
+            normal_n_per_m: n,
+            tangential_n_per_m: t,
         },
         Some(phi),
     ))
 }
 
-/// ∫ y dr by the trapezoid rule on the stations, zero load at the hub and the tip beyond them.
+/// ∫ y dr by the trapezoid rule on the stations: the loads linear between them, the blade
+/// from its first station to its last (AeroDyn's line mesh, mapped to the hub).
 fn along_blade(rotor: &Rotor, values: &[f64]) -> f64 {
-    let mut r: Vec<f64> = vec![rotor.hub_radius_m];
-    let mut y: Vec<f64> = vec![0.0];
-    for (s, v) in rotor.stations.iter().zip(values) {
-        r.push(s.r_m);
-        y.push(*v);
-    }
-    r.push(rotor.tip_radius_m);
-    y.push(0.0);
-    (1..r.len())
-        .map(|i| 0.5 * (r[i] - r[i - 1]) * (y[i] + y[i - 1]))
+    let s = &rotor.stations;
+    (1..s.len().min(values.len()))
+        .map(|i| 0.5 * (s[i].r_m - s[i - 1].r_m) * (values[i] + values[i - 1]))
         .sum()
+}
+
+/// The derivatives of a fixed-induction station's forces: central differences of
+/// [`fixed_station`] (no inflow angle to solve).
+fn fixed_derivatives(
+    rotor: &Rotor,
+    st: &Station,
+    op: &OperatingPoint,
+    flow_at: &dyn Fn(f64, f64) -> Inflow,
+) -> [f64; 6] {
+    let (v, w, th) = (op.wind_m_per_s, op.rotor_speed_rad_per_s, op.pitch_rad);
+    let at = |v: f64, w: f64, th: f64| {
+        let (.., n, t) = fixed_station(rotor, st, th, flow_at(v, w));
+        [n, t]
+    };
+    let (hv, hw, ht) = (1e-6 * v.abs().max(1.0), 1e-6 * w.abs().max(0.1), 1e-6);
+    let d = [
+        (at(v + hv, w, th), at(v - hv, w, th), hv),
+        (at(v, w + hw, th), at(v, w - hw, th), hw),
+        (at(v, w, th + ht), at(v, w, th - ht), ht),
+    ];
+    let mut out = [0.0; 6];
+    for (k, (plus, minus, h)) in d.iter().enumerate() {
+        out[k] = (plus[0] - minus[0]) / (2.0 * h);
+        out[3 + k] = (plus[1] - minus[1]) / (2.0 * h);
+    }
+    out
 }
 
 impl Rotor {
     /// The steady loads at `op` (no yaw; the wind sheared by `op.shear_exponent`).
     pub fn loads(&self, op: &OperatingPoint) -> Result<RotorLoads, RotorError> {
-        Ok(self.solve(op, false)?.0)
+        Ok(self
+            .solve(op, false, Fidelity::Full, &mut WarmStart::default())?
+            .0)
+    }
+
+    /// The loads at `op` solved from the inflow angles of `warm` (a previous solve near it,
+    /// or empty), which are replaced by this solve's. The same answer as [`Rotor::loads`] to
+    /// the solver's tolerance wherever each station's residual has one root.
+    pub fn loads_from(
+        &self,
+        op: &OperatingPoint,
+        fidelity: Fidelity,
+        warm: &mut WarmStart,
+    ) -> Result<RotorLoads, RotorError> {
+        Ok(self.solve(op, false, fidelity, warm)?.0)
     }
 
     /// The steady loads at `op` and the partial derivatives of thrust and torque.
@@ -330,14 +508,34 @@ impl Rotor {
         &self,
         op: &OperatingPoint,
     ) -> Result<(RotorLoads, Derivatives), RotorError> {
-        let (loads, d) = self.solve(op, true)?;
+        self.loads_and_derivatives_from(op, &mut WarmStart::default())
+    }
+
+    /// [`Rotor::loads_and_derivatives`] started from `warm` (see [`Rotor::loads_from`]).
+    pub fn loads_and_derivatives_from(
+        &self,
+        op: &OperatingPoint,
+        warm: &mut WarmStart,
+    ) -> Result<(RotorLoads, Derivatives), RotorError> {
+        let (loads, d) = self.solve(op, true, Fidelity::Full, warm)?;
         Ok((loads, d.unwrap_or_default()))
+    }
+
+    /// The azimuth sectors a solve at `op` averages.
+    pub fn sectors(&self, shear_exponent: f64) -> usize {
+        if self.shaft_tilt_rad != 0.0 || shear_exponent != 0.0 {
+            SECTORS
+        } else {
+            1
+        }
     }
 
     fn solve(
         &self,
         op: &OperatingPoint,
         derivatives: bool,
+        fidelity: Fidelity,
+        warm: &mut WarmStart,
     ) -> Result<(RotorLoads, Option<Derivatives>), RotorError> {
         if !(op.wind_m_per_s.is_finite()
             && op.rotor_speed_rad_per_s.is_finite()
@@ -353,27 +551,39 @@ impl Rotor {
         let (sc, cc) = (-self.precone_rad).sin_cos();
         let st = (-self.shaft_tilt_rad).sin();
         let ct = self.shaft_tilt_rad.cos();
-        let sectors = if self.shaft_tilt_rad != 0.0 || op.shear_exponent != 0.0 {
-            SECTORS
-        } else {
-            1
+        let (sectors, tol) = match fidelity {
+            Fidelity::Full => (self.sectors(op.shear_exponent), 1e-12),
+            Fidelity::Estimate => (1, 1e-8),
         };
         let n = self.stations.len();
+        if warm.phi.len() != sectors * n {
+            warm.phi = vec![f64::NAN; sectors * n];
+        }
         let mut sum = vec![StationLoads::default(); n];
         let (mut thrust, mut torque) = (0.0, 0.0);
         let mut dsum = [0.0; 6];
         for k in 0..sectors {
             let psi = 2.0 * PI * k as f64 / sectors as f64;
-            let (sa, ca) = psi.sin_cos();
+            // One sector stands for the mean over the azimuth: cos ψ and sin ψ average to 0
+            // (exact without tilt and shear; with them, the estimate).
+            let (sa, ca) = if sectors == 1 {
+                (0.0, 0.0)
+            } else {
+                psi.sin_cos()
+            };
             let mut loads = Vec::with_capacity(n);
             let mut dloads = vec![[0.0; 6]; n];
             for (j, s) in self.stations.iter().enumerate() {
                 // The station's height above the hub (CCBlade's windComponents, no yaw).
                 let (x_az, z_az) = (-s.r_m * sc, s.r_m * cc);
                 let above_hub = z_az * ca * ct - x_az * st;
-                let profile = (1.0 + above_hub / self.hub_height_m)
-                    .max(0.0)
-                    .powf(op.shear_exponent);
+                let profile = if sectors == 1 {
+                    1.0
+                } else {
+                    (1.0 + above_hub / self.hub_height_m)
+                        .max(0.0)
+                        .powf(op.shear_exponent)
+                };
                 let flow_at = |wind: f64, omega: f64| {
                     let v = wind * profile;
                     Inflow {
@@ -381,14 +591,29 @@ impl Rotor {
                         vy: v * st * sa + omega * s.r_m * cc,
                     }
                 };
+                // Start from the last solve's angle here, else this solve's in the sector
+                // before, else the station inboard's.
+                let cell = k * n + j;
+                let guess = [warm.phi[cell]]
+                    .into_iter()
+                    .chain((k > 0).then(|| warm.phi[cell - n]))
+                    .chain((j > 0).then(|| warm.phi[cell - 1]))
+                    .find(|p| p.is_finite());
                 let (l, phi) = station(
                     self,
                     j,
                     op,
                     flow_at(op.wind_m_per_s, op.rotor_speed_rad_per_s),
+                    guess,
+                    tol,
                 )?;
-                if let (true, Some(phi)) = (derivatives, phi) {
-                    dloads[j] = station_derivatives(self, s, op, phi, &flow_at);
+                warm.phi[cell] = phi.unwrap_or(f64::NAN);
+                if derivatives {
+                    if self.fixed_induction(j) {
+                        dloads[j] = fixed_derivatives(self, s, op, &flow_at);
+                    } else if let Some(phi) = phi {
+                        dloads[j] = station_derivatives(self, s, op, phi, &flow_at);
+                    }
                 }
                 loads.push(l);
             }

@@ -19,7 +19,7 @@
 
 use std::f64::consts::PI;
 
-use super::bem::{OperatingPoint, RotorLoads};
+use super::bem::{brent_between, Derivatives, Fidelity, OperatingPoint, RotorLoads, WarmStart};
 use super::error::RotorError;
 use super::geometry::Rotor;
 
@@ -231,6 +231,8 @@ pub struct SteadyState {
     pub generator_power_w: f64,
     /// The rotor's aerodynamic loads at this operating point.
     pub loads: RotorLoads,
+    /// The partial derivatives of thrust and torque there.
+    pub derivatives: Derivatives,
 }
 
 impl Turbine {
@@ -300,37 +302,43 @@ impl Turbine {
         let g = self.drivetrain.gearbox_ratio;
         let omega_ref = c.pitch_reference_speed_rad_per_s / g;
         let theta0 = c.pitch_min_rad;
-        let aero = |omega: f64, pitch: f64| -> Result<RotorLoads, RotorError> {
-            self.rotor.loads(&self.point(v, omega, pitch, shear))
+        let (mut warm_estimate, mut warm_full) = (WarmStart::default(), WarmStart::default());
+        let mut aero = |omega: f64, pitch: f64, fidelity: Fidelity| -> Result<f64, RotorError> {
+            let warm = match fidelity {
+                Fidelity::Full => &mut warm_full,
+                Fidelity::Estimate => &mut warm_estimate,
+            };
+            Ok(self
+                .rotor
+                .loads_from(&self.point(v, omega, pitch, shear), fidelity, warm)?
+                .torque_n_m)
         };
         let (omega, pitch) = if v == 0.0 {
             (0.0, theta0)
+        } else if aero(omega_ref, theta0, Fidelity::Full)? > self.shaft_torque(omega_ref, theta0) {
+            // Above rated: the speed held at the reference, the pitch found.
+            let target = self.shaft_torque(omega_ref, c.region3_min_pitch_rad.max(theta0));
+            let excess =
+                |pitch: f64, fidelity: Fidelity| Ok(aero(omega_ref, pitch, fidelity)? - target);
+            let pitch = first_root(excess, theta0, c.pitch_max_rad, 45)?.ok_or_else(|| {
+                RotorError::Invalid(format!(
+                    "at {v} m/s the rotor's torque exceeds rated torque at every pitch up to \
+                     PC_MaxPit"
+                ))
+            })?;
+            (omega_ref, pitch)
         } else {
-            // Residual of the shaft's torque balance at the minimum pitch.
-            let balance = |omega: f64| -> Result<f64, RotorError> {
-                Ok(aero(omega, theta0)?.torque_n_m - self.shaft_torque(omega, theta0))
+            // Below rated: the balance is > 0 as Ω → 0 (the starting torque), ≤ 0 at Ω_ref.
+            let balance = |omega: f64, fidelity: Fidelity| {
+                Ok(aero(omega, theta0, fidelity)? - self.shaft_torque(omega, theta0))
             };
-            if balance(omega_ref)? > 0.0 {
-                // Above rated: the speed held at the reference, the pitch found.
-                let target = self.shaft_torque(omega_ref, c.region3_min_pitch_rad.max(theta0));
-                let excess = |pitch: f64| -> Result<f64, RotorError> {
-                    Ok(aero(omega_ref, pitch)?.torque_n_m - target)
-                };
-                let pitch = first_root(excess, theta0, c.pitch_max_rad, 90)?.ok_or_else(|| {
-                    RotorError::Invalid(format!(
-                        "at {v} m/s the rotor's torque exceeds rated torque at every pitch up to \
-                         PC_MaxPit"
-                    ))
-                })?;
-                (omega_ref, pitch)
-            } else {
-                // Below rated: balance(Ω) > 0 as Ω → 0 (the starting torque), ≤ 0 at Ω_ref.
-                let lo = 1e-4 * omega_ref;
-                let omega = first_root(balance, lo, omega_ref, 60)?.unwrap_or(omega_ref);
-                (omega, theta0)
-            }
+            let lo = 1e-4 * omega_ref;
+            let omega = first_root(balance, lo, omega_ref, 30)?.unwrap_or(omega_ref);
+            (omega, theta0)
         };
-        let loads = aero(omega, pitch)?;
+        let (loads, derivatives) = self
+            .rotor
+            .loads_and_derivatives_from(&self.point(v, omega, pitch, shear), &mut warm_full)?;
         let gen_speed = omega * g;
         let (gen_torque, region) = c.generator_torque(gen_speed, pitch);
         Ok(SteadyState {
@@ -342,48 +350,75 @@ impl Turbine {
             generator_torque_n_m: gen_torque,
             generator_power_w: gen_torque * gen_speed * self.drivetrain.generator_efficiency,
             loads,
+            derivatives,
         })
     }
 }
 
-/// The first sign change of f on [lo, hi] found on `n` equal steps, refined by Brent's method;
-/// None when f keeps its sign at every step.
+/// The first sign change of `f(·, Full)` on [lo, hi]: `f(·, Estimate)` scanned on `n` equal
+/// steps to its first sign change and refined by Brent's method there, then `f(·, Full)`
+/// bracketed round that root (a bracket growing from 0.3 % of [lo, hi]) and solved by Brent's
+/// method; where the estimate changes sign nowhere, or the full function not near its root,
+/// `f(·, Full)` itself is scanned. None when that keeps its sign at every step.
 fn first_root(
-    mut f: impl FnMut(f64) -> Result<f64, RotorError>,
+    mut f: impl FnMut(f64, Fidelity) -> Result<f64, RotorError>,
     lo: f64,
     hi: f64,
     n: usize,
 ) -> Result<Option<f64>, RotorError> {
-    let mut a = lo;
-    let mut fa = f(a)?;
-    if fa == 0.0 {
-        return Ok(Some(a));
-    }
-    for k in 1..=n {
-        let b = lo + (hi - lo) * k as f64 / n as f64;
-        let fb = f(b)?;
-        if fa * fb <= 0.0 {
-            // Brent on the bracket; an error inside is carried out of the closure.
-            let mut err = None;
-            let mut g = |x: f64| match f(x) {
-                Ok(y) => y,
-                Err(e) => {
-                    err.get_or_insert(e);
-                    0.0
-                }
-            };
-            let mut conv = roots::SimpleConvergency {
-                eps: 1e-12,
-                max_iter: 200,
-            };
-            let root = roots::find_root_brent(a, b, &mut g, &mut conv);
-            if let Some(e) = err {
-                return Err(e);
-            }
-            return Ok(Some(root.unwrap_or(0.5 * (a + b))));
+    let scan = |f: &mut dyn FnMut(f64, Fidelity) -> Result<f64, RotorError>,
+                fidelity: Fidelity,
+                tol: f64|
+     -> Result<Option<f64>, RotorError> {
+        let mut a = lo;
+        let mut fa = f(a, fidelity)?;
+        if fa == 0.0 {
+            return Ok(Some(a));
         }
-        a = b;
-        fa = fb;
+        for k in 1..=n {
+            let b = lo + (hi - lo) * k as f64 / n as f64;
+            let fb = f(b, fidelity)?;
+            if fa * fb <= 0.0 {
+                return solve_between(&mut |x| f(x, fidelity), (a, fa), (b, fb), tol).map(Some);
+            }
+            (a, fa) = (b, fb);
+        }
+        Ok(None)
+    };
+    let tol = 1e-12 * (hi - lo).abs().max(1.0);
+    if let Some(guess) = scan(&mut f, Fidelity::Estimate, 1e-9 * (hi - lo))? {
+        let mut d = 3e-3 * (hi - lo);
+        while d < 0.2 * (hi - lo) {
+            let (a, b) = ((guess - d).max(lo), (guess + d).min(hi));
+            let (fa, fb) = (f(a, Fidelity::Full)?, f(b, Fidelity::Full)?);
+            if fa * fb <= 0.0 {
+                let mut full = |x| f(x, Fidelity::Full);
+                return solve_between(&mut full, (a, fa), (b, fb), tol).map(Some);
+            }
+            d *= 4.0;
+        }
     }
-    Ok(None)
+    scan(&mut f, Fidelity::Full, tol)
+}
+
+/// Brent's method on a bracket whose ends are known, an error inside carried out.
+fn solve_between(
+    f: &mut dyn FnMut(f64) -> Result<f64, RotorError>,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    tol: f64,
+) -> Result<f64, RotorError> {
+    let mut err = None;
+    let g = |x: f64| match f(x) {
+        Ok(y) => y,
+        Err(e) => {
+            err.get_or_insert(e);
+            0.0
+        }
+    };
+    let root = brent_between(g, (a, fa), (b, fb), tol);
+    match err {
+        Some(e) => Err(e),
+        None => Ok(root.unwrap_or(0.5 * (a + b))),
+    }
 }

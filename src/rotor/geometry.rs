@@ -2,7 +2,7 @@
 //! (radius from the rotor apex along the blade, chord, twist, airfoil) and its polars.
 
 use super::error::RotorError;
-use super::polar::Polar;
+use super::polar::{AirfoilAerodynamics, Polar};
 
 /// One blade station.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +32,8 @@ pub struct Rotor {
     /// Drag in the induction equations (AeroDyn's `AIDrag` and `TIDrag`; CCBlade's `usecd`).
     /// The loads always carry the drag. Off in OpenFAST's NREL 5-MW model.
     pub drag_in_induction: bool,
+    /// The coefficients that give the loads (the induction always takes the polar's).
+    pub airfoil_aerodynamics: AirfoilAerodynamics,
 }
 
 impl Rotor {
@@ -80,6 +82,20 @@ impl Rotor {
             }
         }
         Ok(())
+    }
+
+    /// The radius the tip loss vanishes at: the last station's (AeroDyn's zTip), m.
+    pub fn loss_tip_m(&self) -> f64 {
+        self.stations.last().map_or(self.tip_radius_m, |s| s.r_m)
+    }
+
+    /// Whether AeroDyn fixes station `index`'s induction (a = 1, a′ = 0): the last station,
+    /// where the tip-loss constant B (R − r) / 2r is zero, and a first station at the hub
+    /// radius, where the hub loss's is.
+    pub fn fixed_induction(&self, index: usize) -> bool {
+        index + 1 == self.stations.len()
+            || (self.stations[index].r_m - self.hub_radius_m).abs()
+                <= 1e-9 * self.hub_radius_m.max(1.0)
     }
 
     /// The swept area π (R cos precone)², m².

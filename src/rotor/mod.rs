@@ -15,4 +15,4 @@ pub use bem::{Derivatives, OperatingPoint, RotorLoads, StationLoads};
 pub use controller::{Controller, Drivetrain, Region, SteadyState, Turbine};
 pub use error::RotorError;
 pub use geometry::{Rotor, Station};
-pub use polar::Polar;
+pub use polar::{AirfoilAerodynamics, Polar, UnsteadyCoefficients};

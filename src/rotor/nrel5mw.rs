@@ -9,7 +9,7 @@ use serde::Deserialize;
 
 use super::controller::{Controller, Drivetrain, Turbine};
 use super::geometry::{Rotor, Station};
-use super::polar::Polar;
+use super::polar::{AirfoilAerodynamics, Polar, UnsteadyCoefficients};
 
 const ROTOR_JSON: &str = include_str!("../../presets/rotor_nrel5mw.json");
 const OPENFAST_RIGID_JSON: &str = include_str!("../../presets/rotor_nrel5mw_openfast_rigid.json");
@@ -62,6 +62,16 @@ struct AirfoilBlock {
     alpha_deg: Vec<f64>,
     cl: Vec<f64>,
     cd: Vec<f64>,
+    unsteady: Option<UnsteadyBlock>,
+}
+
+#[derive(Deserialize)]
+struct UnsteadyBlock {
+    alpha0_deg: f64,
+    c_nalpha_per_rad: f64,
+    cd0: f64,
+    ua_cutout_deg: f64,
+    ua_cutout_delta_deg: f64,
 }
 
 fn file() -> File {
@@ -89,10 +99,26 @@ fn build() -> Rotor {
         polars: f
             .airfoils
             .iter()
-            .map(|a| Polar::new(&a.name, &a.alpha_deg, &a.cl, &a.cd).expect("built-in polar"))
+            .map(|a| {
+                let polar =
+                    Polar::new(&a.name, &a.alpha_deg, &a.cl, &a.cd).expect("built-in polar");
+                match &a.unsteady {
+                    Some(u) => polar
+                        .with_unsteady(UnsteadyCoefficients {
+                            alpha0_rad: u.alpha0_deg.to_radians(),
+                            normal_slope_per_rad: u.c_nalpha_per_rad,
+                            cd0: u.cd0,
+                            cutout_rad: u.ua_cutout_deg.to_radians(),
+                            cutout_delta_rad: u.ua_cutout_delta_deg.to_radians(),
+                        })
+                        .expect("built-in unsteady coefficients"),
+                    None => polar,
+                }
+            })
             .collect(),
-        // As the model's AeroDyn file: AIDrag and TIDrag False.
+        // As the model's AeroDyn file: AIDrag and TIDrag False, AFAeroMod 2 (UA_Mod 3).
         drag_in_induction: false,
+        airfoil_aerodynamics: AirfoilAerodynamics::BeddoesLeishmanSteady,
     }
 }
 

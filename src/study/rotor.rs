@@ -8,7 +8,8 @@ use utoipa::ToSchema;
 
 use super::error::{Part, StudyError};
 use crate::observe::{check, Observer};
-use crate::rotor::bem::{OperatingPoint, AIR_DENSITY_KG_PER_M3, SECTORS};
+use crate::rotor::bem::{Fidelity, OperatingPoint, WarmStart, AIR_DENSITY_KG_PER_M3};
+use crate::rotor::AirfoilAerodynamics;
 use crate::rotor::{RotorError, Turbine};
 
 /// A rotor problem.
@@ -110,6 +111,8 @@ pub struct RotorSettings {
     /// "Ning (2014) residual in φ, Prandtl tip and hub loss, Buhl (2005), tangential induction".
     pub bem: &'static str,
     pub drag_in_induction: bool,
+    /// "beddoes_leishman" (the unsteady airfoil model's steady limit) or "static".
+    pub airfoil_aerodynamics: &'static str,
     /// Azimuths averaged (8 with tilt or shear, else 1).
     pub azimuth_sectors: usize,
     pub gearbox_ratio: f64,
@@ -153,12 +156,7 @@ impl RotorProblem {
         for (k, &v) in self.wind_speeds_m_per_s.iter().enumerate() {
             check(observer).map_err(|_| StudyError::Cancelled)?;
             let s = t.steady_state(v, self.shear_exponent)?;
-            let (_, d) = t.rotor.loads_and_derivatives(&OperatingPoint {
-                wind_m_per_s: v,
-                rotor_speed_rad_per_s: s.rotor_speed_rad_per_s,
-                pitch_rad: s.pitch_rad,
-                shear_exponent: self.shear_exponent,
-            })?;
+            let d = s.derivatives;
             let c = &mut curve;
             c.wind_speed_m_per_s.push(v);
             c.rotor_speed_rpm.push(s.rotor_speed_rad_per_s * RPM);
@@ -231,13 +229,13 @@ impl RotorProblem {
                 stations: r.stations.len(),
                 air_density_kg_per_m3: AIR_DENSITY_KG_PER_M3,
                 shear_exponent: self.shear_exponent,
-                bem: "Ning (2014) residual in the inflow angle, Prandtl tip and hub loss, Buhl (2005) high induction, tangential induction",
+                bem: "Ning (2014) residual in the inflow angle, Prandtl tip and hub loss, Buhl (2005) high induction, tangential induction; AeroDyn v15's blade: the tip loss vanishing at the last station, the induction fixed (a = 1, a' = 0) there and at a station on the hub radius, the loads linear between the stations",
                 drag_in_induction: r.drag_in_induction,
-                azimuth_sectors: if r.shaft_tilt_rad != 0.0 || self.shear_exponent != 0.0 {
-                    SECTORS
-                } else {
-                    1
+                airfoil_aerodynamics: match r.airfoil_aerodynamics {
+                    AirfoilAerodynamics::BeddoesLeishmanSteady => "beddoes_leishman",
+                    AirfoilAerodynamics::Static => "static",
                 },
+                azimuth_sectors: r.sectors(self.shear_exponent),
                 gearbox_ratio: t.drivetrain.gearbox_ratio,
                 generator_efficiency: t.drivetrain.generator_efficiency,
                 rated_power_w: c.rated_power_w,
@@ -265,6 +263,8 @@ impl RotorProblem {
         for (i, &l) in axes.tip_speed_ratio.iter().enumerate() {
             check(observer).map_err(|_| StudyError::Cancelled)?;
             let (mut row_p, mut row_t) = (Vec::new(), Vec::new());
+            // Along a row the pitch steps little: each point starts from the one before.
+            let mut warm = WarmStart::default();
             for &p in &axes.pitch_deg {
                 let op = OperatingPoint {
                     wind_m_per_s: v,
@@ -272,7 +272,7 @@ impl RotorProblem {
                     pitch_rad: p.to_radians(),
                     shear_exponent: self.shear_exponent,
                 };
-                match rotor.loads(&op) {
+                match rotor.loads_from(&op, Fidelity::Full, &mut warm) {
                     Ok(loads) => {
                         row_p.push(Some(loads.power_coefficient));
                         row_t.push(Some(loads.thrust_coefficient));

@@ -2,7 +2,7 @@
 //! 5-MW turbine (tests/data/nrel5mw_operating_points.json, welib's stepped-wind runs).
 
 use serde_json::Value;
-use stochtower::rotor::{nrel5mw, OperatingPoint, Region};
+use stochtower::rotor::{nrel5mw, AirfoilAerodynamics, OperatingPoint, Region};
 
 fn operating_points() -> Value {
     let path = concat!(
@@ -13,8 +13,8 @@ fn operating_points() -> Value {
 }
 
 /// BEM at OpenFAST's rigid-turbine rotor speed and pitch, 4 to 25 m/s every 1 m/s: the
-/// aerodynamic thrust against RtAeroFxh and the aerodynamic torque against RtAeroMxh (work in
-/// progress, issue 22: see the tolerance).
+/// aerodynamic thrust against RtAeroFxh and the aerodynamic torque against RtAeroMxh, with the
+/// default airfoil model (the unsteady model's steady limit, as that OpenFAST run).
 #[test]
 fn bem_at_openfasts_rigid_operating_points_gives_its_thrust_and_torque() {
     let data = operating_points();
@@ -69,24 +69,26 @@ fn bem_at_openfasts_rigid_operating_points_gives_its_thrust_and_torque() {
         worst_q = worst_q.max(dq.abs());
     }
     eprintln!("worst thrust {worst_t:.4}, torque {worst_q:.4}");
-    // Measured (the run's wind is uniform, no shear): thrust +4.7 … +10.6 %, torque +2.4 …
-    // +11.4 % (worst at 4 m/s). Not yet the issue's 3 %. OpenFAST's rotor-averaged wind is 0.992
-    // of the hub's (RtTSR against Ω R / V: the 5° tilt's cos 5° = 0.996 and the tower's
-    // potential flow); what remains is AeroDyn's model in that run against steady BEM (see the
-    // steady-state test). Pinned here as measured so that a change shows.
+    // Measured (the run's wind is uniform, no shear): thrust within 0.34 %, torque within
+    // 1.99 % (at 4 m/s; 0.82 % from 5 m/s). With static polars the torque would be 5–8 % higher
+    // (AeroDyn's own driver, case A against case D in tests/data/aerodyn_driver_nrel5mw.json):
+    // the unsteady model's steady limit is what brings this BEM to OpenFAST.
     assert!(
-        worst_t < 0.11 && worst_q < 0.12,
+        worst_t < 0.005 && worst_q < 0.021,
         "thrust {worst_t}, torque {worst_q}"
     );
 }
 
 /// BEM against the NREL 5-MW Cp/Ct table (60 tip-speed ratios × 80 pitch angles; welib's copy,
 /// which does not say what computed it), every other point of both axes where the table's Cp >
-/// 0.2 and the pitch is at or above the controller's minimum (0°): measured 100 points, Cp within
-/// 1.45 % (the issue's aim 3 %), Ct within 3.55 % (aim 2 %: not met yet, at TSR 9.75 and pitch
-/// 6.4°, a lightly loaded rotor), drag left out of the inductions as in AeroDyn's file; at the table's optimum (TSR 7.524, pitch −0.443°) Cp 0.4821
-/// against 0.4851. Below 0° pitch at high TSR (a ≈ 0.9, the turbulent-wake state) Cp departs by up
-/// to 16 % while Ct stays within 0.5 %: the two tools' high-induction models differ there.
+/// 0.2 and the pitch is at or above the controller's minimum (0°), with static polars (the
+/// table's tool used them): measured 100 points, Cp within 2.13 % (the issue's aim 3 %), Ct
+/// within 2.19 % (aim 2 %: just over), drag left out of the inductions as in AeroDyn's file; at
+/// the table's optimum (TSR 7.524, pitch −0.443°) Cp 0.4797 against 0.4851. The table's tool
+/// seems not to carry AeroDyn's loaded tip station (before this model took it, Cp agreed to
+/// 1.45 % and Ct to 3.55 %). Below 0° pitch at high TSR (a ≈ 0.9, the turbulent-wake state) Cp
+/// departs by up to 16 % while Ct stays within 0.5 %: the two tools' high-induction models
+/// differ there.
 #[test]
 fn bem_reproduces_the_cp_ct_table() {
     let data = operating_points();
@@ -99,7 +101,9 @@ fn bem_reproduces_the_cp_ct_table() {
             .collect()
     };
     let (tsr, pitch) = (axis("tsr"), axis("pitch_deg"));
-    let rotor = nrel5mw::rotor();
+    // The table is a static-polar BEM's: the rotor with its airfoils' table coefficients.
+    let mut rotor = nrel5mw::rotor().clone();
+    rotor.airfoil_aerodynamics = AirfoilAerodynamics::Static;
     let at = |l: f64, p: f64| {
         let v = 8.0;
         rotor
@@ -134,10 +138,10 @@ fn bem_reproduces_the_cp_ct_table() {
     );
     assert_eq!(n, 100);
     assert!(
-        worst_cp < 0.02 && worst_ct < 0.04,
+        worst_cp < 0.022 && worst_ct < 0.023,
         "Cp {worst_cp}, Ct {worst_ct}"
     );
-    assert!((best.power_coefficient / 0.4851 - 1.0).abs() < 0.01);
+    assert!((best.power_coefficient / 0.4851 - 1.0).abs() < 0.015);
 }
 
 /// A rotor built with an airfoil index out of range, or a tip inside the hub, is refused with
@@ -228,23 +232,20 @@ fn the_steady_state_follows_openfasts_rigid_turbine() {
         }
     }
     eprintln!("worst 4-25 m/s: rpm {w_rpm:.4} pitch {w_pitch:.3}° thrust {w_t:.4} power {w_p:.4} gen {w_g:.4} (above rated: pitch {w_pitch3:.3}°, gen {w_g3:.2e})");
-    // Measured (issue 22's targets in brackets, not yet met below rated): rotor speed 1.83 %
-    // (1 %), worst in region 2; pitch 1.27° at 11.5 m/s where OpenFAST has just begun to pitch
-    // (0.37°), 0.50° from 13 m/s (0.5°); thrust 6.7 % (3 %); aerodynamic power 10.9 % at 4 m/s,
-    // +0.58 % in region 3 (3 %); generator power 10.7 % at 4 m/s (3 %) and exact in region 3
-    // (5 MW there by the torque law). Every difference below rated has one sign: this BEM
-    // (as the Cp/Ct table's tool) gives ~5 % more torque and thrust at OpenFAST's own speed and
-    // pitch than AeroDyn in that run (unsteady airfoil aerodynamics, dynamic BEM, Pitt/Peters
-    // skew and the tower's potential flow on, `AIDrag`/`TIDrag` off, DT 0.1 s).
-    assert!(w_rpm < 0.02, "rotor speed {w_rpm}");
+    // Measured (issue 22's targets in brackets): rotor speed within 0.28 % but at 11.5 m/s,
+    // 1.01 % (1 %): OpenFAST has just begun to pitch there (0.37°, rated speed) while this rotor,
+    // 0.4 % short of rated torque, runs 1 % below it in region 2½; pitch within 0.37° (0.5°),
+    // 0.10° from 13 m/s; thrust 1.79 % (3 %); aerodynamic power 1.88 % (3 %); generator power
+    // 2.05 % at 4 m/s, 1.1 % from 5 m/s (3 %) and exact in region 3 (5 MW by the torque law).
+    assert!(w_rpm < 0.0105, "rotor speed {w_rpm}");
     assert!(
-        w_pitch < 1.3 && w_pitch3 < 0.5,
+        w_pitch < 0.4 && w_pitch3 < 0.11,
         "pitch {w_pitch}, {w_pitch3} from 13 m/s"
     );
-    assert!(w_t < 0.07, "thrust {w_t}");
-    assert!(w_p < 0.11, "aerodynamic power {w_p}");
+    assert!(w_t < 0.019, "thrust {w_t}");
+    assert!(w_p < 0.02, "aerodynamic power {w_p}");
     assert!(
-        w_g < 0.11 && w_g3 < 1e-4,
+        w_g < 0.021 && w_g3 < 1e-4,
         "generator power {w_g}, {w_g3} above rated"
     );
 }
@@ -399,8 +400,8 @@ fn num(v: &Value) -> f64 {
 }
 
 /// The `rotor` process end to end: its curve is the engine's steady state at each speed, its
-/// surfaces the engine's coefficients, and its spanwise normal force integrates (B ∫ N cos β dr,
-/// zero at hub and tip) to the curve's thrust.
+/// surfaces the engine's coefficients, and its spanwise normal force integrates (B ∫ N cos β dr
+/// from the first station to the last) to the curve's thrust; `"static"` airfoils change it.
 #[test]
 fn the_rotor_process_reports_the_curve_the_surfaces_and_spanwise_loads() {
     use stochtower::observe::Silent;
@@ -448,13 +449,16 @@ fn the_rotor_process_reports_the_curve_the_surfaces_and_spanwise_loads() {
                     shear_exponent: 0.0,
                 })
                 .unwrap();
+            // The surface starts each point from its neighbour's inflow angles: the same
+            // roots, to the solver's tolerance (1e-12 rad in the angles).
             let got = num(&surf["power_coefficient"][i][j]);
             assert!(
-                (got - loads.power_coefficient).abs() < 1e-12,
-                "{l} {p}: {got}"
+                (got - loads.power_coefficient).abs() < 1e-10,
+                "{l} {p}: {got} against {}",
+                loads.power_coefficient
             );
             assert!(
-                (num(&surf["thrust_coefficient"][i][j]) - loads.thrust_coefficient).abs() < 1e-12
+                (num(&surf["thrust_coefficient"][i][j]) - loads.thrust_coefficient).abs() < 1e-10
             );
         }
     }
@@ -466,21 +470,33 @@ fn the_rotor_process_reports_the_curve_the_surfaces_and_spanwise_loads() {
         .iter()
         .map(num)
         .collect();
-    let (mut x, mut y) = (vec![rotor.hub_radius_m], vec![0.0]);
-    x.extend(&rs);
-    y.extend(&nf);
-    x.push(rotor.tip_radius_m);
-    y.push(0.0);
-    let integral: f64 = (1..x.len())
-        .map(|i| 0.5 * (x[i] - x[i - 1]) * (y[i] + y[i - 1]))
+    // AeroDyn's line mesh: the loads linear between the stations, from the first to the last.
+    let integral: f64 = (1..rs.len())
+        .map(|i| 0.5 * (rs[i] - rs[i - 1]) * (nf[i] + nf[i - 1]))
         .sum();
     let thrust = 3.0 * integral * rotor.precone_rad.cos();
     assert!(
         (thrust / num(&c["thrust_n"][2]) - 1.0).abs() < 1e-9,
         "{thrust}"
     );
-    assert_eq!(r["settings"]["azimuth_sectors"], 8);
+    assert_eq!(r["settings"]["azimuth_sectors"], 4);
     assert_eq!(r["settings"]["drag_in_induction"], false);
+    assert_eq!(r["settings"]["airfoil_aerodynamics"], "beddoes_leishman");
+    // With static polars the same process gives AeroDyn's static answer: more torque at the
+    // same operating point (AeroDyn's own driver: +5.3 … +8.6 %, case A against C), so the
+    // rotor runs faster below rated and pitches further above it.
+    let st = run_to_completion(
+        "rotor",
+        &serde_json::json!({"structure": {"rotor": "nrel5mw"}, "wind_speeds_m_per_s": [8, 15],
+                "options": {"airfoil_aerodynamics": "static"}}),
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(st["settings"]["airfoil_aerodynamics"], "static");
+    let sc = &st["operating_curve"];
+    let rpm8 = num(&sc["rotor_speed_rpm"][0]);
+    assert!(rpm8 > 9.05 && rpm8 < 9.3, "{rpm8}");
+    assert!(num(&sc["pitch_deg"][1]) > 10.2, "{}", sc["pitch_deg"][1]);
 }
 
 /// Bad inputs are refused at their field, nothing run: unknown rotor, speeds outside 0–50 m/s,
@@ -530,6 +546,10 @@ fn bad_rotor_inputs_are_refused_by_pointer() {
         (
             json!({"structure": {"rotor": "nrel5mw"}, "options": {"surfaces": {"pitch_deg": {"from": -40, "to": 3, "count": 5}}}}),
             "/inputs/options/surfaces/pitch_deg/from",
+        ),
+        (
+            json!({"structure": {"rotor": "nrel5mw"}, "options": {"airfoil_aerodynamics": "unsteady"}}),
+            "/inputs/options/airfoil_aerodynamics",
         ),
         (
             json!({"structure": {"rotor": "nrel5mw"}, "extra": 1}),
@@ -586,4 +606,97 @@ fn bad_rotor_inputs_are_refused_by_pointer() {
             .prepare(&inputs, &Default::default())
             .is_ok());
     }
+}
+
+fn aerodyn_driver() -> Value {
+    serde_json::from_str(include_str!("../data/aerodyn_driver_nrel5mw.json")).unwrap()
+}
+
+/// Against OpenFAST v5.0.0's AeroDyn driver run on the same blade and polars at OpenFAST's rigid
+/// operating points (tests/data/aerodyn_driver_nrel5mw.json, its settings there): with static
+/// polars and neither tilt nor precone this BEM is AeroDyn's steady BEMT (case E: thrust and
+/// torque within 0.07 %), the end stations' fixed induction included (without it the tip's load
+/// alone moves the thrust by −2 … +1 %). Tilted and coned (case A) it is within 1.02 % (torque at
+/// 5 m/s; thrust within 0.53 %): the tilt alone agrees to 0.07 %, the precone not — AeroDyn's coned
+/// blade sees an inflow normal to it 0.17 % faster than the wind, where this model takes
+/// V cos(precone) (not explained; left). With the airfoils' unsteady steady limit, the default,
+/// it is AeroDyn with its Beddoes–Leishman model (case C) within 0.9 %.
+#[test]
+fn bem_matches_aerodyns_driver_with_static_and_unsteady_airfoils() {
+    let data = aerodyn_driver();
+    let base = nrel5mw::rotor();
+    let mut static_rotor = base.clone();
+    static_rotor.airfoil_aerodynamics = AirfoilAerodynamics::Static;
+    let mut flat = static_rotor.clone();
+    flat.precone_rad = 0.0;
+    flat.shaft_tilt_rad = 0.0;
+    let mut worst = [0.0f64; 3];
+    for row in data["thrust_kn_torque_knm"].as_array().unwrap() {
+        let op = OperatingPoint {
+            wind_m_per_s: num(&row["wind_m_per_s"]),
+            rotor_speed_rad_per_s: num(&row["rotor_speed_rpm"]) * std::f64::consts::PI / 30.0,
+            pitch_rad: num(&row["pitch_deg"]).to_radians(),
+            shear_exponent: 0.0,
+        };
+        for (k, (rotor, case)) in [(&static_rotor, "A"), (&flat, "E"), (base, "C")]
+            .into_iter()
+            .enumerate()
+        {
+            if row[case].is_null() {
+                continue;
+            }
+            let l = rotor.loads(&op).unwrap();
+            let et = l.thrust_n / (1e3 * num(&row[case][0])) - 1.0;
+            let eq = l.torque_n_m / (1e3 * num(&row[case][1])) - 1.0;
+            eprintln!(
+                "{case} V {}: thrust {et:+.5} torque {eq:+.5}",
+                op.wind_m_per_s
+            );
+            worst[k] = worst[k].max(et.abs()).max(eq.abs());
+        }
+    }
+    eprintln!(
+        "worst A {:.5}, E {:.5}, C {:.5}",
+        worst[0], worst[1], worst[2]
+    );
+    assert!(
+        worst[0] < 0.011 && worst[1] < 0.0008 && worst[2] < 0.0095,
+        "{worst:?}"
+    );
+}
+
+/// Each airfoil's load coefficients in the unsteady model's steady limit against an independent
+/// implementation of AeroDyn's (validated on AeroDyn to 5e-9; tests/data), over attached flow,
+/// stall, negative angles and the blend to the table near the cutout and at low speed; the table's
+/// own coefficients with the static model.
+#[test]
+fn the_airfoils_unsteady_steady_limit_matches_aerodyns() {
+    let data = aerodyn_driver();
+    let rotor = nrel5mw::rotor();
+    let mut n = 0;
+    for (name, rows) in data["ua_steady"]["airfoils"].as_object().unwrap() {
+        let polar = rotor.polars.iter().find(|p| &p.name == name).unwrap();
+        assert!(polar.unsteady.is_some(), "{name}");
+        for r in rows.as_array().unwrap() {
+            let (a, w) = (num(&r[0]).to_radians(), num(&r[1]));
+            let table = polar.at(a).unwrap();
+            let (cl, cd) =
+                polar.load_coefficients(a, table, w, AirfoilAerodynamics::BeddoesLeishmanSteady);
+            assert!(
+                (cl - num(&r[2])).abs() < 1e-9 && (cd - num(&r[3])).abs() < 1e-9,
+                "{name} at {}°, {w} m/s: ({cl}, {cd}) against ({}, {})",
+                num(&r[0]),
+                r[2],
+                r[3]
+            );
+            assert_eq!(
+                polar.load_coefficients(a, table, w, AirfoilAerodynamics::Static),
+                table
+            );
+            n += 1;
+        }
+    }
+    assert_eq!(n, 120);
+    // The cylinders' constant polars carry no unsteady model (AeroDyn turns it off there).
+    assert!(rotor.polars[0].unsteady.is_none() && rotor.polars[1].unsteady.is_none());
 }
