@@ -10,9 +10,10 @@ use super::declare::process;
 use super::input::Checks;
 use super::process::{respond, Limits, Locus, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
+use crate::rotor::files::{build_rotor, parse_aerodyn_blade, parse_airfoil, RotorLayout};
 /// OpenFAST's steady states of the built-in rotor, for the service's presets.
 pub use crate::rotor::nrel5mw::{openfast_rigid, OpenFastRigid};
-use crate::rotor::{nrel5mw, AirfoilAerodynamics};
+use crate::rotor::{nrel5mw, AirfoilAerodynamics, Turbine};
 use crate::study::error::Part;
 use crate::study::rotor::{RotorOutcome, RotorProblem, SurfaceAxes};
 
@@ -33,10 +34,80 @@ pub struct RotorInputs {
 #[derive(Debug, Clone, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RotorStructureInput {
-    /// A built-in rotor: "nrel5mw" (OpenFAST's NREL 5-MW rotor, drivetrain and baseline
-    /// controller).
-    pub rotor: String,
+    /// A built-in rotor, "nrel5mw" (OpenFAST's NREL 5-MW rotor, drivetrain and baseline
+    /// controller), or a user rotor from its AeroDyn files.
+    #[schema(value_type = RotorChoice)]
+    pub rotor: Value,
 }
+
+/// A built-in rotor's name or a user rotor (documentation of `structure.rotor`).
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(untagged)]
+pub enum RotorChoice {
+    /// "nrel5mw".
+    Preset(String),
+    User(Box<UserRotorInput>),
+}
+
+/// A user rotor: OpenFAST's files as text, with what they leave out.
+#[derive(Debug, Clone, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct UserRotorInput {
+    /// An AeroDyn v15 blade file (`NumBlNds`, then the table with `BlSpn`, `BlTwist`,
+    /// `BlChord`, `BlAFID` by name), at most 1 MB.
+    pub aerodyn_blade: String,
+    /// AirfoilInfo v1 files in `BlAFID` order (1 to 100 of them, each at most 1 MB): the first
+    /// table, α in degrees with c_l and c_d in columns 1–3, covering −180° to 180°; where
+    /// `InclUAdata` is True, `alpha0`, `C_nalpha` and `Cd0` as numbers.
+    pub airfoils: Vec<String>,
+    /// Names of the airfoils, in the same order (default "airfoil 1", …).
+    #[serde(default)]
+    pub airfoil_names: Option<Vec<String>>,
+    /// Blades, 1 to 20 (default 3).
+    #[serde(default)]
+    pub blades: Option<u64>,
+    /// From the rotor apex to the blade root (ElastoDyn's HubRad), m, > 0.
+    pub hub_radius_m: f64,
+    /// From the rotor apex to the tip (TipRad), m: the swept area's radius.
+    pub tip_radius_m: f64,
+    /// ElastoDyn's PreCone (negative: tips upwind), −30 to 30° (default 0).
+    #[serde(default)]
+    pub precone_deg: Option<f64>,
+    /// ElastoDyn's ShftTilt (negative: rotor tilted up), −30 to 30° (default 0).
+    #[serde(default)]
+    pub shaft_tilt_deg: Option<f64>,
+    /// Hub height, m, > tip radius (the wind's shear is referred to it).
+    pub hub_height_m: f64,
+    /// Drag in the inductions (AeroDyn's AIDrag and TIDrag; default false).
+    #[serde(default)]
+    pub drag_in_induction: Option<bool>,
+    /// The drivetrain; each field omitted takes the NREL 5-MW's.
+    #[serde(default)]
+    pub drivetrain: Option<DrivetrainInput>,
+    /// DISCON constants by name (CornerFreq, PC_KP, PC_KI, PC_KK, PC_MinPit, PC_MaxPit,
+    /// PC_MaxRat, PC_RefSpd, VS_CtInSp, VS_Rgn2Sp, VS_Rgn2K, VS_RtGnSp, VS_RtPwr, VS_SlPc,
+    /// VS_MaxTq, VS_Rgn3MP; SI: rad, rad/s on the generator, N·m, W, per cent for VS_SlPc);
+    /// each omitted takes the NREL 5-MW's, and the results' settings name them.
+    #[serde(default)]
+    pub controller: Option<std::collections::BTreeMap<String, f64>>,
+}
+
+/// A drivetrain.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DrivetrainInput {
+    pub gearbox_ratio: Option<f64>,
+    pub gearbox_efficiency_pct: Option<f64>,
+    pub generator_efficiency_pct: Option<f64>,
+    pub generator_inertia_kg_m2: Option<f64>,
+    pub hub_inertia_kg_m2: Option<f64>,
+    pub rotor_inertia_kg_m2: Option<f64>,
+}
+
+/// The largest rotor file, bytes.
+pub const MAX_ROTOR_FILE_BYTES: usize = 1 << 20;
+/// The most airfoil files.
+pub const MAX_AIRFOILS: usize = 100;
 
 /// An evenly spaced axis.
 #[derive(Debug, Clone, Deserialize, ToSchema)]
@@ -130,18 +201,278 @@ fn axis(
         .collect()
 }
 
-fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
-    let mut checks = Checks::new();
-    let mut turbine = match raw.structure.rotor.as_str() {
-        "nrel5mw" => Some(nrel5mw::turbine().clone()),
-        other => {
+/// A user rotor's turbine, each fault at its pointer; `None` when any.
+fn user_turbine(value: &Value, checks: &mut Checks) -> Option<(Turbine, Vec<String>)> {
+    let p = "/inputs/structure/rotor";
+    let u: UserRotorInput = match serde_json::from_value(value.clone()) {
+        Ok(u) => u,
+        Err(e) => {
+            checks.error(p, format!("a user rotor: {e}"));
+            return None;
+        }
+    };
+    let before = checks.len();
+    let blades = u.blades.unwrap_or(3);
+    checks.count(&format!("{p}/blades"), blades, 1, 20);
+    checks.positive_at_most(&format!("{p}/hub_radius_m"), u.hub_radius_m, 100.0);
+    checks.positive_at_most(&format!("{p}/tip_radius_m"), u.tip_radius_m, 300.0);
+    if u.tip_radius_m.is_finite() && u.hub_radius_m.is_finite() && u.tip_radius_m <= u.hub_radius_m
+    {
+        checks.error(
+            format!("{p}/tip_radius_m"),
+            format!(
+                "must exceed the hub radius ({} m), got {}",
+                u.hub_radius_m, u.tip_radius_m
+            ),
+        );
+    }
+    checks.positive_at_most(&format!("{p}/hub_height_m"), u.hub_height_m, 1000.0);
+    if u.hub_height_m.is_finite() && u.hub_height_m <= u.tip_radius_m {
+        checks.error(
+            format!("{p}/hub_height_m"),
+            "must exceed the tip radius (the tip would pass below the ground)",
+        );
+    }
+    let angle = |checks: &mut Checks, name: &str, v: Option<f64>| {
+        let v = v.unwrap_or(0.0);
+        let q = format!("{p}/{name}");
+        checks.finite_value(&q, v);
+        if v.is_finite() && v.abs() > 30.0 {
+            checks.error(q, format!("must lie in [-30, 30] degrees, got {v}"));
+        }
+        v.to_radians()
+    };
+    let precone = angle(checks, "precone_deg", u.precone_deg);
+    let tilt = angle(checks, "shaft_tilt_deg", u.shaft_tilt_deg);
+    if u.aerodyn_blade.len() > MAX_ROTOR_FILE_BYTES {
+        checks.error(
+            format!("{p}/aerodyn_blade"),
+            format!(
+                "{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}",
+                u.aerodyn_blade.len()
+            ),
+        );
+        return None;
+    }
+    let nodes = match parse_aerodyn_blade(&u.aerodyn_blade) {
+        Ok(n) => Some(n),
+        Err(e) => {
             checks.error(
-                "/inputs/structure/rotor",
-                format!("unknown rotor {other:?}; the built-in rotor is \"nrel5mw\""),
+                format!("{p}/aerodyn_blade"),
+                format!("AeroDyn blade file, {e}"),
             );
             None
         }
     };
+    if u.airfoils.is_empty() || u.airfoils.len() > MAX_AIRFOILS {
+        checks.error(
+            format!("{p}/airfoils"),
+            format!(
+                "1 to {MAX_AIRFOILS} airfoil files, got {}",
+                u.airfoils.len()
+            ),
+        );
+        return None;
+    }
+    let names: Vec<String> = match &u.airfoil_names {
+        Some(n) if n.len() == u.airfoils.len() => n.clone(),
+        Some(n) => {
+            checks.error(
+                format!("{p}/airfoil_names"),
+                format!("{} names for {} airfoils", n.len(), u.airfoils.len()),
+            );
+            return None;
+        }
+        None => (1..=u.airfoils.len())
+            .map(|k| format!("airfoil {k}"))
+            .collect(),
+    };
+    let mut airfoils = Vec::with_capacity(u.airfoils.len());
+    for (k, text) in u.airfoils.iter().enumerate() {
+        let q = format!("{p}/airfoils/{k}");
+        if text.len() > MAX_ROTOR_FILE_BYTES {
+            checks.error(
+                q,
+                format!("{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}", text.len()),
+            );
+            continue;
+        }
+        match parse_airfoil(text) {
+            Ok(a) => {
+                // AeroDyn's BEM can meet any angle: the table must cover them all.
+                let (lo, hi) = (a.alpha_deg[0], a.alpha_deg[a.alpha_deg.len() - 1]);
+                if lo > -180.0 + 1e-9 || hi < 180.0 - 1e-9 {
+                    checks.error(
+                        q,
+                        format!(
+                            "AirfoilInfo file ({}): the table covers {lo}° to {hi}°; it must cover \
+                             -180° to 180°, the angles a rotor can meet",
+                            names[k]
+                        ),
+                    );
+                } else {
+                    airfoils.push((names[k].clone(), a));
+                }
+            }
+            Err(e) => checks.error(q, format!("AirfoilInfo file ({}), {e}", names[k])),
+        }
+    }
+    let nodes = nodes?;
+    for n in &nodes {
+        if n.airfoil_id > u.airfoils.len() {
+            checks.error(
+                format!("{p}/aerodyn_blade"),
+                format!(
+                    "AeroDyn blade file, line {}: BlAFID {} but {} airfoil files were given",
+                    n.line,
+                    n.airfoil_id,
+                    u.airfoils.len()
+                ),
+            );
+        }
+    }
+    if let Some(last) = nodes.last() {
+        if u.hub_radius_m + last.span_m > u.tip_radius_m + 1e-6 {
+            checks.error(
+                format!("{p}/aerodyn_blade"),
+                format!(
+                    "AeroDyn blade file, line {}: BlSpn {} m puts the node beyond the tip radius \
+                     ({} m from the hub radius)",
+                    last.line,
+                    last.span_m,
+                    u.tip_radius_m - u.hub_radius_m
+                ),
+            );
+        }
+    }
+    // The drivetrain and controller: the NREL 5-MW's where not given.
+    let base = nrel5mw::turbine();
+    let d = u.drivetrain.clone().unwrap_or_default();
+    let mut drivetrain = base.drivetrain;
+    let q = format!("{p}/drivetrain");
+    for (name, given, slot, scale) in [
+        (
+            "gearbox_ratio",
+            d.gearbox_ratio,
+            &mut drivetrain.gearbox_ratio,
+            1.0,
+        ),
+        (
+            "gearbox_efficiency_pct",
+            d.gearbox_efficiency_pct,
+            &mut drivetrain.gearbox_efficiency,
+            0.01,
+        ),
+        (
+            "generator_efficiency_pct",
+            d.generator_efficiency_pct,
+            &mut drivetrain.generator_efficiency,
+            0.01,
+        ),
+        (
+            "generator_inertia_kg_m2",
+            d.generator_inertia_kg_m2,
+            &mut drivetrain.generator_inertia_kg_m2,
+            1.0,
+        ),
+        (
+            "hub_inertia_kg_m2",
+            d.hub_inertia_kg_m2,
+            &mut drivetrain.hub_inertia_kg_m2,
+            1.0,
+        ),
+        (
+            "rotor_inertia_kg_m2",
+            d.rotor_inertia_kg_m2,
+            &mut drivetrain.rotor_inertia_kg_m2,
+            1.0,
+        ),
+    ] {
+        if let Some(v) = given {
+            checks.finite_value(&format!("{q}/{name}"), v);
+            *slot = v * scale;
+        }
+    }
+    let mut constants = nrel5mw::controller_constants();
+    let mut defaults: Vec<String> = constants.keys().cloned().collect();
+    for (name, v) in u.controller.iter().flatten() {
+        let q = format!("{p}/controller/{name}");
+        if !constants.contains_key(name) {
+            checks.error(
+                q,
+                format!(
+                    "unknown DISCON constant; known: {}",
+                    nrel5mw::CONTROLLER_CONSTANTS.join(", ")
+                ),
+            );
+            continue;
+        }
+        checks.finite_value(&q, *v);
+        constants.insert(name.clone(), *v);
+        defaults.retain(|k| k != name);
+    }
+    if checks.len() > before {
+        return None;
+    }
+    let layout = RotorLayout {
+        blades: blades as usize,
+        hub_radius_m: u.hub_radius_m,
+        tip_radius_m: u.tip_radius_m,
+        precone_rad: precone,
+        shaft_tilt_rad: tilt,
+        hub_height_m: u.hub_height_m,
+        drag_in_induction: u.drag_in_induction.unwrap_or(false),
+    };
+    let rotor = match build_rotor(&layout, &nodes, &airfoils) {
+        Ok(r) => r,
+        Err(e) => {
+            checks.error(p, e.to_string());
+            return None;
+        }
+    };
+    let turbine = Turbine {
+        rotor,
+        drivetrain,
+        controller: nrel5mw::controller_from(&constants),
+    };
+    if let Err(e) = turbine.check() {
+        let at = if e.to_string().contains("efficiency")
+            || e.to_string().contains("gearbox")
+            || e.to_string().contains("inertia")
+        {
+            format!("{p}/drivetrain")
+        } else {
+            format!("{p}/controller")
+        };
+        checks.error(at, e.to_string());
+        return None;
+    }
+    Some((turbine, defaults))
+}
+
+fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
+    let mut checks = Checks::new();
+    let (mut turbine, mut name, mut defaults) = (None, String::new(), Vec::new());
+    match &raw.structure.rotor {
+        Value::String(s) if s == "nrel5mw" => {
+            turbine = Some(nrel5mw::turbine().clone());
+            name = s.clone();
+        }
+        Value::Object(_) => {
+            if let Some((t, d)) = user_turbine(&raw.structure.rotor, &mut checks) {
+                turbine = Some(t);
+                defaults = d;
+                name = "user".into();
+            }
+        }
+        other => checks.error(
+            "/inputs/structure/rotor",
+            format!(
+                "unknown rotor {other}; the built-in rotor is \"nrel5mw\", or give a user rotor \
+                 {{\"aerodyn_blade\": …, \"airfoils\": […], …}}"
+            ),
+        ),
+    }
     let speeds = raw
         .wind_speeds_m_per_s
         .clone()
@@ -222,7 +553,8 @@ fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
     let turbine =
         turbine.ok_or_else(|| ProcessError::field("/inputs/structure/rotor", "no rotor"))?;
     Ok(Box::new(RotorProblem {
-        name: raw.structure.rotor.clone(),
+        name,
+        controller_defaults: defaults,
         turbine,
         wind_speeds_m_per_s: speeds,
         shear_exponent: shear,

@@ -7,6 +7,7 @@
 pub mod bem;
 pub mod controller;
 pub mod error;
+pub mod files;
 pub mod geometry;
 pub mod nrel5mw;
 pub mod polar;

@@ -128,9 +128,61 @@ pub fn rotor() -> &'static Rotor {
     ROTOR.get_or_init(build)
 }
 
+/// The DISCON constants a [`Controller`] is built from (SI: rad, rad/s, N·m, W, s).
+pub const CONTROLLER_CONSTANTS: [&str; 16] = [
+    "CornerFreq",
+    "PC_KP",
+    "PC_KI",
+    "PC_KK",
+    "PC_MinPit",
+    "PC_MaxPit",
+    "PC_MaxRat",
+    "PC_RefSpd",
+    "VS_CtInSp",
+    "VS_Rgn2Sp",
+    "VS_Rgn2K",
+    "VS_RtGnSp",
+    "VS_RtPwr",
+    "VS_SlPc",
+    "VS_MaxTq",
+    "VS_Rgn3MP",
+];
+
+/// The built-in controller's DISCON constants, by name.
+pub fn controller_constants() -> std::collections::BTreeMap<String, f64> {
+    let f = file();
+    CONTROLLER_CONSTANTS
+        .iter()
+        .map(|k| (k.to_string(), f.controller[*k]))
+        .collect()
+}
+
+/// A controller from DISCON constants by name (each of [`CONTROLLER_CONSTANTS`]; a name
+/// missing reads as NaN, which [`Controller::check`] refuses).
+pub fn controller_from(k: &std::collections::BTreeMap<String, f64>) -> Controller {
+    let k = |name: &str| k.get(name).copied().unwrap_or(f64::NAN);
+    Controller {
+        corner_frequency_rad_per_s: k("CornerFreq"),
+        pitch_kp_s: k("PC_KP"),
+        pitch_ki: k("PC_KI"),
+        pitch_kk_rad: k("PC_KK"),
+        pitch_min_rad: k("PC_MinPit"),
+        pitch_max_rad: k("PC_MaxPit"),
+        pitch_max_rate_rad_per_s: k("PC_MaxRat"),
+        pitch_reference_speed_rad_per_s: k("PC_RefSpd"),
+        cut_in_speed_rad_per_s: k("VS_CtInSp"),
+        region2_start_rad_per_s: k("VS_Rgn2Sp"),
+        region2_gain: k("VS_Rgn2K"),
+        rated_speed_rad_per_s: k("VS_RtGnSp"),
+        rated_power_w: k("VS_RtPwr"),
+        slip_pct: k("VS_SlPc"),
+        max_torque_n_m: k("VS_MaxTq"),
+        region3_min_pitch_rad: k("VS_Rgn3MP"),
+    }
+}
+
 fn build_turbine() -> Turbine {
     let f = file();
-    let k = |name: &str| f.controller[name];
     Turbine {
         rotor: rotor().clone(),
         drivetrain: Drivetrain {
@@ -141,24 +193,7 @@ fn build_turbine() -> Turbine {
             hub_inertia_kg_m2: f.masses.hub_inertia_kgm2,
             rotor_inertia_kg_m2: f.masses.rotor_inertia_elastodyn_summary_kgm2,
         },
-        controller: Controller {
-            corner_frequency_rad_per_s: k("CornerFreq"),
-            pitch_kp_s: k("PC_KP"),
-            pitch_ki: k("PC_KI"),
-            pitch_kk_rad: k("PC_KK"),
-            pitch_min_rad: k("PC_MinPit"),
-            pitch_max_rad: k("PC_MaxPit"),
-            pitch_max_rate_rad_per_s: k("PC_MaxRat"),
-            pitch_reference_speed_rad_per_s: k("PC_RefSpd"),
-            cut_in_speed_rad_per_s: k("VS_CtInSp"),
-            region2_start_rad_per_s: k("VS_Rgn2Sp"),
-            region2_gain: k("VS_Rgn2K"),
-            rated_speed_rad_per_s: k("VS_RtGnSp"),
-            rated_power_w: k("VS_RtPwr"),
-            slip_pct: k("VS_SlPc"),
-            max_torque_n_m: k("VS_MaxTq"),
-            region3_min_pitch_rad: k("VS_Rgn3MP"),
-        },
+        controller: controller_from(&controller_constants()),
     }
 }
 

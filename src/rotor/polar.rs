@@ -85,12 +85,13 @@ impl Polar {
         })
     }
 
-    /// With unsteady-aerodynamics coefficients (checked: a positive finite slope, finite
-    /// angles, Cd0 ≥ 0, 0 ≤ delta ≤ cutout).
+    /// With unsteady-aerodynamics coefficients (checked: a finite slope ≥ 0, finite angles,
+    /// Cd0 ≥ 0, 0 ≤ delta ≤ cutout). As AeroDyn, a zero slope or a constant polar (a
+    /// cylinder: no attached flow) turns the model off for this airfoil.
     pub fn with_unsteady(mut self, u: UnsteadyCoefficients) -> Result<Self, RotorError> {
         let ok = u.alpha0_rad.is_finite()
             && u.normal_slope_per_rad.is_finite()
-            && u.normal_slope_per_rad > 0.0
+            && u.normal_slope_per_rad >= 0.0
             && u.cd0.is_finite()
             && u.cd0 >= 0.0
             && u.cutout_rad.is_finite()
@@ -98,15 +99,14 @@ impl Polar {
             && u.cutout_delta_rad <= u.cutout_rad;
         if !ok {
             return Err(RotorError::Invalid(format!(
-                "airfoil {}: the unsteady coefficients need a positive C_nalpha, Cd0 >= 0 and \
+                "airfoil {}: the unsteady coefficients need C_nalpha >= 0, Cd0 >= 0 and \
                  0 <= UACutout_delta <= UACutout",
                 self.name
             )));
         }
-        // A constant polar (a cylinder) has no attached flow: AeroDyn turns its UA off.
         let constant =
             self.cl.windows(2).all(|w| w[0] == w[1]) && self.cd.windows(2).all(|w| w[0] == w[1]);
-        self.unsteady = (!constant).then_some(u);
+        self.unsteady = (!constant && u.normal_slope_per_rad > 0.0).then_some(u);
         Ok(self)
     }
 

@@ -17,6 +17,8 @@ use crate::rotor::{RotorError, Turbine};
 pub struct RotorProblem {
     /// The rotor's name as the input gave it ("nrel5mw").
     pub name: String,
+    /// The DISCON constants a user rotor left to the NREL 5-MW's.
+    pub controller_defaults: Vec<String>,
     pub turbine: Turbine,
     pub wind_speeds_m_per_s: Vec<f64>,
     pub shear_exponent: f64,
@@ -98,7 +100,10 @@ pub struct Spanwise {
 /// What produced a rotor outcome.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct RotorSettings {
+    /// "nrel5mw" or "user".
     pub rotor: String,
+    /// The DISCON constants taken from the NREL 5-MW (a user rotor's omitted ones).
+    pub controller_defaults: Vec<String>,
     pub blades: usize,
     pub tip_radius_m: f64,
     pub hub_radius_m: f64,
@@ -220,6 +225,7 @@ impl RotorProblem {
             spanwise,
             settings: RotorSettings {
                 rotor: self.name.clone(),
+                controller_defaults: self.controller_defaults.clone(),
                 blades: r.blades,
                 tip_radius_m: r.tip_radius_m,
                 hub_radius_m: r.hub_radius_m,

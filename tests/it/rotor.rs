@@ -700,3 +700,267 @@ fn the_airfoils_unsteady_steady_limit_matches_aerodyns() {
     // The cylinders' constant polars carry no unsteady model (AeroDyn turns it off there).
     assert!(rotor.polars[0].unsteady.is_none() && rotor.polars[1].unsteady.is_none());
 }
+
+const AIRFOIL_FILES: [&str; 8] = [
+    "Cylinder1",
+    "Cylinder2",
+    "DU40_A17",
+    "DU35_A17",
+    "DU30_A17",
+    "DU25_A17",
+    "DU21_A17",
+    "NACA64_A17",
+];
+
+fn aerodyn_file(name: &str) -> String {
+    let path = format!(
+        "{}/tests/data/nrel5mw_aerodyn/{name}.dat",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(path).unwrap()
+}
+
+/// The NREL 5-MW as a user rotor: OpenFAST's own AeroDyn blade and AirfoilInfo files as text,
+/// ElastoDyn's layout beside them, no controller given (the NREL 5-MW's taken, and named).
+fn user_nrel5mw() -> Value {
+    serde_json::json!({
+        "aerodyn_blade": aerodyn_file("NRELOffshrBsline5MW_AeroDyn_blade"),
+        "airfoils": AIRFOIL_FILES.iter().map(|a| aerodyn_file(a)).collect::<Vec<_>>(),
+        "airfoil_names": AIRFOIL_FILES,
+        "hub_radius_m": 1.5,
+        "tip_radius_m": 63.0,
+        "precone_deg": -2.5,
+        "shaft_tilt_deg": -5.0,
+        "hub_height_m": 90.0
+    })
+}
+
+/// A user rotor read from OpenFAST's files is the built-in rotor (whose tables came from the
+/// same files by another path, `presets/rotor_nrel5mw.json`): the same operating curve and
+/// spanwise loads to the last digit, and the settings name the controller constants taken from
+/// the NREL 5-MW; a controller constant given changes the answer.
+#[test]
+fn a_user_rotor_from_aerodyn_files_is_the_built_in_rotor() {
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let speeds = serde_json::json!([3, 7, 11, 16, 24]);
+    let run = |rotor: Value| {
+        run_to_completion(
+            "rotor",
+            &serde_json::json!({"structure": {"rotor": rotor}, "wind_speeds_m_per_s": speeds}),
+            &Silent,
+        )
+        .unwrap()
+    };
+    let built_in = run(serde_json::json!("nrel5mw"));
+    let user = run(user_nrel5mw());
+    // The stations' radii are 1.5 + BlSpn here and were summed once in the preset: the last
+    // bits may differ.
+    let same = |a: &Value, b: &Value, what: &str| {
+        let (a, b) = (a.as_array().unwrap(), b.as_array().unwrap());
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (x, y) in a.iter().zip(b) {
+            let (x, y) = (num(x), num(y));
+            assert!(
+                (x - y).abs() <= 1e-11 * x.abs().max(1.0),
+                "{what}: {x} against {y}"
+            );
+        }
+    };
+    for key in [
+        "rotor_speed_rpm",
+        "pitch_deg",
+        "thrust_n",
+        "aerodynamic_torque_n_m",
+        "dthrust_dwind_n_s_per_m",
+    ] {
+        same(
+            &built_in["operating_curve"][key],
+            &user["operating_curve"][key],
+            key,
+        );
+    }
+    same(
+        &built_in["spanwise"]["normal_force_n_per_m"],
+        &user["spanwise"]["normal_force_n_per_m"],
+        "spanwise",
+    );
+    assert_eq!(user["settings"]["rotor"], "user");
+    assert_eq!(
+        user["settings"]["controller_defaults"]
+            .as_array()
+            .unwrap()
+            .len(),
+        16
+    );
+    // VS_RtPwr (the generator's shaft power) about halved: 2.5 MW on the shaft, 2.36 MW with
+    // the 94.4 % generator efficiency, at 16 m/s.
+    let mut half = user_nrel5mw();
+    half["controller"] = serde_json::json!({"VS_RtPwr": 2.5e6});
+    let h = run(half);
+    assert_eq!(
+        h["settings"]["controller_defaults"]
+            .as_array()
+            .unwrap()
+            .len(),
+        15
+    );
+    let p = num(&h["operating_curve"]["generator_power_w"][3]);
+    assert!((p / (2.5e6 * 0.944) - 1.0).abs() < 1e-9, "{p}");
+}
+
+/// A user rotor's faults are refused at their field, the file's line named: a file that is not
+/// one, a chord not positive, a span not increasing, a table row that does not parse, an
+/// airfoil index out of range, a polar that does not cover −180° to 180°, UA coefficients left
+/// to "DEFAULT", tip radius at the hub radius, a negative gain, an unknown DISCON name.
+#[test]
+fn bad_user_rotors_are_refused_by_pointer_and_line() {
+    use stochtower::processes::{self, ProcessError};
+    let blade = aerodyn_file("NRELOffshrBsline5MW_AeroDyn_blade");
+    let lines: Vec<&str> = blade.lines().collect();
+    let with_line = |n: usize, text: &str| {
+        let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
+        l[n - 1] = text.to_string();
+        l.join("\n")
+    };
+    // Line 7 is node 1, line 8 node 2 (BlSpn 1.3667).
+    let du25 = aerodyn_file("DU25_A17");
+    let mut cases: Vec<(Value, &str, &str)> = Vec::new();
+    let mut set = |path: &[&str], value: Value, pointer: &'static str, words: &'static str| {
+        let mut r = user_nrel5mw();
+        let mut slot = &mut r;
+        for p in path {
+            slot = if let Ok(k) = p.parse::<usize>() {
+                &mut slot[k]
+            } else {
+                &mut slot[*p]
+            };
+        }
+        *slot = value;
+        cases.push((r, pointer, words));
+    };
+    set(
+        &["aerodyn_blade"],
+        "not a blade file".into(),
+        "/inputs/structure/rotor/aerodyn_blade",
+        "line 1: no NumBlNds",
+    );
+    set(
+        &["aerodyn_blade"],
+        with_line(8, "1.3667 0 0 0 13.308 0.0 1").into(),
+        "/inputs/structure/rotor/aerodyn_blade",
+        "line 8: BlChord must be positive",
+    );
+    set(
+        &["aerodyn_blade"],
+        with_line(8, "0.0 0 0 0 13.308 3.542 1").into(),
+        "/inputs/structure/rotor/aerodyn_blade",
+        "line 8: BlSpn must increase",
+    );
+    set(
+        &["aerodyn_blade"],
+        with_line(9, "4.1 0 0 0 13.308 x 1").into(),
+        "/inputs/structure/rotor/aerodyn_blade",
+        "line 9: blade node 3 of 19 must be a number, got 'x'",
+    );
+    set(
+        &["aerodyn_blade"],
+        with_line(9, "4.1 0 0 0 13.308 3.854 9").into(),
+        "/inputs/structure/rotor/aerodyn_blade",
+        "line 9: BlAFID 9 but 8 airfoil files",
+    );
+    // DU25's first row's angle −180° made −90.5°: the next row (−175°) no longer increases.
+    let no_low: String = du25
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("-180.00") {
+                "    -90.50    0.000   0.0202   0.0000"
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    set(
+        &["airfoils", "5"],
+        no_low.into(),
+        "/inputs/structure/rotor/airfoils/5",
+        "the angles must increase: -175 after -90.5",
+    );
+    let no_low_ok: String = {
+        // The whole table from −180 to −95° dropped and NumAlf reduced to match.
+        let mut out = Vec::new();
+        let mut dropped = 0;
+        for l in du25.lines() {
+            let t = l.trim_start();
+            let a = t
+                .split_whitespace()
+                .next()
+                .and_then(|x| x.parse::<f64>().ok());
+            let in_table = t.split_whitespace().count() == 4 && a.is_some();
+            if in_table && a.unwrap() < -90.0 {
+                dropped += 1;
+                continue;
+            }
+            out.push(l.to_string());
+        }
+        out.join("\n").replace(
+            "        140   NumAlf",
+            &format!("        {}   NumAlf", 140 - dropped),
+        )
+    };
+    set(
+        &["airfoils", "5"],
+        no_low_ok.into(),
+        "/inputs/structure/rotor/airfoils/5",
+        "must cover -180° to 180°",
+    );
+    set(
+        &["airfoils", "5"],
+        du25.replace("       -3.2   alpha0", "\"DEFAULT\"   alpha0")
+            .into(),
+        "/inputs/structure/rotor/airfoils/5",
+        "alpha0 \"DEFAULT\"",
+    );
+    set(
+        &["tip_radius_m"],
+        1.5.into(),
+        "/inputs/structure/rotor/tip_radius_m",
+        "must exceed the hub radius",
+    );
+    set(
+        &["controller"],
+        serde_json::json!({"PC_KP": -0.01}),
+        "/inputs/structure/rotor/controller",
+        "PC_KP and PC_KI must not be negative",
+    );
+    set(
+        &["controller"],
+        serde_json::json!({"VS_Rgn2Gain": 2.3}),
+        "/inputs/structure/rotor/controller/VS_Rgn2Gain",
+        "unknown DISCON constant",
+    );
+    set(&["blades"], 0.into(), "/inputs/structure/rotor/blades", "");
+    set(
+        &["colour"],
+        "red".into(),
+        "/inputs/structure/rotor",
+        "unknown field `colour`",
+    );
+    for (rotor, pointer, words) in cases {
+        let inputs = serde_json::json!({"structure": {"rotor": rotor}});
+        match processes::find("rotor")
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+        {
+            Err(ProcessError::InvalidInputs(errors)) => assert!(
+                errors
+                    .iter()
+                    .any(|e| e.pointer == pointer && e.message.contains(words)),
+                "expected {pointer} with {words:?}, got {errors:?}"
+            ),
+            Err(other) => panic!("{pointer}: expected invalid inputs, got {other:?}"),
+            Ok(_) => panic!("{pointer} ({words}): accepted"),
+        }
+    }
+}
