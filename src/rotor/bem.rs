@@ -113,10 +113,10 @@ struct Inflow {
     vy: f64,
 }
 
-/// Prandtl's tip and hub loss at radius r for inflow angle φ.
-fn loss(rotor: &Rotor, r: f64, phi: f64) -> f64 {
+/// Prandtl's tip and hub loss at radius r for an inflow angle of sine `sin_phi`.
+fn loss(rotor: &Rotor, r: f64, sin_phi: f64) -> f64 {
     let b = rotor.blades as f64;
-    let s = phi.sin().abs().max(1e-12);
+    let s = sin_phi.abs().max(1e-12);
     // 2/π acos(e^(−x)) = 1 − 2/π e^(−x) + …: 1 to within 1e-16 once x > 38.
     let prandtl = |x: f64| {
         if x > 38.0 {
@@ -156,7 +156,7 @@ fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> At
     let (s, c) = phi.sin_cos();
     let cn = cl * c + cd * s;
     let ct = cl * s - cd * c;
-    let f = loss(rotor, st.r_m, phi);
+    let f = loss(rotor, st.r_m, s);
     let sigma = rotor.blades as f64 * st.chord_m / (2.0 * PI * st.r_m);
     // The induction's force coefficients: with or without the drag (AIDrag, TIDrag).
     let (cn_i, ct_i) = if rotor.drag_in_induction {

@@ -320,7 +320,7 @@ impl Turbine {
             let target = self.shaft_torque(omega_ref, c.region3_min_pitch_rad.max(theta0));
             let excess =
                 |pitch: f64, fidelity: Fidelity| Ok(aero(omega_ref, pitch, fidelity)? - target);
-            let pitch = first_root(excess, theta0, c.pitch_max_rad, 45)?.ok_or_else(|| {
+            let pitch = first_root(excess, theta0, c.pitch_max_rad, 30)?.ok_or_else(|| {
                 RotorError::Invalid(format!(
                     "at {v} m/s the rotor's torque exceeds rated torque at every pitch up to \
                      PC_MaxPit"
@@ -333,7 +333,7 @@ impl Turbine {
                 Ok(aero(omega, theta0, fidelity)? - self.shaft_torque(omega, theta0))
             };
             let lo = 1e-4 * omega_ref;
-            let omega = first_root(balance, lo, omega_ref, 30)?.unwrap_or(omega_ref);
+            let omega = first_root(balance, lo, omega_ref, 20)?.unwrap_or(omega_ref);
             (omega, theta0)
         };
         let (loads, derivatives) = self
