@@ -166,7 +166,8 @@ const PRESETS = [
     fields: [
       { pointer: "/wind_speeds_m_per_s", label: "Wind speeds", unit: "m/s", kind: "list", range: "0 … 50, at most 500" },
       { pointer: "/options/spanwise_at_m_per_s", label: "Spanwise loads at", unit: "m/s", range: "0 … 50 (default 8)" },
-      { pointer: "/options/shear_exponent", label: "Wind shear exponent", unit: "–", range: "0 … 1 (default 0, as OpenFAST's run)", step: 0.01 }],
+      { pointer: "/options/shear_exponent", label: "Wind shear exponent", unit: "–", range: "0 … 1 (default 0, as OpenFAST's run)", step: 0.01 },
+      { pointer: "/options/airfoil_aerodynamics", label: "Airfoil loads", unit: "", kind: "select", options: ["beddoes_leishman", "static"] }],
   },
   {
     id: "ar1-fit", title: "AR(1) fit to Kaimal (eq. 71)", processes: ["ar1-fit"],
@@ -712,7 +713,7 @@ function rotorView(r, box, plots) {
   const rated = c.region.indexOf("3");
   box.append(table([["rotor", r.settings.rotor], ["first speed in region 3 [m/s]", rated >= 0 ? v[rated] : "none"],
     ["max thrust [kN]", Math.max(...c.thrust_n) / 1e3], ["max Cp", Math.max(...c.power_coefficient)],
-    ["azimuth sectors", String(r.settings.azimuth_sectors)], ["drag in the inductions", String(r.settings.drag_in_induction)]]));
+    ["azimuth sectors", String(r.settings.azimuth_sectors)], ["drag in the inductions", String(r.settings.drag_in_induction)], ["airfoil loads", r.settings.airfoil_aerodynamics]]));
   const curve = (title, y, ys, scale, unit) => {
     const series = [{ label: "stochtower BEM + controller", y: y.map((q) => q * scale) }];
     if (of) series.push({ label: "OpenFAST (rigid)", y: v.map((x) => { const q = at(ys, x); return q == null ? null : q * scale; }), dash: [6, 4] });

@@ -177,8 +177,9 @@ test("the rotor preset draws the operating curve against OpenFAST's, the Cp/Ct c
     await page.waitForSelector(`[data-plot="${title}"] canvas`);
   }
   const summary = await page.$eval("table.moments", (t) => t.textContent);
-  assert.match(summary, /first speed in region 3 \[m\/s\]11\.5/);
-  assert.match(summary, /max Cp0\.48/);
+  assert.match(summary, /first speed in region 3 \[m\/s\]12/);
+  assert.match(summary, /max Cp0\.45/);
+  assert.match(summary, /airfoil loadsbeddoes_leishman/);
   const legend = await page.$eval('[data-plot="Thrust against wind speed"]', (d) => d.textContent);
   assert.match(legend, /OpenFAST \(rigid\)/);
   await page.screenshot({ path: join(targetDir, "dashboard-rotor.png"), fullPage: true });
