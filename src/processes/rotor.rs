@@ -10,9 +10,12 @@ use super::declare::process;
 use super::input::Checks;
 use super::process::{respond, Limits, Locus, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
-use crate::rotor::files::{build_rotor, parse_aerodyn_blade, parse_airfoil, RotorLayout};
+use crate::rotor::files::{
+    build_rotor, parse_aerodyn_blade, parse_airfoil, table_rotor, RotorLayout,
+};
 /// OpenFAST's steady states of the built-in rotor, for the service's presets.
 pub use crate::rotor::nrel5mw::{openfast_rigid, OpenFastRigid};
+use crate::rotor::table::parse_performance_table;
 use crate::rotor::{nrel5mw, AirfoilAerodynamics, Turbine};
 use crate::study::error::Part;
 use crate::study::rotor::{RotorOutcome, RotorProblem, SurfaceAxes};
@@ -54,20 +57,29 @@ pub enum RotorChoice {
 #[serde(deny_unknown_fields)]
 pub struct UserRotorInput {
     /// An AeroDyn v15 blade file (`NumBlNds`, then the table with `BlSpn`, `BlTwist`,
-    /// `BlChord`, `BlAFID` by name), at most 1 MB.
-    pub aerodyn_blade: String,
+    /// `BlChord`, `BlAFID` by name), at most 1 MB; with `airfoils`, or `performance_table`
+    /// instead.
+    #[serde(default)]
+    pub aerodyn_blade: Option<String>,
     /// AirfoilInfo v1 files in `BlAFID` order (1 to 100 of them, each at most 1 MB): the first
     /// table, α in degrees with c_l and c_d in columns 1–3, covering −180° to 180°; where
     /// `InclUAdata` is True, `alpha0`, `C_nalpha` and `Cd0` as numbers.
-    pub airfoils: Vec<String>,
+    #[serde(default)]
+    pub airfoils: Option<Vec<String>>,
+    /// A ROSCO `Cp_Ct_Cq` text file instead of the blade: the pitch vector (deg), the TSR
+    /// vector, the power, thrust and (optionally) torque coefficients, one row per TSR. The
+    /// steady state must fall on the table; no shear (the table holds what the wind did).
+    #[serde(default)]
+    pub performance_table: Option<String>,
     /// Names of the airfoils, in the same order (default "airfoil 1", …).
     #[serde(default)]
     pub airfoil_names: Option<Vec<String>>,
     /// Blades, 1 to 20 (default 3).
     #[serde(default)]
     pub blades: Option<u64>,
-    /// From the rotor apex to the blade root (ElastoDyn's HubRad), m, > 0.
-    pub hub_radius_m: f64,
+    /// From the rotor apex to the blade root (ElastoDyn's HubRad), m, > 0 (with a blade file).
+    #[serde(default)]
+    pub hub_radius_m: Option<f64>,
     /// From the rotor apex to the tip (TipRad), m: the swept area's radius.
     pub tip_radius_m: f64,
     /// ElastoDyn's PreCone (negative: tips upwind), −30 to 30° (default 0).
@@ -214,15 +226,31 @@ fn user_turbine(value: &Value, checks: &mut Checks) -> Option<(Turbine, Vec<Stri
     let before = checks.len();
     let blades = u.blades.unwrap_or(3);
     checks.count(&format!("{p}/blades"), blades, 1, 20);
-    checks.positive_at_most(&format!("{p}/hub_radius_m"), u.hub_radius_m, 100.0);
+    let with_blade = u.aerodyn_blade.is_some() || u.airfoils.is_some();
+    if with_blade == u.performance_table.is_some() {
+        checks.error(
+            p,
+            "give either aerodyn_blade with airfoils or performance_table",
+        );
+        return None;
+    }
+    let hub = u.hub_radius_m.unwrap_or(0.0);
+    if with_blade {
+        match u.hub_radius_m {
+            Some(h) => checks.positive_at_most(&format!("{p}/hub_radius_m"), h, 100.0),
+            None => checks.error(
+                format!("{p}/hub_radius_m"),
+                "a blade file needs the hub radius",
+            ),
+        }
+    }
     checks.positive_at_most(&format!("{p}/tip_radius_m"), u.tip_radius_m, 300.0);
-    if u.tip_radius_m.is_finite() && u.hub_radius_m.is_finite() && u.tip_radius_m <= u.hub_radius_m
-    {
+    if u.tip_radius_m.is_finite() && hub.is_finite() && u.tip_radius_m <= hub {
         checks.error(
             format!("{p}/tip_radius_m"),
             format!(
-                "must exceed the hub radius ({} m), got {}",
-                u.hub_radius_m, u.tip_radius_m
+                "must exceed the hub radius ({hub} m), got {}",
+                u.tip_radius_m
             ),
         );
     }
@@ -244,106 +272,123 @@ fn user_turbine(value: &Value, checks: &mut Checks) -> Option<(Turbine, Vec<Stri
     };
     let precone = angle(checks, "precone_deg", u.precone_deg);
     let tilt = angle(checks, "shaft_tilt_deg", u.shaft_tilt_deg);
-    if u.aerodyn_blade.len() > MAX_ROTOR_FILE_BYTES {
-        checks.error(
-            format!("{p}/aerodyn_blade"),
-            format!(
-                "{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}",
-                u.aerodyn_blade.len()
-            ),
-        );
-        return None;
-    }
-    let nodes = match parse_aerodyn_blade(&u.aerodyn_blade) {
-        Ok(n) => Some(n),
-        Err(e) => {
-            checks.error(
-                format!("{p}/aerodyn_blade"),
-                format!("AeroDyn blade file, {e}"),
-            );
-            None
-        }
-    };
-    if u.airfoils.is_empty() || u.airfoils.len() > MAX_AIRFOILS {
-        checks.error(
-            format!("{p}/airfoils"),
-            format!(
-                "1 to {MAX_AIRFOILS} airfoil files, got {}",
-                u.airfoils.len()
-            ),
-        );
-        return None;
-    }
-    let names: Vec<String> = match &u.airfoil_names {
-        Some(n) if n.len() == u.airfoils.len() => n.clone(),
-        Some(n) => {
-            checks.error(
-                format!("{p}/airfoil_names"),
-                format!("{} names for {} airfoils", n.len(), u.airfoils.len()),
-            );
-            return None;
-        }
-        None => (1..=u.airfoils.len())
-            .map(|k| format!("airfoil {k}"))
-            .collect(),
-    };
-    let mut airfoils = Vec::with_capacity(u.airfoils.len());
-    for (k, text) in u.airfoils.iter().enumerate() {
-        let q = format!("{p}/airfoils/{k}");
+    let mut blade_parts = None;
+    let mut table = None;
+    if let Some(text) = &u.performance_table {
+        let q = format!("{p}/performance_table");
         if text.len() > MAX_ROTOR_FILE_BYTES {
             checks.error(
                 q,
                 format!("{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}", text.len()),
             );
-            continue;
+            return None;
         }
-        match parse_airfoil(text) {
-            Ok(a) => {
-                // AeroDyn's BEM can meet any angle: the table must cover them all.
-                let (lo, hi) = (a.alpha_deg[0], a.alpha_deg[a.alpha_deg.len() - 1]);
-                if lo > -180.0 + 1e-9 || hi < 180.0 - 1e-9 {
-                    checks.error(
-                        q,
-                        format!(
-                            "AirfoilInfo file ({}): the table covers {lo}° to {hi}°; it must cover \
-                             -180° to 180°, the angles a rotor can meet",
-                            names[k]
-                        ),
-                    );
-                } else {
-                    airfoils.push((names[k].clone(), a));
-                }
+        match parse_performance_table(text) {
+            Ok(t) => table = Some(t),
+            Err(e) => checks.error(q, format!("Cp_Ct_Cq file, {e}")),
+        }
+    } else {
+        let (Some(blade_text), Some(files)) = (&u.aerodyn_blade, &u.airfoils) else {
+            checks.error(p, "a blade file needs both aerodyn_blade and airfoils");
+            return None;
+        };
+        if blade_text.len() > MAX_ROTOR_FILE_BYTES {
+            checks.error(
+                format!("{p}/aerodyn_blade"),
+                format!(
+                    "{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}",
+                    blade_text.len()
+                ),
+            );
+            return None;
+        }
+        let nodes = match parse_aerodyn_blade(blade_text) {
+            Ok(n) => Some(n),
+            Err(e) => {
+                checks.error(
+                    format!("{p}/aerodyn_blade"),
+                    format!("AeroDyn blade file, {e}"),
+                );
+                None
             }
-            Err(e) => checks.error(q, format!("AirfoilInfo file ({}), {e}", names[k])),
-        }
-    }
-    let nodes = nodes?;
-    for n in &nodes {
-        if n.airfoil_id > u.airfoils.len() {
+        };
+        if files.is_empty() || files.len() > MAX_AIRFOILS {
             checks.error(
-                format!("{p}/aerodyn_blade"),
-                format!(
-                    "AeroDyn blade file, line {}: BlAFID {} but {} airfoil files were given",
-                    n.line,
-                    n.airfoil_id,
-                    u.airfoils.len()
-                ),
+                format!("{p}/airfoils"),
+                format!("1 to {MAX_AIRFOILS} airfoil files, got {}", files.len()),
             );
+            return None;
         }
-    }
-    if let Some(last) = nodes.last() {
-        if u.hub_radius_m + last.span_m > u.tip_radius_m + 1e-6 {
-            checks.error(
-                format!("{p}/aerodyn_blade"),
-                format!(
-                    "AeroDyn blade file, line {}: BlSpn {} m puts the node beyond the tip radius \
-                     ({} m from the hub radius)",
-                    last.line,
-                    last.span_m,
-                    u.tip_radius_m - u.hub_radius_m
-                ),
-            );
+        let names: Vec<String> = match &u.airfoil_names {
+            Some(n) if n.len() == files.len() => n.clone(),
+            Some(n) => {
+                checks.error(
+                    format!("{p}/airfoil_names"),
+                    format!("{} names for {} airfoils", n.len(), files.len()),
+                );
+                return None;
+            }
+            None => (1..=files.len()).map(|k| format!("airfoil {k}")).collect(),
+        };
+        let mut airfoils = Vec::with_capacity(files.len());
+        for (k, text) in files.iter().enumerate() {
+            let q = format!("{p}/airfoils/{k}");
+            if text.len() > MAX_ROTOR_FILE_BYTES {
+                checks.error(
+                    q,
+                    format!("{} bytes; the limit is {MAX_ROTOR_FILE_BYTES}", text.len()),
+                );
+                continue;
+            }
+            match parse_airfoil(text) {
+                Ok(a) => {
+                    // AeroDyn's BEM can meet any angle: the table must cover them all.
+                    let (lo, hi) = (a.alpha_deg[0], a.alpha_deg[a.alpha_deg.len() - 1]);
+                    if lo > -180.0 + 1e-9 || hi < 180.0 - 1e-9 {
+                        checks.error(
+                            q,
+                            format!(
+                                "AirfoilInfo file ({}): the table covers {lo}° to {hi}°; it must cover \
+                                 -180° to 180°, the angles a rotor can meet",
+                                names[k]
+                            ),
+                        );
+                    } else {
+                        airfoils.push((names[k].clone(), a));
+                    }
+                }
+                Err(e) => checks.error(q, format!("AirfoilInfo file ({}), {e}", names[k])),
+            }
         }
+        let nodes = nodes?;
+        for n in &nodes {
+            if n.airfoil_id > files.len() {
+                checks.error(
+                    format!("{p}/aerodyn_blade"),
+                    format!(
+                        "AeroDyn blade file, line {}: BlAFID {} but {} airfoil files were given",
+                        n.line,
+                        n.airfoil_id,
+                        files.len()
+                    ),
+                );
+            }
+        }
+        if let Some(last) = nodes.last() {
+            if hub + last.span_m > u.tip_radius_m + 1e-6 {
+                checks.error(
+                    format!("{p}/aerodyn_blade"),
+                    format!(
+                        "AeroDyn blade file, line {}: BlSpn {} m puts the node beyond the tip radius \
+                         ({} m from the hub radius)",
+                        last.line,
+                        last.span_m,
+                        u.tip_radius_m - hub
+                    ),
+                );
+            }
+        }
+        blade_parts = Some((nodes, airfoils));
     }
     // The drivetrain and controller: the NREL 5-MW's where not given.
     let base = nrel5mw::turbine();
@@ -416,19 +461,23 @@ fn user_turbine(value: &Value, checks: &mut Checks) -> Option<(Turbine, Vec<Stri
     }
     let layout = RotorLayout {
         blades: blades as usize,
-        hub_radius_m: u.hub_radius_m,
+        hub_radius_m: hub,
         tip_radius_m: u.tip_radius_m,
         precone_rad: precone,
         shaft_tilt_rad: tilt,
         hub_height_m: u.hub_height_m,
         drag_in_induction: u.drag_in_induction.unwrap_or(false),
     };
-    let rotor = match build_rotor(&layout, &nodes, &airfoils) {
-        Ok(r) => r,
-        Err(e) => {
-            checks.error(p, e.to_string());
-            return None;
-        }
+    let rotor = match (blade_parts, table) {
+        (Some((nodes, airfoils)), _) => match build_rotor(&layout, &nodes, &airfoils) {
+            Ok(r) => r,
+            Err(e) => {
+                checks.error(p, e.to_string());
+                return None;
+            }
+        },
+        (None, Some(t)) => table_rotor(&layout, t),
+        (None, None) => return None,
     };
     let turbine = Turbine {
         rotor,
@@ -502,6 +551,16 @@ fn prepare(raw: &RotorInputs, _: &Value, _: &Limits) -> Preparation {
     checks.finite_value(p, shear);
     if shear.is_finite() && !(0.0..=1.0).contains(&shear) {
         checks.error(p, format!("must lie in [0, 1], got {shear}"));
+    }
+    if shear != 0.0
+        && turbine
+            .as_ref()
+            .is_some_and(|t| t.rotor.performance.is_some())
+    {
+        checks.error(
+            p,
+            "a performance-table rotor has no blade to shear: the table holds the wind it was made in",
+        );
     }
     let spanwise = raw.options.spanwise_at_m_per_s.unwrap_or(8.0);
     wind_speed(&mut checks, "/inputs/options/spanwise_at_m_per_s", spanwise);

@@ -17,6 +17,7 @@ use std::f64::consts::PI;
 
 use super::error::RotorError;
 use super::geometry::{Rotor, Station};
+use super::table::PerformanceTable;
 
 /// Air density of AeroDyn's NREL 5-MW model (AirDens), kg/m³.
 pub const AIR_DENSITY_KG_PER_M3: f64 = 1.225;
@@ -484,6 +485,55 @@ fn fixed_derivatives(
 }
 
 impl Rotor {
+    /// The loads of a performance-table rotor: thrust ½ρAV²C_t, torque ½ρAV²R C_q at
+    /// λ = Ω R cos(precone) / V, the derivatives the interpolant's (shear and tilt play no
+    /// part: the table holds what they did).
+    fn table_loads(
+        &self,
+        table: &PerformanceTable,
+        op: &OperatingPoint,
+        derivatives: bool,
+    ) -> (RotorLoads, Option<Derivatives>) {
+        let (v, w, th) = (op.wind_m_per_s, op.rotor_speed_rad_per_s, op.pitch_rad);
+        let arm = self.tip_radius_m * self.precone_rad.cos();
+        let area = self.swept_area_m2();
+        if v <= 0.0 {
+            let loads = RotorLoads {
+                thrust_n: 0.0,
+                torque_n_m: 0.0,
+                power_w: 0.0,
+                power_coefficient: 0.0,
+                thrust_coefficient: 0.0,
+                tip_speed_ratio: f64::INFINITY,
+                stations: Vec::new(),
+            };
+            return (loads, derivatives.then(Derivatives::default));
+        }
+        let lambda = w * arm / v;
+        let (ct, cq) = (table.thrust(lambda, th), table.torque(lambda, th));
+        let q = 0.5 * AIR_DENSITY_KG_PER_M3 * area * v * v;
+        let (thrust, torque) = (q * ct.value, q * arm * cq.value);
+        let loads = RotorLoads {
+            thrust_n: thrust,
+            torque_n_m: torque,
+            power_w: torque * w,
+            power_coefficient: torque * w / (q * v),
+            thrust_coefficient: ct.value,
+            tip_speed_ratio: lambda,
+            stations: Vec::new(),
+        };
+        // dλ/dV = −λ/V, dλ/dΩ = R'/V; d(qC)/dV = 2qC/V + q C_λ dλ/dV.
+        let d = derivatives.then(|| Derivatives {
+            thrust_per_wind_n_s_per_m: 2.0 * thrust / v - q * ct.per_tip_speed_ratio * lambda / v,
+            thrust_per_rotor_speed_n_s_per_rad: q * ct.per_tip_speed_ratio * arm / v,
+            thrust_per_pitch_n_per_rad: q * ct.per_pitch_rad,
+            torque_per_wind_n_s: 2.0 * torque / v - q * arm * cq.per_tip_speed_ratio * lambda / v,
+            torque_per_rotor_speed_n_m_s_per_rad: q * arm * cq.per_tip_speed_ratio * arm / v,
+            torque_per_pitch_n_m_per_rad: q * arm * cq.per_pitch_rad,
+        });
+        (loads, d)
+    }
+
     /// The steady loads at `op` (no yaw; the wind sheared by `op.shear_exponent`).
     pub fn loads(&self, op: &OperatingPoint) -> Result<RotorLoads, RotorError> {
         Ok(self
@@ -547,6 +597,9 @@ impl Rotor {
         }
         // A rotor built by hand could hold an airfoil index out of range: refuse, never panic.
         self.check()?;
+        if let Some(table) = &self.performance {
+            return Ok(self.table_loads(table, op, derivatives));
+        }
         // CCBlade's conventions: precone positive downwind, tilt positive up.
         let (sc, cc) = (-self.precone_rad).sin_cos();
         let st = (-self.shaft_tilt_rad).sin();

@@ -335,7 +335,29 @@ pub fn build_rotor(
         polars,
         drag_in_induction: layout.drag_in_induction,
         airfoil_aerodynamics: AirfoilAerodynamics::BeddoesLeishmanSteady,
+        performance: None,
     };
     rotor.check()?;
     Ok(rotor)
+}
+
+/// A rotor by its performance table (no stations or polars).
+pub fn table_rotor(
+    layout: &RotorLayout,
+    table: super::table::PerformanceTable,
+) -> super::geometry::Rotor {
+    use super::polar::AirfoilAerodynamics;
+    super::geometry::Rotor {
+        blades: layout.blades,
+        hub_radius_m: layout.hub_radius_m,
+        tip_radius_m: layout.tip_radius_m,
+        precone_rad: layout.precone_rad,
+        shaft_tilt_rad: layout.shaft_tilt_rad,
+        hub_height_m: layout.hub_height_m,
+        stations: Vec::new(),
+        polars: Vec::new(),
+        drag_in_induction: layout.drag_in_induction,
+        airfoil_aerodynamics: AirfoilAerodynamics::Static,
+        performance: Some(table),
+    }
 }

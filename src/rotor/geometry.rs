@@ -3,6 +3,7 @@
 
 use super::error::RotorError;
 use super::polar::{AirfoilAerodynamics, Polar};
+use super::table::PerformanceTable;
 
 /// One blade station.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,6 +35,8 @@ pub struct Rotor {
     pub drag_in_induction: bool,
     /// The coefficients that give the loads (the induction always takes the polar's).
     pub airfoil_aerodynamics: AirfoilAerodynamics,
+    /// A performance table in place of the blade (then no stations or polars).
+    pub performance: Option<PerformanceTable>,
 }
 
 impl Rotor {
@@ -49,6 +52,9 @@ impl Rotor {
                 "the tip radius ({} m) must exceed the hub radius ({} m)",
                 self.tip_radius_m, self.hub_radius_m
             ));
+        }
+        if self.performance.is_some() {
+            return Ok(());
         }
         if self.stations.len() < 2 {
             return bad("a blade needs at least two stations".into());

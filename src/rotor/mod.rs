@@ -11,6 +11,7 @@ pub mod files;
 pub mod geometry;
 pub mod nrel5mw;
 pub mod polar;
+pub mod table;
 
 pub use bem::{Derivatives, OperatingPoint, RotorLoads, StationLoads};
 pub use controller::{Controller, Drivetrain, Region, SteadyState, Turbine};

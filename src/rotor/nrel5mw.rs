@@ -119,6 +119,7 @@ fn build() -> Rotor {
         // As the model's AeroDyn file: AIDrag and TIDrag False, AFAeroMod 2 (UA_Mod 3).
         drag_in_induction: false,
         airfoil_aerodynamics: AirfoilAerodynamics::BeddoesLeishmanSteady,
+        performance: None,
     }
 }
 

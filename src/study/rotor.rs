@@ -136,6 +136,51 @@ pub struct RotorOutcome {
     pub settings: RotorSettings,
 }
 
+/// A performance-table rotor's failed steady state, said with the table's ranges (past its edges
+/// the table's edge values hold, so no balance there means the table is too small).
+fn on_table(t: &Turbine, v: f64, e: RotorError) -> StudyError {
+    match &t.rotor.performance {
+        Some(tab) => {
+            let (l, p) = (&tab.tip_speed_ratio, &tab.pitch_rad);
+            StudyError::Invalid {
+                part: Part::Structure,
+                message: format!(
+                    "at {v} m/s no steady state on the performance table (tip-speed ratio {} to \
+                     {}, pitch {:.2}° to {:.2}°): {e}",
+                    l[0],
+                    l[l.len() - 1],
+                    p[0].to_degrees(),
+                    p[p.len() - 1].to_degrees()
+                ),
+            }
+        }
+        None => e.into(),
+    }
+}
+
+/// A performance-table rotor's steady state off its table: refused, with the table's ranges.
+fn off_table(t: &Turbine, v: f64, tip_speed_ratio: f64, pitch_rad: f64) -> Result<(), StudyError> {
+    match &t.rotor.performance {
+        Some(tab) if v > 0.0 && !tab.covers(tip_speed_ratio, pitch_rad) => {
+            let (l, p) = (&tab.tip_speed_ratio, &tab.pitch_rad);
+            Err(StudyError::Invalid {
+                part: Part::Structure,
+                message: format!(
+                    "at {v} m/s the steady state (tip-speed ratio {tip_speed_ratio:.3}, pitch \
+                     {:.2}°) lies outside the performance table (tip-speed ratio {} to {}, \
+                     pitch {:.2}° to {:.2}°)",
+                    pitch_rad.to_degrees(),
+                    l[0],
+                    l[l.len() - 1],
+                    p[0].to_degrees(),
+                    p[p.len() - 1].to_degrees()
+                ),
+            })
+        }
+        _ => Ok(()),
+    }
+}
+
 impl From<RotorError> for StudyError {
     fn from(e: RotorError) -> Self {
         StudyError::Invalid {
@@ -160,7 +205,10 @@ impl RotorProblem {
         let mut curve = OperatingCurve::default();
         for (k, &v) in self.wind_speeds_m_per_s.iter().enumerate() {
             check(observer).map_err(|_| StudyError::Cancelled)?;
-            let s = t.steady_state(v, self.shear_exponent)?;
+            let s = t
+                .steady_state(v, self.shear_exponent)
+                .map_err(|e| on_table(t, v, e))?;
+            off_table(t, v, s.loads.tip_speed_ratio, s.pitch_rad)?;
             let d = s.derivatives;
             let c = &mut curve;
             c.wind_speed_m_per_s.push(v);
@@ -278,7 +326,21 @@ impl RotorProblem {
                     pitch_rad: p.to_radians(),
                     shear_exponent: self.shear_exponent,
                 };
+                let outside = rotor
+                    .performance
+                    .as_ref()
+                    .is_some_and(|tab| !tab.covers(l, p.to_radians()));
                 match rotor.loads_from(&op, Fidelity::Full, &mut warm) {
+                    Ok(_) if outside => {
+                        unsolved += 1;
+                        first.get_or_insert_with(|| {
+                            format!(
+                                "tip-speed ratio {l}, pitch {p}°: outside the performance table"
+                            )
+                        });
+                        row_p.push(None);
+                        row_t.push(None);
+                    }
                     Ok(loads) => {
                         row_p.push(Some(loads.power_coefficient));
                         row_t.push(Some(loads.thrust_coefficient));

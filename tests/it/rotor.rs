@@ -964,3 +964,221 @@ fn bad_user_rotors_are_refused_by_pointer_and_line() {
         }
     }
 }
+
+/// A rotor by its ROSCO `Cp_Ct_Cq` table (welib's NREL 5-MW table as text): the parsed table is
+/// the one the reference JSON holds; the table rotor's loads are ½ρAV²C_t and ½ρAV²R C_q
+/// interpolated, its derivatives the interpolant's (against central differences inside a
+/// cell), and its steady state the static-polar BEM's within what the two tables differ by
+/// (the table's optimum Cp 0.4851 against this BEM's 0.4797): rotor speed within 1 %, pitch
+/// within 0.3°, generator power within 1.5 %; a table too small for the steady state refused.
+#[test]
+fn a_rotor_by_its_performance_table() {
+    use stochtower::observe::Silent;
+    use stochtower::processes::{self, run_to_completion, ProcessError};
+    use stochtower::rotor::table::parse_performance_table;
+    let text = std::fs::read_to_string(format!(
+        "{}/tests/data/nrel5mw_aerodyn/NREL5MW_CPCTCQ.txt",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let table = parse_performance_table(&text).unwrap();
+    let reference = operating_points();
+    let t = &reference["performance_table"];
+    assert_eq!(table.tip_speed_ratio.len(), 60);
+    assert_eq!(table.pitch_rad.len(), 80);
+    for (i, j) in [(0, 0), (29, 40), (59, 79), (30, 9)] {
+        assert_eq!(table.power_coefficient[i][j], num(&t["cp"][i][j]));
+        assert_eq!(table.thrust_coefficient[i][j], num(&t["ct"][i][j]));
+    }
+    let user = serde_json::json!({
+        "performance_table": text,
+        "tip_radius_m": 63.0,
+        "hub_height_m": 90.0
+    });
+    let speeds = [5.0, 8.0, 10.0, 14.0, 20.0];
+    let r = run_to_completion(
+        "rotor",
+        &serde_json::json!({"structure": {"rotor": user}, "wind_speeds_m_per_s": speeds}),
+        &Silent,
+    )
+    .unwrap();
+    let c = &r["operating_curve"];
+    let mut bem = nrel5mw::turbine().clone();
+    bem.rotor.airfoil_aerodynamics = AirfoilAerodynamics::Static;
+    for (k, v) in speeds.iter().enumerate() {
+        let s = bem.steady_state(*v, 0.0).unwrap();
+        let rpm = s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI;
+        let d_rpm = num(&c["rotor_speed_rpm"][k]) / rpm - 1.0;
+        let d_pitch = num(&c["pitch_deg"][k]) - s.pitch_rad.to_degrees();
+        let d_gen = num(&c["generator_power_w"][k]) / s.generator_power_w - 1.0;
+        eprintln!("table V {v}: rpm {d_rpm:+.4} pitch {d_pitch:+.3}° gen {d_gen:+.4}");
+        assert!(d_rpm.abs() < 0.01 && d_pitch.abs() < 0.3 && d_gen.abs() < 0.015);
+        // Thrust is the table's C_t at the reported λ and θ, interpolated.
+        let (l, th) = (
+            num(&c["tip_speed_ratio"][k]),
+            num(&c["pitch_deg"][k]).to_radians(),
+        );
+        let want = 0.5
+            * 1.225
+            * std::f64::consts::PI
+            * 63.0f64.powi(2)
+            * v
+            * v
+            * table.thrust(l, th).value;
+        assert!((num(&c["thrust_n"][k]) / want - 1.0).abs() < 1e-12);
+    }
+    assert!(r["spanwise"]["r_m"].as_array().unwrap().is_empty());
+    // The derivatives against central differences (a point inside one cell).
+    let mut rotor = nrel5mw::rotor().clone();
+    rotor.performance = Some(table.clone());
+    rotor.precone_rad = 0.0;
+    let op = OperatingPoint {
+        wind_m_per_s: 9.0,
+        rotor_speed_rad_per_s: 1.0,
+        pitch_rad: 0.05,
+        shear_exponent: 0.0,
+    };
+    let (_, d) = rotor.loads_and_derivatives(&op).unwrap();
+    let fd = |dv: f64, dw: f64, dp: f64| {
+        let at = |s: f64| {
+            rotor
+                .loads(&OperatingPoint {
+                    wind_m_per_s: op.wind_m_per_s + s * dv,
+                    rotor_speed_rad_per_s: op.rotor_speed_rad_per_s + s * dw,
+                    pitch_rad: op.pitch_rad + s * dp,
+                    shear_exponent: 0.0,
+                })
+                .unwrap()
+        };
+        let (p, m) = (at(1.0), at(-1.0));
+        let h = 2.0 * (dv + dw + dp);
+        (
+            (p.thrust_n - m.thrust_n) / h,
+            (p.torque_n_m - m.torque_n_m) / h,
+        )
+    };
+    for ((t, q), (gt, gq)) in [
+        (
+            fd(1e-5, 0.0, 0.0),
+            (d.thrust_per_wind_n_s_per_m, d.torque_per_wind_n_s),
+        ),
+        (
+            fd(0.0, 1e-6, 0.0),
+            (
+                d.thrust_per_rotor_speed_n_s_per_rad,
+                d.torque_per_rotor_speed_n_m_s_per_rad,
+            ),
+        ),
+        (
+            fd(0.0, 0.0, 1e-6),
+            (d.thrust_per_pitch_n_per_rad, d.torque_per_pitch_n_m_per_rad),
+        ),
+    ] {
+        assert!(
+            (gt / t - 1.0).abs() < 1e-5 && (gq / q - 1.0).abs() < 1e-5,
+            "{gt} {t} {gq} {q}"
+        );
+    }
+    // The pitch axis cut at 10°: the steady state at 20 m/s (17°) falls off it.
+    let cut: String = {
+        let mut out = Vec::new();
+        let mut block = String::new();
+        for l in text.lines() {
+            if l.starts_with('#') {
+                block = l.to_ascii_lowercase();
+                out.push(l.to_string());
+                continue;
+            }
+            let v: Vec<&str> = l.split_whitespace().collect();
+            if v.is_empty() {
+                out.push(String::new());
+                continue;
+            }
+            let keep = if block.contains("tsr") { v.len() } else { 28 };
+            out.push(v[..keep.min(v.len())].join(" "));
+        }
+        out.join("\n")
+    };
+    let small = parse_performance_table(&cut).unwrap();
+    assert_eq!(small.pitch_rad.len(), 28);
+    let off = run_to_completion(
+        "rotor",
+        &serde_json::json!({"structure": {"rotor": {"performance_table": cut, "tip_radius_m": 63.0, "hub_height_m": 90.0}}, "wind_speeds_m_per_s": [20]}),
+        &Silent,
+    );
+    let e = format!("{off:?}");
+    assert!(
+        e.contains("no steady state on the performance table"),
+        "{e}"
+    );
+    // The tip-speed ratios cut at 8: at 5 m/s the rotor balances at λ ≈ 9.9, off the table
+    // (its edge values hold there, so a balance is found, and refused).
+    let low: String = {
+        let (mut out, mut block, mut row) = (Vec::new(), String::new(), 0);
+        for l in text.lines() {
+            if l.starts_with('#') {
+                block = l.to_ascii_lowercase();
+                row = 0;
+                out.push(l.to_string());
+                continue;
+            }
+            let v: Vec<&str> = l.split_whitespace().collect();
+            if v.is_empty() {
+                continue;
+            }
+            if block.contains("tsr") {
+                let kept: Vec<&str> = v
+                    .into_iter()
+                    .filter(|x| x.parse::<f64>().unwrap() <= 8.0)
+                    .collect();
+                out.push(kept.join(" "));
+            } else if block.contains("coefficient") {
+                row += 1;
+                if row <= 22 {
+                    out.push(l.to_string());
+                }
+            } else {
+                out.push(l.to_string());
+            }
+        }
+        out.join("\n")
+    };
+    assert_eq!(
+        parse_performance_table(&low).unwrap().tip_speed_ratio.len(),
+        22
+    );
+    let off = run_to_completion(
+        "rotor",
+        &serde_json::json!({"structure": {"rotor": {"performance_table": low, "tip_radius_m": 63.0, "hub_height_m": 90.0}}, "wind_speeds_m_per_s": [5]}),
+        &Silent,
+    );
+    let e = format!("{off:?}");
+    assert!(
+        e.contains("lies outside the performance table (tip-speed ratio 0.1 to"),
+        "{e}"
+    );
+    // A row short of values, named by line; shear refused for a table.
+    let bad = text.replacen("0.000175   0.000209", "0.000175", 1);
+    let shear = serde_json::json!({"structure": {"rotor": {"performance_table": text, "tip_radius_m": 63.0, "hub_height_m": 90.0}}, "options": {"shear_exponent": 0.2}});
+    for (inputs, pointer, words) in [
+        (
+            serde_json::json!({"structure": {"rotor": {"performance_table": bad, "tip_radius_m": 63.0, "hub_height_m": 90.0}}}),
+            "/inputs/structure/rotor/performance_table",
+            "line 10: 79 values, one per pitch angle (80) expected",
+        ),
+        (shear, "/inputs/options/shear_exponent", "no blade to shear"),
+    ] {
+        match processes::find("rotor")
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+        {
+            Err(ProcessError::InvalidInputs(errors)) => assert!(
+                errors
+                    .iter()
+                    .any(|e| e.pointer == pointer && e.message.contains(words)),
+                "{errors:?}"
+            ),
+            other => panic!("{pointer}: {:?}", other.err()),
+        }
+    }
+}
