@@ -44,6 +44,18 @@ pub struct WarmStart {
     phi: Vec<f64>,
 }
 
+impl WarmStart {
+    /// A start for `sectors` sectors from a one-sector solve's angles (an estimate's): each
+    /// sector starts from the azimuth mean.
+    pub fn spread(&self, sectors: usize) -> WarmStart {
+        WarmStart {
+            phi: (0..sectors)
+                .flat_map(|_| self.phi.iter().copied())
+                .collect(),
+        }
+    }
+}
+
 /// Where the rotor runs: hub-height wind, rotor speed, collective pitch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {

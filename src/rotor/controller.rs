@@ -313,9 +313,23 @@ impl Turbine {
                 .loads_from(&self.point(v, omega, pitch, shear), fidelity, warm)?
                 .torque_n_m)
         };
+        // The full model at the reference speed started from the estimate's angles there.
+        let rated_excess = if v == 0.0 {
+            0.0
+        } else {
+            let mut seed = WarmStart::default();
+            let op = self.point(v, omega_ref, theta0, shear);
+            self.rotor.loads_from(&op, Fidelity::Estimate, &mut seed)?;
+            let mut full = seed.spread(self.rotor.sectors(shear));
+            let q = self
+                .rotor
+                .loads_from(&op, Fidelity::Full, &mut full)?
+                .torque_n_m;
+            q - self.shaft_torque(omega_ref, theta0)
+        };
         let (omega, pitch) = if v == 0.0 {
             (0.0, theta0)
-        } else if aero(omega_ref, theta0, Fidelity::Full)? > self.shaft_torque(omega_ref, theta0) {
+        } else if rated_excess > 0.0 {
             // Above rated: the speed held at the reference, the pitch found.
             let target = self.shaft_torque(omega_ref, c.region3_min_pitch_rad.max(theta0));
             let excess =
@@ -356,10 +370,11 @@ impl Turbine {
 }
 
 /// The first sign change of `f(·, Full)` on [lo, hi]: `f(·, Estimate)` scanned on `n` equal
-/// steps to its first sign change and refined by Brent's method there, then `f(·, Full)`
-/// bracketed round that root (a bracket growing from 0.3 % of [lo, hi]) and solved by Brent's
-/// method; where the estimate changes sign nowhere, or the full function not near its root,
-/// `f(·, Full)` itself is scanned. None when that keeps its sign at every step.
+/// steps to its first sign change and refined by Brent's method there, then `f(·, Full)` solved
+/// from that root by the secant method, or where that fails bracketed round it (a bracket
+/// growing from 0.3 % of [lo, hi]) and solved by Brent's method; where the estimate changes
+/// sign nowhere, or the full function not near its root, `f(·, Full)` itself is scanned. None
+/// when that keeps its sign at every step.
 fn first_root(
     mut f: impl FnMut(f64, Fidelity) -> Result<f64, RotorError>,
     lo: f64,
@@ -387,6 +402,34 @@ fn first_root(
     };
     let tol = 1e-12 * (hi - lo).abs().max(1.0);
     if let Some(guess) = scan(&mut f, Fidelity::Estimate, 1e-9 * (hi - lo))? {
+        // The full model's root next to the estimate's: the secant method from it (a smooth
+        // function there, a few solves), accepted where the last step is under the tolerance;
+        // else a bracket round the estimate's root and Brent's method.
+        let h = 1e-4 * (hi - lo);
+        let (mut x0, mut x1) = (guess, (guess + h).min(hi));
+        if x1 == x0 {
+            x1 = x0 - h;
+        }
+        let (mut y0, mut y1) = (f(x0, Fidelity::Full)?, f(x1, Fidelity::Full)?);
+        for _ in 0..10 {
+            if y1 == 0.0 {
+                return Ok(Some(x1));
+            }
+            let slope = (y1 - y0) / (x1 - x0);
+            if !(slope.is_finite() && slope != 0.0) {
+                break;
+            }
+            let x2 = x1 - y1 / slope;
+            if !(x2 >= lo && x2 <= hi) {
+                break;
+            }
+            if (x2 - x1).abs() <= tol.max(1e-10 * x2.abs()) {
+                return Ok(Some(x2));
+            }
+            (x0, y0) = (x1, y1);
+            x1 = x2;
+            y1 = f(x1, Fidelity::Full)?;
+        }
         let mut d = 3e-3 * (hi - lo);
         while d < 0.2 * (hi - lo) {
             let (a, b) = ((guess - d).max(lo), (guess + d).min(hi));

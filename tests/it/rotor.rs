@@ -755,14 +755,16 @@ fn a_user_rotor_from_aerodyn_files_is_the_built_in_rotor() {
     let built_in = run(serde_json::json!("nrel5mw"));
     let user = run(user_nrel5mw());
     // The stations' radii are 1.5 + BlSpn here and were summed once in the preset: the last
-    // bits may differ.
+    // bits may differ; the operating point's speed and pitch are roots found to 1e-10 of
+    // themselves, and a derivative (a slope there) carries that further than the loads.
     let same = |a: &Value, b: &Value, what: &str| {
+        let tol = if what.starts_with('d') { 1e-8 } else { 1e-11 };
         let (a, b) = (a.as_array().unwrap(), b.as_array().unwrap());
         assert_eq!(a.len(), b.len(), "{what}");
         for (x, y) in a.iter().zip(b) {
             let (x, y) = (num(x), num(y));
             assert!(
-                (x - y).abs() <= 1e-11 * x.abs().max(1.0),
+                (x - y).abs() <= tol * x.abs().max(1.0),
                 "{what}: {x} against {y}"
             );
         }
