@@ -42,7 +42,7 @@ fn main() {
     let surface = median_ms(9, || {
         for i in 0..60 {
             let l = 0.1 + 21.9 * i as f64 / 59.0;
-            let mut warm = WarmStart::default();
+            let mut warm = WarmStart::along_a_line();
             for j in 0..80 {
                 let p = -5.0 + 45.0 * j as f64 / 79.0;
                 let loads = rotor.loads_from(
@@ -83,7 +83,10 @@ fn main() {
     println!("| case | median ms | target |");
     println!("| --- | --- | --- |");
     println!("| steady state + derivatives, 30 speeds 3–25 m/s | {curve:.1} | < 20 |");
-    println!("| Cp/Ct surface 60 × 80 | {surface:.1} | < 50 |");
+    println!("| Cp/Ct surface 60 × 80, one core | {surface:.1} | < 50 |");
     println!("| `rotor` process, defaults (51 speeds 0–50 m/s) | {process:.1} | |");
-    println!("| `rotor` process with the default surfaces | {with_surfaces:.1} | |");
+    println!(
+        "| `rotor` process with the default surfaces (60 × 80, rows on {} threads) | {with_surfaces:.1} | |",
+        rayon::current_num_threads()
+    );
 }

@@ -37,21 +37,65 @@ pub enum Fidelity {
     Estimate,
 }
 
-/// The inflow angles of a previous solve (per sector and station), to start the next one from:
-/// close operating points then take a few residual evaluations instead of a bracket search.
+/// The inflow angles of a previous solve (per sector and station) and the residual's slopes
+/// there, to start the next one from: close operating points then take a few residual
+/// evaluations instead of a bracket search.
 #[derive(Debug, Clone, Default)]
 pub struct WarmStart {
     phi: Vec<f64>,
+    slope: Vec<f64>,
+    /// On a line of equally spaced points (a surface's row): the solve before the last, whose
+    /// angles with the last extrapolate to the next.
+    line: Option<Vec<f64>>,
 }
 
 impl WarmStart {
+    /// A start for solves at equally spaced points along a line, each from the linear
+    /// extrapolation of the two before it.
+    pub fn along_a_line() -> WarmStart {
+        WarmStart {
+            line: Some(Vec::new()),
+            ..WarmStart::default()
+        }
+    }
+
     /// A start for `sectors` sectors from a one-sector solve's angles (an estimate's): each
     /// sector starts from the azimuth mean.
     pub fn spread(&self, sectors: usize) -> WarmStart {
+        let repeat = |v: &[f64]| (0..sectors).flat_map(|_| v.iter().copied()).collect();
         WarmStart {
-            phi: (0..sectors)
-                .flat_map(|_| self.phi.iter().copied())
-                .collect(),
+            phi: repeat(&self.phi),
+            slope: repeat(&self.slope),
+            line: None,
+        }
+    }
+
+    /// Sized for `cells` angles, emptied where it was not.
+    fn fit(&mut self, cells: usize) {
+        if self.phi.len() != cells {
+            self.phi = vec![f64::NAN; cells];
+            self.slope = vec![f64::NAN; cells];
+            if let Some(before) = &mut self.line {
+                *before = vec![f64::NAN; cells];
+            }
+        }
+    }
+
+    /// A cell's new angle and slope; on a line, its last angle becomes the one before.
+    fn record(&mut self, cell: usize, (phi, slope): (f64, f64)) {
+        if let Some(before) = &mut self.line {
+            before[cell] = self.phi[cell];
+        }
+        (self.phi[cell], self.slope[cell]) = (phi, slope);
+    }
+
+    /// Where cell's solve starts: the last angle there, carried on along the line where the
+    /// two before it are known and close.
+    fn guess(&self, cell: usize) -> f64 {
+        let last = self.phi[cell];
+        match self.line.as_ref().and_then(|b| b.get(cell)) {
+            Some(&before) if (last - before).abs() < 0.05 => 2.0 * last - before,
+            _ => last,
         }
     }
 }
@@ -149,6 +193,7 @@ fn loss(rotor: &Rotor, r: f64, sin_phi: f64) -> f64 {
 }
 
 /// Everything at inflow angle φ: the residual and the state it implies.
+#[derive(Debug, Clone, Copy)]
 struct AtPhi {
     residual: f64,
     a: f64,
@@ -323,24 +368,36 @@ pub(crate) fn brent_between(
     roots::find_root_brent(a.min(b), a.max(b), &mut g, &mut convergency).ok()
 }
 
-/// The root of a station's residual g: from `guess` (a nearby solution) by the secant method
+/// The root of a station's residual g and the residual's slope there (NaN where unknown):
+/// from `guess` (a nearby solution and the slope there, NaN where unknown) by the secant method
 /// while it stays in (0, π/2) and converges within 8 steps, else stepping out from the guess to
 /// a sign change (steps growing from 2 mrad) and Brent's method there; without a guess, or when
 /// neither finds one, Ning's brackets (0, π/2], (−π/4, 0), (π/2, π) in turn.
-fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<f64>, tol: f64) -> Option<f64> {
+fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<(f64, f64)>, tol: f64) -> Option<(f64, f64)> {
     const EPS: f64 = 1e-6;
-    if let Some(p0) = guess.filter(|p| *p > EPS && *p < PI / 2.0) {
+    if let Some((p0, m)) = guess.filter(|(p, _)| *p > EPS && *p < PI / 2.0) {
         let f0 = g(p0);
         if f0 == 0.0 {
-            return Some(p0);
+            return Some((p0, m));
         }
-        // The secant method from the guess and a point 10 µrad beside it.
+        // The secant method from the guess and a Newton step on the slope known there (a
+        // step of at most 0.05 rad inside the interval), else a point 10 µrad beside it.
         let (mut x0, mut y0) = (p0, f0);
-        let mut x1 = p0 + 1e-5;
+        let newton = p0 - f0 / m;
+        let mut x1 = if m.is_finite()
+            && m != 0.0
+            && (newton - p0).abs() < 0.05
+            && newton > EPS
+            && newton < PI / 2.0
+        {
+            newton
+        } else {
+            p0 + 1e-5
+        };
         let mut y1 = g(x1);
         for _ in 0..8 {
             if y1 == 0.0 {
-                return Some(x1);
+                return Some((x1, (y1 - y0) / (x1 - x0)));
             }
             let slope = (y1 - y0) / (x1 - x0);
             if !(slope.is_finite() && slope != 0.0) {
@@ -350,11 +407,15 @@ fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<f64>, tol: f64) -> Option<
             if !(x2 > EPS && x2 < PI / 2.0) {
                 break;
             }
+            // Converged: the step from x1 under the tolerance, from a residual that fell (the
+            // residual is continuous in φ, so no jump can pass for a root): x1 is within the
+            // tolerance of the root, and its state is the last evaluated.
+            if (x2 - x1).abs() < tol && y1.abs() <= y0.abs() {
+                return Some((x1, slope));
+            }
             let y2 = g(x2);
-            // Converged: a step under the tolerance that does not raise the residual (the
-            // residual is continuous in φ, so no jump can pass for a root).
-            if y2 == 0.0 || (x2 - x1).abs() < tol && y2.abs() <= y1.abs() {
-                return Some(x2);
+            if y2 == 0.0 {
+                return Some((x2, slope));
             }
             (x0, y0, x1, y1) = (x1, y1, x2, y2);
         }
@@ -365,7 +426,7 @@ fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<f64>, tol: f64) -> Option<
             let b = (a + dir * step).clamp(EPS, PI / 2.0);
             let fb = g(b);
             if fb.is_finite() && fa * fb <= 0.0 {
-                return brent_between(&g, (a, fa), (b, fb), tol);
+                return brent_between(&g, (a, fa), (b, fb), tol).map(|x| (x, f64::NAN));
             }
             if b == EPS || b == PI / 2.0 {
                 break;
@@ -379,18 +440,20 @@ fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<f64>, tol: f64) -> Option<
         (fa.is_finite() && fb.is_finite() && fa * fb <= 0.0)
             .then(|| brent_between(&g, (a, fa), (b, fb), tol))
             .flatten()
+            .map(|x| (x, f64::NAN))
     })
 }
 
-/// Solves one station.
+/// Solves one station from `guess` (an angle and the residual's slope there): its loads, and
+/// the angle and slope found (none where its induction is fixed or no flow passes).
 fn station(
     rotor: &Rotor,
     index: usize,
     op: &OperatingPoint,
     flow: Inflow,
-    guess: Option<f64>,
+    guess: Option<(f64, f64)>,
     tol: f64,
-) -> Result<(StationLoads, Option<f64>), RotorError> {
+) -> Result<(StationLoads, Option<(f64, f64)>), RotorError> {
     let st = &rotor.stations[index];
     let r = st.r_m;
     let zero = StationLoads {
@@ -426,15 +489,24 @@ fn station(
     if flow.vx.abs() < 1e-12 || flow.vy.abs() < 1e-12 {
         return Ok((zero, None));
     }
-    let g = |phi: f64| at_phi(rotor, st, op.pitch_rad, flow, phi).residual;
-    let phi = inflow_angle(g, guess, tol).ok_or(RotorError::NoSolution {
+    // The root finder's last evaluation is usually its answer: kept, not evaluated again.
+    let last = std::cell::Cell::new(None::<(f64, AtPhi)>);
+    let g = |phi: f64| {
+        let s = at_phi(rotor, st, op.pitch_rad, flow, phi);
+        last.set(Some((phi, s)));
+        s.residual
+    };
+    let (phi, slope) = inflow_angle(g, guess, tol).ok_or(RotorError::NoSolution {
         station: index + 1,
         r_m: r,
         wind_m_per_s: op.wind_m_per_s,
         rotor_speed_rpm: op.rotor_speed_rad_per_s * 30.0 / PI,
         pitch_deg: op.pitch_rad.to_degrees(),
     })?;
-    let s = at_phi(rotor, st, op.pitch_rad, flow, phi);
+    let s = match last.get() {
+        Some((at, s)) if at == phi => s,
+        _ => at_phi(rotor, st, op.pitch_rad, flow, phi),
+    };
     if !s.inside_polar {
         return Err(RotorError::PolarRange {
             airfoil: rotor.polars[st.airfoil].name.clone(),
@@ -456,7 +528,7 @@ fn station(
             normal_n_per_m: n,
             tangential_n_per_m: t,
         },
-        Some(phi),
+        Some((phi, slope)),
     ))
 }
 
@@ -621,9 +693,7 @@ impl Rotor {
             Fidelity::Estimate => (1, 1e-8),
         };
         let n = self.stations.len();
-        if warm.phi.len() != sectors * n {
-            warm.phi = vec![f64::NAN; sectors * n];
-        }
+        warm.fit(sectors * n);
         let mut sum = vec![StationLoads::default(); n];
         let (mut thrust, mut torque) = (0.0, 0.0);
         let mut dsum = [0.0; 6];
@@ -656,14 +726,14 @@ impl Rotor {
                         vy: v * st * sa + omega * s.r_m * cc,
                     }
                 };
-                // Start from the last solve's angle here, else this solve's in the sector
-                // before, else the station inboard's.
+                // Start from the last solve's angle here (carried on along a line), else this
+                // solve's in the sector before, else the station inboard's.
                 let cell = k * n + j;
-                let guess = [warm.phi[cell]]
+                let guess = [(warm.guess(cell), warm.slope[cell])]
                     .into_iter()
-                    .chain((k > 0).then(|| warm.phi[cell - n]))
-                    .chain((j > 0).then(|| warm.phi[cell - 1]))
-                    .find(|p| p.is_finite());
+                    .chain((k > 0).then(|| (warm.phi[cell - n], warm.slope[cell - n])))
+                    .chain((j > 0).then(|| (warm.phi[cell - 1], warm.slope[cell - 1])))
+                    .find(|(p, _)| p.is_finite());
                 let (l, phi) = station(
                     self,
                     j,
@@ -672,11 +742,11 @@ impl Rotor {
                     guess,
                     tol,
                 )?;
-                warm.phi[cell] = phi.unwrap_or(f64::NAN);
+                warm.record(cell, phi.unwrap_or((f64::NAN, f64::NAN)));
                 if derivatives {
                     if self.fixed_induction(j) {
                         dloads[j] = fixed_derivatives(self, s, op, &flow_at);
-                    } else if let Some(phi) = phi {
+                    } else if let Some((phi, _)) = phi {
                         dloads[j] = station_derivatives(self, s, op, phi, &flow_at);
                     }
                 }

@@ -50,7 +50,16 @@ pub struct Polar {
     cd: Vec<f64>,
     /// The unsteady-aerodynamics coefficients, where the file has them.
     pub unsteady: Option<UnsteadyCoefficients>,
+    /// A lookup for the interval: equal bins over the table's range, each holding the first
+    /// row above a point half a bin below its left edge, so a lookup starts at most a few rows
+    /// below its answer (`partition_point`'s, found without a binary search).
+    bin_start: Vec<u32>,
+    bin_per_rad: f64,
 }
+
+/// At most this many lookup bins per polar (a table of 1 000 rows at 0.25° over ±180°
+/// needs 1 440 for one row per bin).
+const MAX_BINS: usize = 4096;
 
 impl Polar {
     /// From a table in degrees: at least two angles, strictly increasing, finite coefficients,
@@ -76,12 +85,30 @@ impl Polar {
                 k + 1
             ));
         }
+        let alpha_rad: Vec<f64> = alpha_deg.iter().map(|a| a.to_radians()).collect();
+        let (lo, hi) = (alpha_rad[0], alpha_rad[alpha_rad.len() - 1]);
+        // Bins no wider than the narrowest row (one row step per lookup at most), capped.
+        let narrowest = alpha_rad
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let bins = ((hi - lo) / narrowest).ceil().clamp(1.0, MAX_BINS as f64) as usize;
+        let bin_per_rad = bins as f64 / (hi - lo);
+        let bin_start = (0..bins)
+            .map(|b| {
+                // Half a bin below the edge: an angle rounded into the bin is above it.
+                let edge = lo + (b as f64 - 0.5) / bin_per_rad;
+                alpha_rad.partition_point(|x| *x <= edge) as u32
+            })
+            .collect();
         Ok(Self {
             name: name.to_string(),
-            alpha_rad: alpha_deg.iter().map(|a| a.to_radians()).collect(),
+            alpha_rad,
             cl: cl.to_vec(),
             cd: cd.to_vec(),
             unsteady: None,
+            bin_start,
+            bin_per_rad,
         })
     }
 
@@ -139,7 +166,14 @@ impl Polar {
         if !(alpha_rad >= lo - 1e-12 && alpha_rad <= hi + 1e-12) {
             return None;
         }
-        let j = a.partition_point(|x| *x <= alpha_rad).clamp(1, a.len() - 1);
+        // The first row above α (as `partition_point` would find it), from its bin's start.
+        let bin =
+            (((alpha_rad - lo) * self.bin_per_rad).max(0.0) as usize).min(self.bin_start.len() - 1);
+        let mut j = self.bin_start[bin] as usize;
+        while j < a.len() && a[j] <= alpha_rad {
+            j += 1;
+        }
+        let j = j.clamp(1, a.len() - 1);
         let t = ((alpha_rad - a[j - 1]) / (a[j] - a[j - 1])).clamp(0.0, 1.0);
         Some((
             self.cl[j - 1] + t * (self.cl[j] - self.cl[j - 1]),

@@ -11,6 +11,8 @@ use crate::observe::{check, Observer};
 use crate::rotor::bem::{Fidelity, OperatingPoint, WarmStart, AIR_DENSITY_KG_PER_M3};
 use crate::rotor::AirfoilAerodynamics;
 use crate::rotor::{RotorError, Turbine};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A rotor problem.
 #[derive(Debug, Clone)]
@@ -310,58 +312,64 @@ impl RotorProblem {
     ) -> Result<Surfaces, StudyError> {
         let rotor = &self.turbine.rotor;
         let v = 10.0;
-        let mut cp = Vec::with_capacity(axes.tip_speed_ratio.len());
-        let mut ct = Vec::with_capacity(axes.tip_speed_ratio.len());
-        let (mut unsolved, mut first) = (0, None);
         let done = self.wind_speeds_m_per_s.len() as f64;
-        for (i, &l) in axes.tip_speed_ratio.iter().enumerate() {
-            check(observer).map_err(|_| StudyError::Cancelled)?;
-            let (mut row_p, mut row_t) = (Vec::new(), Vec::new());
-            // Along a row the pitch steps little: each point starts from the one before.
-            let mut warm = WarmStart::default();
-            for &p in &axes.pitch_deg {
-                let op = OperatingPoint {
-                    wind_m_per_s: v,
-                    rotor_speed_rad_per_s: l * v / (rotor.tip_radius_m * rotor.precone_rad.cos()),
-                    pitch_rad: p.to_radians(),
-                    shear_exponent: self.shear_exponent,
-                };
-                let outside = rotor
-                    .performance
-                    .as_ref()
-                    .is_some_and(|tab| !tab.covers(l, p.to_radians()));
-                match rotor.loads_from(&op, Fidelity::Full, &mut warm) {
-                    Ok(_) if outside => {
-                        unsolved += 1;
-                        first.get_or_insert_with(|| {
-                            format!(
-                                "tip-speed ratio {l}, pitch {p}°: outside the performance table"
-                            )
-                        });
-                        row_p.push(None);
-                        row_t.push(None);
-                    }
-                    Ok(loads) => {
-                        row_p.push(Some(loads.power_coefficient));
-                        row_t.push(Some(loads.thrust_coefficient));
-                    }
-                    Err(e) => {
-                        unsolved += 1;
-                        first
-                            .get_or_insert_with(|| format!("tip-speed ratio {l}, pitch {p}°: {e}"));
-                        row_p.push(None);
-                        row_t.push(None);
+        let n = axes.tip_speed_ratio.len() as f64;
+        let rows_done = AtomicUsize::new(0);
+        // One row per task (the rows are independent), each point of a row started from the two
+        // before it: along a row the pitch steps little.
+        type Row = (Vec<Option<f64>>, Vec<Option<f64>>, usize, Option<String>);
+        let rows: Vec<Row> = axes
+            .tip_speed_ratio
+            .par_iter()
+            .map(|&l| {
+                check(observer).map_err(|_| StudyError::Cancelled)?;
+                let (mut row_p, mut row_t) = (Vec::new(), Vec::new());
+                let (mut unsolved, mut first) = (0, None);
+                let mut warm = WarmStart::along_a_line();
+                for &p in &axes.pitch_deg {
+                    let op = OperatingPoint {
+                        wind_m_per_s: v,
+                        rotor_speed_rad_per_s: l * v
+                            / (rotor.tip_radius_m * rotor.precone_rad.cos()),
+                        pitch_rad: p.to_radians(),
+                        shear_exponent: self.shear_exponent,
+                    };
+                    let outside = rotor
+                        .performance
+                        .as_ref()
+                        .is_some_and(|tab| !tab.covers(l, p.to_radians()));
+                    let solved = match rotor.loads_from(&op, Fidelity::Full, &mut warm) {
+                        Ok(_) if outside => Err(format!(
+                            "tip-speed ratio {l}, pitch {p}°: outside the performance table"
+                        )),
+                        Ok(loads) => Ok(loads),
+                        Err(e) => Err(format!("tip-speed ratio {l}, pitch {p}°: {e}")),
+                    };
+                    match solved {
+                        Ok(loads) => {
+                            row_p.push(Some(loads.power_coefficient));
+                            row_t.push(Some(loads.thrust_coefficient));
+                        }
+                        Err(e) => {
+                            unsolved += 1;
+                            first.get_or_insert(e);
+                            row_p.push(None);
+                            row_t.push(None);
+                        }
                     }
                 }
-            }
-            cp.push(row_p);
-            ct.push(row_t);
-            let n = axes.tip_speed_ratio.len() as f64;
-            observer.report(
-                (done + (i + 1) as f64 / n * (total - done - 1.0)) / total,
-                "Cp/Ct surfaces",
-            );
-        }
+                let k = rows_done.fetch_add(1, Ordering::Relaxed) + 1;
+                observer.report(
+                    (done + k as f64 / n * (total - done - 1.0)) / total,
+                    "Cp/Ct surfaces",
+                );
+                Ok((row_p, row_t, unsolved, first))
+            })
+            .collect::<Result<_, StudyError>>()?;
+        let unsolved = rows.iter().map(|r| r.2).sum();
+        // The first unsolved point in the surface's order: the first row that has one.
+        let first = rows.iter().find_map(|r| r.3.clone());
+        let (cp, ct) = rows.into_iter().map(|r| (r.0, r.1)).unzip();
         Ok(Surfaces {
             tip_speed_ratio: axes.tip_speed_ratio.clone(),
             pitch_deg: axes.pitch_deg.clone(),

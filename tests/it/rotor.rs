@@ -1184,3 +1184,123 @@ fn a_rotor_by_its_performance_table() {
         }
     }
 }
+
+/// A polar's lookup (bins over its range, no binary search) is linear interpolation between
+/// the rows round the angle: checked against a search written out here on a table with rows at
+/// whole degrees (where the bins' edges fall), a cluster 0.01° apart (several rows to a bin:
+/// the bins are capped) and wide gaps, at every row, between rows and just either side of
+/// each; outside the table, nothing.
+#[test]
+fn a_polar_interpolates_linearly_between_its_rows() {
+    use stochtower::rotor::Polar;
+    let mut alpha: Vec<f64> = (-180..=-10).step_by(10).map(f64::from).collect();
+    alpha.extend((-9..=9).map(f64::from));
+    alpha.extend((1..=300).map(|k| 9.0 + 0.01 * k as f64));
+    alpha.extend((2..=18).map(|k| 10.0 * k as f64));
+    let cl: Vec<f64> = alpha.iter().map(|a| (a * 0.37).sin() + 0.01 * a).collect();
+    let cd: Vec<f64> = alpha.iter().map(|a| 0.01 + (a / 90.0).powi(2)).collect();
+    let polar = Polar::new("test", &alpha, &cl, &cd).unwrap();
+    let rad: Vec<f64> = alpha.iter().map(|a| a.to_radians()).collect();
+    let reference = |x: f64| {
+        let j = (1..rad.len())
+            .find(|&j| rad[j] > x)
+            .unwrap_or(rad.len() - 1);
+        let t = ((x - rad[j - 1]) / (rad[j] - rad[j - 1])).clamp(0.0, 1.0);
+        (
+            cl[j - 1] + t * (cl[j] - cl[j - 1]),
+            cd[j - 1] + t * (cd[j] - cd[j - 1]),
+        )
+    };
+    let mut angles = Vec::new();
+    for w in rad.windows(2) {
+        angles.extend([w[0], 0.5 * (w[0] + w[1]), w[0] + 1e-13, w[1] - 1e-13]);
+        angles.extend([w[0] * (1.0 + 1e-15), w[0] * (1.0 - 1e-15)]);
+    }
+    angles.push(rad[rad.len() - 1]);
+    for x in angles {
+        let x = x.clamp(rad[0], rad[rad.len() - 1]);
+        let (got, want) = (polar.at(x).unwrap(), reference(x));
+        assert!(
+            (got.0 - want.0).abs() <= 1e-12 && (got.1 - want.1).abs() <= 1e-12,
+            "at {x} rad: {got:?} against {want:?}"
+        );
+    }
+    use std::f64::consts::PI;
+    assert_eq!(polar.at(-PI - 1e-9), None);
+    assert_eq!(polar.at(PI + 1e-9), None);
+}
+
+/// The unsteady coefficients are checked one by one (each bad value alone refused, the good set
+/// accepted), and the model is off for a zero slope and for a constant polar (a cylinder).
+#[test]
+fn unsteady_coefficients_are_checked_and_off_where_there_is_no_attached_flow() {
+    use stochtower::rotor::{Polar, UnsteadyCoefficients};
+    let good = UnsteadyCoefficients {
+        alpha0_rad: -0.05,
+        normal_slope_per_rad: 6.0,
+        cd0: 0.006,
+        cutout_rad: 45f64.to_radians(),
+        cutout_delta_rad: 5f64.to_radians(),
+    };
+    let airfoil = || {
+        Polar::new(
+            "af",
+            &[-180.0, 0.0, 180.0],
+            &[0.0, 0.4, 0.0],
+            &[0.5, 0.01, 0.5],
+        )
+        .unwrap()
+    };
+    assert_eq!(airfoil().with_unsteady(good).unwrap().unsteady, Some(good));
+    let bad = [
+        UnsteadyCoefficients {
+            alpha0_rad: f64::NAN,
+            ..good
+        },
+        UnsteadyCoefficients {
+            normal_slope_per_rad: -1.0,
+            ..good
+        },
+        UnsteadyCoefficients {
+            normal_slope_per_rad: f64::INFINITY,
+            ..good
+        },
+        UnsteadyCoefficients { cd0: -1e-3, ..good },
+        UnsteadyCoefficients {
+            cd0: f64::NAN,
+            ..good
+        },
+        UnsteadyCoefficients {
+            cutout_rad: f64::NAN,
+            ..good
+        },
+        UnsteadyCoefficients {
+            cutout_delta_rad: -1e-3,
+            ..good
+        },
+        UnsteadyCoefficients {
+            cutout_delta_rad: 46f64.to_radians(),
+            ..good
+        },
+    ];
+    for u in bad {
+        let e = airfoil().with_unsteady(u).unwrap_err().to_string();
+        assert!(
+            e.contains("airfoil af") && e.contains("C_nalpha"),
+            "{u:?}: {e}"
+        );
+    }
+    // At the edges: delta = cutout and a zero slope are accepted, the latter turning it off.
+    let edge = UnsteadyCoefficients {
+        cutout_delta_rad: good.cutout_rad,
+        ..good
+    };
+    assert_eq!(airfoil().with_unsteady(edge).unwrap().unsteady, Some(edge));
+    let flat = UnsteadyCoefficients {
+        normal_slope_per_rad: 0.0,
+        ..good
+    };
+    assert_eq!(airfoil().with_unsteady(flat).unwrap().unsteady, None);
+    let cylinder = Polar::new("cyl", &[-180.0, 0.0, 180.0], &[0.0; 3], &[0.5; 3]).unwrap();
+    assert_eq!(cylinder.with_unsteady(good).unwrap().unsteady, None);
+}
