@@ -9,12 +9,15 @@ pub mod controller;
 pub mod error;
 pub mod files;
 pub mod geometry;
+pub mod linear;
 pub mod nrel5mw;
 pub mod polar;
 pub mod table;
+pub mod turbulence;
 
 pub use bem::{Derivatives, OperatingPoint, RotorLoads, StationLoads};
 pub use controller::{Controller, Drivetrain, Region, SteadyState, Turbine};
 pub use error::RotorError;
 pub use geometry::{Rotor, Station};
+pub use linear::LinearTurbine;
 pub use polar::{AirfoilAerodynamics, Polar, UnsteadyCoefficients};

@@ -21,5 +21,6 @@ mod rotor;
 mod scale_out;
 mod sections;
 mod service;
+mod turbine;
 mod waves;
 mod wind_climate;

@@ -1,0 +1,141 @@
+//! The controlled turbine linearised about a steady state, in the frequency domain: the rotor's
+//! speed (one inertia, rotor and generator through the gearbox), the torque law and the
+//! gain-scheduled PI pitch loop on the low-pass filtered generator speed, and the rotor's six
+//! partial derivatives. What comes out is the thrust's transfer from the wind the rotor sees
+//! relative to it, u = v_eff − ẋ_hub: T_u(iω) = δT/δu. The tower's motion enters through the
+//! same u, so the thrust on a tower moving at velocity ẋ is −T_u(iω)·ẋ: its real part is the
+//! aerodynamic damping (N·s/m), its imaginary part an added stiffness or mass.
+//!
+//! With s = iω, filter H_f(s) = ω_c/(s + ω_c), gearbox ratio N, the torque law's slope K_q (the
+//! generator's torque on the rotor shaft against rotor speed, from the filtered speed as DISCON
+//! reads it) and the pitch loop's G(s) = g (K_p + K_i/s) on the generator-speed error:
+//!
+//! J s δΩ = Q_V u + Q_Ω δΩ + Q_θ δθ − K_q H_f δΩ,   δθ = N G H_f δΩ,
+//! T_u(s) = T_V + (T_Ω + T_θ N G H_f) Q_V / (J s − Q_Ω + H_f (K_q − Q_θ N G)).
+//!
+//! At ω → 0 the integral action holds the speed: T_u(0) = T_V − T_θ Q_V/Q_θ, the steady slope of
+//! thrust against wind with the speed held and the pitch moving (negative above rated); without
+//! the pitch loop (below rated) T_u(0) = T_V + T_Ω Q_V/(K_q − Q_Ω), the slope along the torque
+//! law. Far above the loops' bandwidth T_u → T_V, the partial at fixed Ω and θ.
+//!
+//! The gain schedule: DISCON evaluates g = 1/(1 + θ/PC_KK) at the pitch it last commanded, so
+//! θ = g(θ)·(K_p e + K_i ∫e) and, linearised at θ₀ = g(θ₀) K_i I₀, the loop's gain is
+//! g(θ₀)/(1 + θ₀/(PC_KK + θ₀)), not g(θ₀) alone. The pitch loop is active where the steady
+//! pitch is above its minimum (else its integrator rests on the anti-windup limit); the pitch
+//! actuator is taken as ideal (its rate limit is a large-signal effect).
+
+use realfft::num_complex::Complex64;
+
+use super::controller::{Region, SteadyState, Turbine};
+use super::error::RotorError;
+
+/// The linearised turbine at one steady state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearTurbine {
+    pub steady: SteadyState,
+    /// Rotor, hub and generator (through the gearbox ratio squared) about the shaft, kg·m².
+    pub inertia_kg_m2: f64,
+    /// d(generator torque on the rotor shaft)/dΩ along the torque law, N·m·s/rad.
+    pub torque_law_slope_n_m_s_per_rad: f64,
+    /// The pitch loop's gain on the generator-speed error, the schedule's linearisation in it:
+    /// (K_p in s, K_i), rad per rad/s; none where the loop rests on its pitch limit.
+    pub pitch_gains: Option<(f64, f64)>,
+    pub gearbox_ratio: f64,
+    /// The speed filter's corner, rad/s.
+    pub corner_frequency_rad_per_s: f64,
+}
+
+impl LinearTurbine {
+    /// The turbine linearised at its steady state at `wind_m_per_s` (shear exponent `shear`).
+    pub fn at(turbine: &Turbine, wind_m_per_s: f64, shear: f64) -> Result<Self, RotorError> {
+        let steady = turbine.steady_state(wind_m_per_s, shear)?;
+        Ok(Self::from_steady(turbine, steady))
+    }
+
+    /// The turbine linearised at a steady state already solved.
+    pub fn from_steady(turbine: &Turbine, steady: SteadyState) -> Self {
+        let d = &turbine.drivetrain;
+        let c = &turbine.controller;
+        let n = d.gearbox_ratio;
+        let inertia = d.rotor_inertia_kg_m2 + n * n * d.generator_inertia_kg_m2;
+        // The torque law's slope by central differences on the generator speed, within the
+        // steady state's region (a one-sided difference where a region edge is near).
+        let (w, th) = (steady.generator_speed_rad_per_s, steady.pitch_rad);
+        let law = |x: f64| c.generator_torque(x, th);
+        let h = 1e-6 * w.max(1.0);
+        let (lo, hi) = (law(w - h), law(w + h));
+        let slope_gen = match (lo.1 == steady.region, hi.1 == steady.region) {
+            (true, true) => (hi.0 - lo.0) / (2.0 * h),
+            (false, true) => (hi.0 - law(w).0) / h,
+            (true, false) => (law(w).0 - lo.0) / h,
+            (false, false) => 0.0,
+        };
+        let slope = slope_gen * n * n / d.gearbox_efficiency;
+        let active = steady.region == Region::Three && th > c.pitch_min_rad + 1e-9;
+        let pitch_gains = active.then(|| {
+            let g = c.gain_schedule(th) / (1.0 + th / (c.pitch_kk_rad + th));
+            (g * c.pitch_kp_s, g * c.pitch_ki)
+        });
+        Self {
+            steady,
+            inertia_kg_m2: inertia,
+            torque_law_slope_n_m_s_per_rad: slope,
+            pitch_gains,
+            gearbox_ratio: n,
+            corner_frequency_rad_per_s: c.corner_frequency_rad_per_s,
+        }
+    }
+
+    /// δT/δu at angular frequency ω ≥ 0, N/(m/s): u the rotor-effective wind relative to the
+    /// hub (wind minus the hub's fore-aft velocity).
+    pub fn thrust_per_wind(&self, omega_rad_per_s: f64) -> Complex64 {
+        let d = &self.steady.derivatives;
+        let s = Complex64::new(0.0, omega_rad_per_s.abs());
+        let wc = self.corner_frequency_rad_per_s;
+        let filter = Complex64::new(wc, 0.0) / (s + wc);
+        let n = self.gearbox_ratio;
+        let (t_v, t_w, t_th) = (
+            d.thrust_per_wind_n_s_per_m,
+            d.thrust_per_rotor_speed_n_s_per_rad,
+            d.thrust_per_pitch_n_per_rad,
+        );
+        let (q_v, q_w, q_th) = (
+            d.torque_per_wind_n_s,
+            d.torque_per_rotor_speed_n_m_s_per_rad,
+            d.torque_per_pitch_n_m_per_rad,
+        );
+        let k_q = self.torque_law_slope_n_m_s_per_rad;
+        let j = self.inertia_kg_m2;
+        let transfer = match self.pitch_gains {
+            // Numerator and denominator multiplied by s: finite at ω = 0.
+            Some((kp, ki)) => {
+                let gs = (s * kp + ki) * n * filter;
+                let den = s * (s * j - q_w + filter * k_q) - gs * q_th;
+                let num = (s * t_w + gs * t_th) * q_v;
+                num / den
+            }
+            None => {
+                let den = s * j - q_w + filter * k_q;
+                Complex64::new(t_w * q_v, 0.0) / den
+            }
+        };
+        let out = transfer + t_v;
+        if out.re.is_finite() && out.im.is_finite() {
+            out
+        } else {
+            // A singular loop (an idling rotor with no speed sensitivity): the frozen rotor.
+            Complex64::new(t_v, 0.0)
+        }
+    }
+
+    /// The aerodynamic damping at ω, N·s/m: the real part of δT/δu, the thrust a unit hub
+    /// velocity takes off.
+    pub fn aerodynamic_damping_n_s_per_m(&self, omega_rad_per_s: f64) -> f64 {
+        self.thrust_per_wind(omega_rad_per_s).re
+    }
+
+    /// The aerodynamic damping of the frozen rotor (speed and pitch held): ∂T/∂V, N·s/m.
+    pub fn frozen_damping_n_s_per_m(&self) -> f64 {
+        self.steady.derivatives.thrust_per_wind_n_s_per_m
+    }
+}
