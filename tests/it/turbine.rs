@@ -77,3 +77,184 @@ fn the_blade_harmonics_match_a_monte_carlo_of_point_pairs() {
         );
     }
 }
+
+/// Rotating the rotor moves the turbulence's energy in frequency, never adds or removes it: the
+/// effective wind's variance (all blade harmonics) is the same at any rotor speed, and equals
+/// ∫ C_0 S + 2 Σ_m ∫ C_{3m} S taken directly (the modes ±k each shift by ∓k f_Ω).
+#[test]
+fn rotational_sampling_moves_the_variance_in_frequency_without_changing_it() {
+    use stochtower::model::quadrature::{integrate, QuadratureConfig, Upper};
+    use stochtower::model::spectra::Kaimal;
+    let (v, sigma) = (8.0, 1.652);
+    let kaimal = Kaimal {
+        mean_speed_m_per_s: v,
+        sigma_v_m_per_s: sigma,
+        length_scale_m: kaimal_length_scale_m(90.0),
+    };
+    let lc = kaimal_length_scale_m(90.0);
+    let config = QuadratureConfig {
+        relative_tolerance: 1e-9,
+        absolute_tolerance: 1e-12,
+        max_intervals: 20_000,
+    };
+    let harmonics = 4;
+    let variance_at = |rpm: f64| {
+        let wind = RotorWind {
+            radius_m: 63.0,
+            blades: 3,
+            rotor_speed_rad_per_s: rpm * std::f64::consts::PI / 30.0,
+            mean_wind_m_per_s: v,
+            coherence_length_m: lc,
+            harmonics,
+        };
+        let f_rot = rpm / 60.0;
+        let mut breaks: Vec<f64> = (0..=harmonics).map(|m| 3.0 * m as f64 * f_rot).collect();
+        breaks.extend([1e-4, 1e-3, 1e-2, 0.1]);
+        breaks.sort_by(f64::total_cmp);
+        breaks.dedup();
+        integrate(
+            |f| wind.spectrum_per_hz(|g| kaimal.psd_per_hz(g), f),
+            &breaks,
+            Upper::Infinity,
+            config,
+        )
+        .unwrap()
+        .value
+    };
+    let direct: f64 = (0..=harmonics)
+        .map(|m| {
+            let c = |f: f64| {
+                disk_coherence(3 * m, coherence_decay_per_m(f, v, lc), 63.0) * kaimal.psd_per_hz(f)
+            };
+            let one = integrate(c, &[0.0, 1e-4, 1e-3, 1e-2, 0.1], Upper::Infinity, config)
+                .unwrap()
+                .value;
+            if m == 0 {
+                one
+            } else {
+                2.0 * one
+            }
+        })
+        .sum();
+    let (slow, fast) = (variance_at(9.2), variance_at(18.4));
+    println!(
+        "direct {direct} slow {slow} fast {fast} point {}",
+        sigma * sigma
+    );
+    assert!(
+        (slow - direct).abs() <= 1e-6 * direct,
+        "{slow} against {direct}"
+    );
+    assert!(
+        (fast - direct).abs() <= 1e-6 * direct,
+        "{fast} against {direct}"
+    );
+    // The disk keeps less than the point's variance.
+    assert!(direct < sigma * sigma);
+}
+
+/// Averaged over the NREL 5-MW's disk the wind keeps a small fraction of the hub-point
+/// spectrum at the tower's 0.34 Hz: 0.0005 at 4 m/s, 0.0019 at 8, 0.0166 at 25 and 0.023 at 30
+/// (the coherence decays with f d / V), against the two-term asymptote of the Laplace transform,
+/// 2/β² (1 − 4/(πβ)) with β = bR (from p(x) = 2x − 4x²/π + O(x⁴)), where β is large.
+#[test]
+fn the_disk_keeps_a_small_fraction_of_the_wind_at_the_towers_frequency() {
+    let lc = kaimal_length_scale_m(90.0);
+    let mut last = 0.0;
+    for (v, printed) in [
+        (4.0, 0.00047),
+        (8.0, 0.00186),
+        (12.0, 0.00410),
+        (16.0, 0.00713),
+        (20.0, 0.01091),
+        (25.0, 0.01658),
+        (30.0, 0.02320),
+    ] {
+        let b = coherence_decay_per_m(0.34, v, lc);
+        let c = disk_coherence(0, b, 63.0);
+        assert!((c - printed).abs() <= 5e-6, "V {v}: {c}");
+        assert!(c > last, "V {v}");
+        last = c;
+        let beta = b * 63.0;
+        if beta > 20.0 {
+            let asymptote = 2.0 / (beta * beta) * (1.0 - 4.0 / (std::f64::consts::PI * beta));
+            assert!(
+                (c - asymptote).abs() <= 2e-4 * c,
+                "V {v}: {c} against {asymptote}"
+            );
+        }
+    }
+}
+
+/// The thrust's transfer from the rotor-effective wind: the steady state's slope dT/dV (by
+/// central differences of the controlled steady states, the speed and pitch re-solved) at
+/// low frequency, the frozen rotor's ∂T/∂V far above the loops; negative above rated.
+#[test]
+fn the_thrust_transfer_runs_from_the_steady_slope_to_the_frozen_rotor() {
+    let turbine = nrel5mw::turbine();
+    for v in [5.0, 7.0, 9.0, 14.0, 18.0, 24.0] {
+        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        let h = 0.02;
+        let thrust = |w: f64| turbine.steady_state(w, 0.0).unwrap().loads.thrust_n;
+        let slope = (thrust(v + h) - thrust(v - h)) / (2.0 * h);
+        let low = lin.thrust_per_wind(1e-6);
+        let high = lin.thrust_per_wind(500.0);
+        let tv = lin.frozen_damping_n_s_per_m();
+        assert!(
+            (low.re - slope).abs() <= 5e-3 * slope.abs(),
+            "V {v}: {low} against {slope}"
+        );
+        assert!(
+            (high.re - tv).abs() <= 2e-3 * tv,
+            "V {v}: {high} against {tv}"
+        );
+        assert_eq!(v > 11.4, slope < 0.0, "V {v}");
+    }
+}
+
+/// Below rated no pitch acts and the speed loop (rotor inertia against the torque law's slope)
+/// is far slower than the tower: the aerodynamic damping at the tower's frequency is ∂T/∂V of
+/// the frozen rotor to within 0.5 % (measured 0.05–0.2 %). Above rated the pitch loop's
+/// integral, lagging the speed the tower's motion drives, adds to it, less the more the wind
+/// (measured +14.7 % at 14 m/s, +10.2 % at 18, +4.3 % at 24). The thesis tower's first mode
+/// (M̃ = 405 575 kg, 0.3361 Hz) gets a damping ratio of several per cent from the rotor.
+#[test]
+fn below_rated_the_aerodynamic_damping_is_the_frozen_rotors() {
+    let turbine = nrel5mw::turbine();
+    let omega_n = 2.0 * std::f64::consts::PI * 0.3361;
+    let modal_mass = 405_574.9;
+    // At 11 m/s (region 2½) the torque law is steep and the speed loop faster: 1 % there.
+    let speeds = [
+        (4.0, 5e-3),
+        (5.0, 5e-3),
+        (6.0, 5e-3),
+        (7.0, 5e-3),
+        (8.0, 5e-3),
+    ];
+    for (v, tol) in speeds
+        .into_iter()
+        .chain([(9.0, 5e-3), (10.0, 5e-3), (11.0, 1.5e-2)])
+    {
+        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        assert!(lin.pitch_gains.is_none(), "V {v}");
+        let (c, tv) = (
+            lin.aerodynamic_damping_n_s_per_m(omega_n),
+            lin.frozen_damping_n_s_per_m(),
+        );
+        assert!((c - tv).abs() <= tol * tv, "V {v}: {c} against {tv}");
+        let zeta = c / (2.0 * modal_mass * omega_n);
+        assert!((0.01..0.1).contains(&zeta), "V {v}: {zeta}");
+    }
+    let mut last = f64::INFINITY;
+    for v in [14.0, 18.0, 24.0] {
+        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        let (c, tv) = (
+            lin.aerodynamic_damping_n_s_per_m(omega_n),
+            lin.frozen_damping_n_s_per_m(),
+        );
+        assert!(lin.pitch_gains.is_some(), "V {v}");
+        let more = c / tv - 1.0;
+        assert!(more > 0.02 && more < last, "V {v}: {c} against {tv}");
+        last = more;
+    }
+}
