@@ -193,7 +193,7 @@ fn the_disk_keeps_a_small_fraction_of_the_wind_at_the_towers_frequency() {
 fn the_thrust_transfer_runs_from_the_steady_slope_to_the_frozen_rotor() {
     let turbine = nrel5mw::turbine();
     for v in [5.0, 7.0, 9.0, 14.0, 18.0, 24.0] {
-        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
         let h = 0.02;
         let thrust = |w: f64| turbine.steady_state(w, 0.0).unwrap().loads.thrust_n;
         let slope = (thrust(v + h) - thrust(v - h)) / (2.0 * h);
@@ -235,7 +235,7 @@ fn below_rated_the_aerodynamic_damping_is_the_frozen_rotors() {
         .into_iter()
         .chain([(9.0, 5e-3), (10.0, 5e-3), (11.0, 1.5e-2)])
     {
-        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
         assert!(lin.pitch_gains.is_none(), "V {v}");
         let (c, tv) = (
             lin.aerodynamic_damping_n_s_per_m(omega_n),
@@ -247,7 +247,7 @@ fn below_rated_the_aerodynamic_damping_is_the_frozen_rotors() {
     }
     let mut last = f64::INFINITY;
     for v in [14.0, 18.0, 24.0] {
-        let lin = LinearTurbine::at(&turbine, v, 0.0).unwrap();
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
         let (c, tv) = (
             lin.aerodynamic_damping_n_s_per_m(omega_n),
             lin.frozen_damping_n_s_per_m(),
