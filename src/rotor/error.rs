@@ -1,4 +1,13 @@
-//! Why a rotor or a BEM solve is refused.
+//! Why a rotor or a BEM solve is refused, and why a rotor's file does not parse.
+
+/// A parse failure at a 1-based line of a rotor's file (an AeroDyn blade or airfoil file, a
+/// performance table).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct FileError {
+    pub line: usize,
+    pub message: String,
+}
 
 /// Why a rotor or a solve is refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

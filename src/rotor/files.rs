@@ -7,13 +7,7 @@
 
 use super::polar::UnsteadyCoefficients;
 
-/// A parse failure at a 1-based line.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("line {line}: {message}")]
-pub struct FileError {
-    pub line: usize,
-    pub message: String,
-}
+pub use super::error::FileError;
 
 fn err<T>(line: usize, message: impl Into<String>) -> Result<T, FileError> {
     Err(FileError {

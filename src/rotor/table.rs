@@ -4,7 +4,7 @@
 //! ½ρAV²C_t, torque ½ρAV²R C_q (C_p / λ where the file has no C_q); outside the table the edge
 //! values hold, and an operating point there is reported by the study.
 
-use super::files::FileError;
+use super::error::FileError;
 
 /// Cp, Ct and Cq on a (tip-speed ratio, pitch) grid.
 #[derive(Debug, Clone, PartialEq)]
