@@ -12,6 +12,7 @@ pub mod geometry;
 pub mod linear;
 pub mod nrel5mw;
 pub mod polar;
+pub mod response;
 pub mod table;
 pub mod turbulence;
 

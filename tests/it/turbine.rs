@@ -258,3 +258,135 @@ fn below_rated_the_aerodynamic_damping_is_the_frozen_rotors() {
         last = more;
     }
 }
+
+/// The hub's transfer from the effective wind has its two limits: quasi-static, φ² T_u(0)/K̃
+/// (the controlled steady slope over the stiffness), and at resonance φ² T_u / (iω_n (C̃ +
+/// φ² T_u)) — the rotor damps what it drives.
+#[test]
+fn the_hubs_transfer_is_quasi_static_below_and_damped_by_the_rotor_at_resonance() {
+    use stochtower::rotor::response::{hub_transfer_squared, TowerMode};
+    let turbine = nrel5mw::turbine();
+    let mode = TowerMode {
+        modal_mass_kg: 405_574.9,
+        modal_stiffness_n_per_m: 1_809_033.4,
+        modal_damping_kg_per_s: 17_131.2,
+        participation: 1.0,
+    };
+    let wn = mode.natural_frequency_rad_per_s();
+    for v in [6.0, 9.0, 16.0] {
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        let low = hub_transfer_squared(&lin, &mode, 1e-7);
+        let t0 = lin.thrust_per_wind(1e-7).re;
+        let quasi = (t0 / mode.modal_stiffness_n_per_m).powi(2);
+        assert!(
+            (low - quasi).abs() <= 1e-6 * quasi,
+            "V {v}: {low} against {quasi}"
+        );
+        let t = lin.thrust_per_wind(wn);
+        let at = hub_transfer_squared(&lin, &mode, wn);
+        let resonance = (t
+            / (realfft::num_complex::Complex64::new(0.0, wn) * (t + mode.modal_damping_kg_per_s)))
+            .norm_sqr();
+        assert!(
+            (at - resonance).abs() <= 1e-9 * resonance,
+            "V {v}: {at} against {resonance}"
+        );
+    }
+}
+
+/// The thesis tower's first mode at the 15 class-B load cases: the thesis model (table-7
+/// thrust, hub-point Kaimal, 1 % damping) against the linearised turbine (disk-averaged wind
+/// with 3P harmonics, aerodynamic damping, the controller), the numbers printed for the notes.
+#[test]
+fn the_rotor_on_the_thesis_tower_against_the_thesis_model() {
+    use stochtower::model::analytic::{response_moments, ForceSpectrum, ModalLoad};
+    use stochtower::model::oscillator::Oscillator;
+    use stochtower::model::presets::thesis_thrust_model;
+    use stochtower::model::quadrature::QuadratureConfig;
+    use stochtower::model::spectra::{Kaimal, TurbulenceClass};
+    use stochtower::rotor::response::{hub_response, TowerMode};
+    let turbine = nrel5mw::turbine();
+    let mode = TowerMode {
+        modal_mass_kg: 405_574.9,
+        modal_stiffness_n_per_m: 1_809_033.4,
+        modal_damping_kg_per_s: 17_131.2,
+        participation: 1.0,
+    };
+    let lc = kaimal_length_scale_m(90.55);
+    for k in 1..=15 {
+        let v = 2.0 * k as f64;
+        let sigma_v = TurbulenceClass::B.sigma_v_m_per_s(v);
+        let kaimal = Kaimal {
+            mean_speed_m_per_s: v,
+            sigma_v_m_per_s: sigma_v,
+            length_scale_m: lc,
+        };
+        let regime = thesis_thrust_model().regime(v);
+        let thesis = response_moments(
+            &ModalLoad {
+                oscillator: Oscillator {
+                    mass_kg: mode.modal_mass_kg,
+                    stiffness_n_per_m: mode.modal_stiffness_n_per_m,
+                    damping_kg_per_s: mode.modal_damping_kg_per_s,
+                },
+                participation: 1.0,
+                mean_force_n: regime.mean_n(v),
+                spectrum: ForceSpectrum::Kaimal {
+                    spectrum: kaimal,
+                    gain: regime.gain_n_per_m_per_s(v),
+                },
+            },
+            QuadratureConfig::default(),
+        )
+        .unwrap();
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        let wind = RotorWind {
+            radius_m: turbine.rotor.tip_radius_m,
+            blades: turbine.rotor.blades,
+            rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+            mean_wind_m_per_s: v,
+            coherence_length_m: lc,
+            harmonics: 4,
+        };
+        let rotor = hub_response(
+            &lin,
+            &wind,
+            |f| kaimal.psd_per_hz(f),
+            &mode,
+            QuadratureConfig::default(),
+        )
+        .unwrap();
+        let no_3p = hub_response(
+            &lin,
+            &RotorWind {
+                harmonics: 0,
+                ..wind
+            },
+            |f| kaimal.psd_per_hz(f),
+            &mode,
+            QuadratureConfig::default(),
+        )
+        .unwrap();
+        println!(
+            "LC{k:2} V {v:4.1}: thesis mean {:.4} std {:.4} | rotor mean {:.4} std {:.4} (no 3P {:.4}) zeta_aero {:.4} frozen {:.4} rpm {:.2}",
+            thesis.mean_m,
+            thesis.std_m,
+            rotor.mean_m,
+            rotor.std_m,
+            no_3p.std_m,
+            rotor.aerodynamic_damping_ratio,
+            rotor.frozen_aerodynamic_damping_ratio,
+            lin.steady.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI
+        );
+        // From 6 m/s the rotor's σ is below the thesis' (0.3–0.6 of it above rated); at 2 and
+        // 4 m/s the idling rotor and 3P (0.36 Hz at 7.15 rpm, on the tower's 0.336 Hz) put it
+        // above: at 4 m/s the blade harmonics nearly double it.
+        if k >= 3 {
+            assert!(rotor.std_m < thesis.std_m, "LC{k}");
+        }
+        if k == 2 {
+            assert!(rotor.std_m > 1.5 * no_3p.std_m, "LC{k}");
+        }
+        assert!(rotor.std_m >= no_3p.std_m, "LC{k}");
+    }
+}

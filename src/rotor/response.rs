@@ -1,0 +1,113 @@
+//! One tower mode under the linearised turbine: the thrust of the rotor-effective wind relative
+//! to the moving hub. With the mode's modal mass M̃, stiffness K̃, damping C̃ and participation
+//! φ (the shape at the hub), the hub's fore-aft displacement x = φη answers the effective wind
+//! v through
+//!
+//! x/v = φ² T_u(iω) / (K̃ − M̃ω² + iω C̃ + iω φ² T_u(iω)),
+//!
+//! T_u the thrust's transfer from the relative wind (see [`super::linear`]): the rotor forces
+//! the mode and damps it through the same transfer. The mean is φ² T̄ / K̃ with the steady
+//! thrust along the shaft.
+
+use std::f64::consts::PI;
+
+use realfft::num_complex::Complex64;
+
+use super::linear::LinearTurbine;
+use super::turbulence::RotorWind;
+use crate::model::quadrature::{integrate, QuadratureConfig, Upper};
+use crate::model::ModelError;
+
+/// A tower mode as the rotor sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TowerMode {
+    pub modal_mass_kg: f64,
+    pub modal_stiffness_n_per_m: f64,
+    pub modal_damping_kg_per_s: f64,
+    /// The mode's shape at the hub (1 for a first mode normalised there).
+    pub participation: f64,
+}
+
+impl TowerMode {
+    pub fn natural_frequency_rad_per_s(&self) -> f64 {
+        (self.modal_stiffness_n_per_m / self.modal_mass_kg).sqrt()
+    }
+}
+
+/// The hub's response in one mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HubResponse {
+    pub mean_m: f64,
+    pub std_m: f64,
+    pub std_m_per_s: f64,
+    /// The rotor's damping ratio of the mode, Re T_u(iω_n) φ² / (2 M̃ ω_n), with the controller.
+    pub aerodynamic_damping_ratio: f64,
+    /// The same with speed and pitch held (∂T/∂V alone).
+    pub frozen_aerodynamic_damping_ratio: f64,
+    pub relative_error_estimate: f64,
+}
+
+/// |x/v|² at ω.
+pub fn hub_transfer_squared(lin: &LinearTurbine, mode: &TowerMode, omega: f64) -> f64 {
+    let t = lin.thrust_per_wind(omega);
+    let p2 = mode.participation * mode.participation;
+    let s = Complex64::new(0.0, omega);
+    let dynamic = Complex64::new(
+        mode.modal_stiffness_n_per_m - mode.modal_mass_kg * omega * omega,
+        0.0,
+    ) + s * mode.modal_damping_kg_per_s
+        + s * t * p2;
+    (t * p2 / dynamic).norm_sqr()
+}
+
+/// The hub's mean and standard deviations in `mode` under the effective wind of `wind` from the
+/// hub-point spectrum `point_per_hz` (one-sided, (m/s)²/Hz).
+pub fn hub_response(
+    lin: &LinearTurbine,
+    wind: &RotorWind,
+    point_per_hz: impl Fn(f64) -> f64,
+    mode: &TowerMode,
+    config: QuadratureConfig,
+) -> Result<HubResponse, ModelError> {
+    let wn = mode.natural_frequency_rad_per_s();
+    let p2 = mode.participation * mode.participation;
+    let critical = 2.0 * mode.modal_mass_kg * wn;
+    let zeta_aero = lin.aerodynamic_damping_n_s_per_m(wn) * p2 / critical;
+    let zeta = mode.modal_damping_kg_per_s / critical + zeta_aero.max(0.0);
+    // Breakpoints: the resonance's half-power band and the blade harmonics' kinks.
+    let mut points = vec![0.0];
+    for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
+        points.push(wn * (1.0 + k * zeta.max(1e-3)));
+    }
+    let bp = wind.rotor_speed_rad_per_s * wind.blades as f64;
+    points.extend((1..=wind.harmonics).map(|m| m as f64 * bp));
+    points.retain(|p| p.is_finite() && *p >= 0.0);
+    points.sort_by(f64::total_cmp);
+    points.dedup();
+    // Per rad/s: S(ω) = S_hz(ω/2π)/2π.
+    let spectrum = |w: f64| wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI)) / (2.0 * PI);
+    let moment = |power: i32| {
+        integrate(
+            |w| w.powi(power) * hub_transfer_squared(lin, mode, w) * spectrum(w),
+            &points,
+            Upper::Infinity,
+            config,
+        )
+    };
+    let (m0, m2) = (moment(0)?, moment(2)?);
+    let rel = |i: &crate::model::quadrature::Integral| {
+        if i.value > 0.0 {
+            i.error_estimate / i.value
+        } else {
+            0.0
+        }
+    };
+    Ok(HubResponse {
+        mean_m: p2 * lin.steady.loads.thrust_n / mode.modal_stiffness_n_per_m,
+        std_m: m0.value.max(0.0).sqrt(),
+        std_m_per_s: m2.value.max(0.0).sqrt(),
+        aerodynamic_damping_ratio: zeta_aero,
+        frozen_aerodynamic_damping_ratio: lin.frozen_damping_n_s_per_m() * p2 / critical,
+        relative_error_estimate: rel(&m0).max(rel(&m2)),
+    })
+}
