@@ -9,7 +9,8 @@ use super::declare::process;
 use super::input::{resolve_plan, route_inputs, Checks, DiscretisationInput, LoadRoute};
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
-use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings};
+use crate::rotor::nrel5mw;
+use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings, RotorAerodynamics};
 use crate::study::load::Forcing;
 
 route_inputs! {
@@ -47,6 +48,10 @@ process! {
     AnalyticProcess = "analytic", AnalyticInputs => AnalyticResults(AnalyticOutcome), prepare
 }
 
+/// The blade-passing harmonics of the rotor's effective wind kept (3P to 12P: beyond, the
+/// tower's transfer and the disk's coherence leave nothing the quadrature sees).
+pub const BLADE_HARMONICS: usize = 4;
+
 /// The Gaussian loads.
 pub const GAUSSIAN_LOADS: LoadRoute = LoadRoute::new(
     &["wind", "white_noise", "ar1"],
@@ -74,6 +79,7 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let basis = raw.basis(&GAUSSIAN_LOADS, &mut checks);
     let grid = resolve_grid(&raw.options, &mut checks);
     let sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
+    let rotor = raw.rotor(true, &mut checks);
     checks.finish()?;
     let (structure, load, time_step_s) = basis.resolved()?;
     Ok(Box::new(AnalyticProblem {
@@ -82,6 +88,10 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
         time_step_s,
         grid,
         sections,
+        rotor: rotor.then(|| RotorAerodynamics {
+            turbine: nrel5mw::turbine().clone(),
+            blade_harmonics: BLADE_HARMONICS,
+        }),
     }))
 }
 

@@ -218,6 +218,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
+    raw.rotor(false, &mut checks);
     let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);

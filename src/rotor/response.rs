@@ -40,11 +40,16 @@ pub struct HubResponse {
     pub mean_m: f64,
     pub std_m: f64,
     pub std_m_per_s: f64,
+    pub std_m_per_s2: f64,
+    /// The thrust's fluctuation on a tower held still: √∫ |T_u|² S_eff dω, N.
+    pub thrust_std_n: f64,
     /// The rotor's damping ratio of the mode, Re T_u(iω_n) φ² / (2 M̃ ω_n), with the controller.
     pub aerodynamic_damping_ratio: f64,
     /// The same with speed and pitch held (∂T/∂V alone).
     pub frozen_aerodynamic_damping_ratio: f64,
     pub relative_error_estimate: f64,
+    /// Integrand evaluations of the four integrals together.
+    pub evaluations: usize,
 }
 
 /// |x/v|² at ω.
@@ -94,7 +99,13 @@ pub fn hub_response(
             config,
         )
     };
-    let (m0, m2) = (moment(0)?, moment(2)?);
+    let (m0, m2, m4) = (moment(0)?, moment(2)?, moment(4)?);
+    let thrust = integrate(
+        |w| lin.thrust_per_wind(w).norm_sqr() * spectrum(w),
+        &points,
+        Upper::Infinity,
+        config,
+    )?;
     let rel = |i: &crate::model::quadrature::Integral| {
         if i.value > 0.0 {
             i.error_estimate / i.value
@@ -106,8 +117,11 @@ pub fn hub_response(
         mean_m: p2 * lin.steady.loads.thrust_n / mode.modal_stiffness_n_per_m,
         std_m: m0.value.max(0.0).sqrt(),
         std_m_per_s: m2.value.max(0.0).sqrt(),
+        std_m_per_s2: m4.value.max(0.0).sqrt(),
+        thrust_std_n: thrust.value.max(0.0).sqrt(),
         aerodynamic_damping_ratio: zeta_aero,
         frozen_aerodynamic_damping_ratio: lin.frozen_damping_n_s_per_m() * p2 / critical,
-        relative_error_estimate: rel(&m0).max(rel(&m2)),
+        relative_error_estimate: rel(&m0).max(rel(&m2)).max(rel(&m4)).max(rel(&thrust)),
+        evaluations: m0.evaluations + m2.evaluations + m4.evaluations + thrust.evaluations,
     })
 }

@@ -19,6 +19,9 @@ use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
 use crate::model::structure::{Structure, StructureSettings};
 use crate::observe::Observer;
+use crate::rotor::response::{hub_response, TowerMode};
+use crate::rotor::turbulence::RotorWind;
+use crate::rotor::{LinearTurbine, Turbine};
 
 /// The output grids of a Gaussian response.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -29,6 +32,38 @@ pub struct GridSettings {
     pub joint_grid_points: usize,
     /// Half-width of the grids in standard deviations about the mean.
     pub std_range: f64,
+}
+
+/// The rotor on the tower (`aerodynamics: rotor`): a turbine linearised at the load case's
+/// steady state and the blade harmonics its turbulence keeps.
+#[derive(Debug, Clone)]
+pub struct RotorAerodynamics {
+    pub turbine: Turbine,
+    /// The blade-passing harmonics of the effective wind (3P, 6P, …) kept.
+    pub blade_harmonics: usize,
+}
+
+/// What the rotor's run states: its operating point and what it did to the mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct RotorSettings {
+    pub rotor: &'static str,
+    pub wind_m_per_s: f64,
+    pub rotor_speed_rpm: f64,
+    pub pitch_deg: f64,
+    pub region: &'static str,
+    /// The steady aerodynamic thrust, N (the mean force).
+    pub thrust_n: f64,
+    /// ∂T/∂V at fixed speed and pitch (the frozen rotor), N·s/m.
+    pub thrust_per_wind_n_s_per_m: f64,
+    /// The controlled steady state's dT/dV (the thrust transfer at ω → 0), N·s/m.
+    pub steady_thrust_slope_n_s_per_m: f64,
+    /// Re T_u(iω_n) φ² / (2 M̃ ω_n): the rotor's damping ratio of the mode, with the controller.
+    pub aerodynamic_damping_ratio: f64,
+    /// The same with speed and pitch held.
+    pub frozen_aerodynamic_damping_ratio: f64,
+    pub turbulence: &'static str,
+    pub blade_harmonics: usize,
+    pub controller: &'static str,
 }
 
 /// An analytic problem.
@@ -42,6 +77,8 @@ pub struct AnalyticProblem {
     pub grid: GridSettings,
     /// Sections of the superposed modes (a tower).
     pub sections: Option<SectionPlan>,
+    /// The rotor instead of the thesis' thrust model (`aerodynamics: rotor`).
+    pub rotor: Option<RotorAerodynamics>,
 }
 
 /// Acceleration of the tower top (or SDOF).
@@ -117,6 +154,10 @@ pub struct AnalyticSettings {
     pub time_step_s: f64,
     pub grid: GridSettings,
     pub integration: IntegrationSettings,
+    /// `thesis` or `rotor`.
+    pub aerodynamics: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<RotorSettings>,
 }
 
 /// The outcome of an analytic problem.
@@ -198,6 +239,76 @@ pub fn gaussian_documents(
 }
 
 impl AnalyticProblem {
+    /// The mode under the linearised turbine at the wind load's mean speed (rotor::response).
+    fn rotor_response(
+        &self,
+        r: &RotorAerodynamics,
+        system: &crate::model::structure::ModalSystem,
+        quadrature: QuadratureConfig,
+    ) -> Result<(ResponseMoments, ForceSummary, RotorSettings), StudyError> {
+        let wind = self
+            .load
+            .wind()
+            .ok_or_else(|| StudyError::invalid(Part::Load, "the rotor needs a wind load"))?;
+        let v = wind.v_ref_m_per_s;
+        let lin = LinearTurbine::at(&r.turbine, v, 0.0)
+            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
+        let effective = RotorWind {
+            radius_m: r.turbine.rotor.tip_radius_m,
+            blades: r.turbine.rotor.blades,
+            rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+            mean_wind_m_per_s: v,
+            coherence_length_m: wind.kaimal.length_scale_m,
+            harmonics: r.blade_harmonics,
+        };
+        let mode = TowerMode {
+            modal_mass_kg: system.oscillator.mass_kg,
+            modal_stiffness_n_per_m: system.oscillator.stiffness_n_per_m,
+            modal_damping_kg_per_s: system.oscillator.damping_kg_per_s,
+            participation: system.participation,
+        };
+        let kaimal = wind.kaimal;
+        let hub = hub_response(
+            &lin,
+            &effective,
+            |f| kaimal.psd_per_hz(f),
+            &mode,
+            quadrature,
+        )?;
+        let s = &lin.steady;
+        let moments = ResponseMoments {
+            mean_m: hub.mean_m,
+            std_m: hub.std_m,
+            std_m_per_s: hub.std_m_per_s,
+            std_m_per_s2: hub.std_m_per_s2,
+            relative_error_estimate: hub.relative_error_estimate,
+            evaluations: hub.evaluations,
+        };
+        let force = ForceSummary {
+            mean_n: s.loads.thrust_n,
+            std_n: hub.thrust_std_n,
+            spectrum: "rotor".into(),
+            ar1_phi: None,
+            ar1_noise_std_n: None,
+        };
+        let settings = RotorSettings {
+            rotor: "nrel5mw",
+            wind_m_per_s: v,
+            rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+            pitch_deg: s.pitch_rad.to_degrees(),
+            region: s.region.name(),
+            thrust_n: s.loads.thrust_n,
+            thrust_per_wind_n_s_per_m: lin.frozen_damping_n_s_per_m(),
+            steady_thrust_slope_n_s_per_m: lin.thrust_per_wind(0.0).re,
+            aerodynamic_damping_ratio: hub.aerodynamic_damping_ratio,
+            frozen_aerodynamic_damping_ratio: hub.frozen_aerodynamic_damping_ratio,
+            turbulence: "IEC 61400-1 exponential coherence averaged uniformly over the rotor disk, with the blade-passing harmonics of rotational sampling",
+            blade_harmonics: r.blade_harmonics,
+            controller: "baseline (DISCON) linearised: rotor and generator inertia, torque law on the filtered speed, gain-scheduled PI pitch (schedule linearised in the pitch)",
+        };
+        Ok((moments, force, settings))
+    }
+
     /// The grids it fills and the spectral integrals' work (a few hundred thousand evaluations
     /// at most): milliseconds.
     pub fn needs(&self) -> Needs {
@@ -228,8 +339,19 @@ impl AnalyticProblem {
         };
         observer.report(0.6, "spectral integrals");
         let quadrature = QuadratureConfig::default();
-        let moments = response_moments(&modal_load, quadrature)?;
-        let discrete: Option<DiscreteMoments> = discrete_time_moments(&modal_load)?;
+        let (moments, discrete, force, rotor) = match &self.rotor {
+            None => (
+                response_moments(&modal_load, quadrature)?,
+                discrete_time_moments(&modal_load)?,
+                force,
+                None,
+            ),
+            Some(r) => {
+                let (moments, force, settings) = self.rotor_response(r, &system, quadrature)?;
+                (moments, None, force, Some(settings))
+            }
+        };
+        let discrete: Option<DiscreteMoments> = discrete;
         let (displacement, velocity, joint_pdf, upcrossing) =
             gaussian_documents(&moments, &self.grid);
         let mut warnings = system.warnings.clone();
@@ -271,8 +393,10 @@ impl AnalyticProblem {
                 wind: self.load.wind().copied(),
                 time_step_s: self.time_step_s,
                 grid: self.grid,
+                aerodynamics: if rotor.is_some() { "rotor" } else { "thesis" },
+                rotor,
                 integration: IntegrationSettings {
-                    method: "adaptive Gauss-Kronrod (7, 15), breakpoints at ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and the spectrum's corner; Kaimal to ∞ (mapped tail), sampled forces to Nyquist π/Δt",
+                    method: "adaptive Gauss-Kronrod (7, 15), breakpoints at ω₀(1 ± ζ), ω₀(1 ± 3ζ), ω₀(1 ± 20ζ) and the spectrum's corner (with the rotor: the blade-passing harmonics); Kaimal to ∞ (mapped tail), sampled forces to Nyquist π/Δt",
                     relative_tolerance: quadrature.relative_tolerance,
                     relative_error_estimate: moments.relative_error_estimate,
                     evaluations: moments.evaluations,

@@ -390,3 +390,151 @@ fn the_rotor_on_the_thesis_tower_against_the_thesis_model() {
         assert!(rotor.std_m >= no_3p.std_m, "LC{k}");
     }
 }
+
+/// `analytic` with `aerodynamics: rotor` on the thesis tower: its σ is the engine's for the
+/// mode the route solved (the same modal mass, stiffness, damping and shape, read back from the
+/// document), below the thesis model's at 20 m/s, with the operating point and the damping
+/// ratios in the settings; the default still names `thesis` and is unchanged.
+#[test]
+fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
+    use serde_json::json;
+    use stochtower::model::quadrature::QuadratureConfig;
+    use stochtower::model::spectra::{Kaimal, TurbulenceClass};
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    use stochtower::rotor::response::{hub_response, TowerMode};
+    let base = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
+                      "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B"}}});
+    let mut with = base.clone();
+    with["aerodynamics"] = json!("rotor");
+    let thesis = run_to_completion("analytic", &base, &Silent).unwrap();
+    let rotor = run_to_completion("analytic", &with, &Silent).unwrap();
+    assert_eq!(thesis["settings"]["aerodynamics"], "thesis");
+    assert!(thesis["settings"].get("rotor").is_none());
+    assert_eq!(rotor["settings"]["aerodynamics"], "rotor");
+    let s = &rotor["settings"]["rotor"];
+    assert!(
+        (s["rotor_speed_rpm"].as_f64().unwrap() - 12.1).abs() < 0.01,
+        "{s}"
+    );
+    assert_eq!(s["region"], "3");
+    let osc = &rotor["oscillator"];
+    let g = |v: &serde_json::Value| v.as_f64().unwrap();
+    let mode = TowerMode {
+        modal_mass_kg: g(&osc["mass_kg"]),
+        modal_stiffness_n_per_m: g(&osc["stiffness_n_per_m"]),
+        modal_damping_kg_per_s: g(&osc["damping_kg_per_s"]),
+        participation: g(&osc["participation"]),
+    };
+    let turbine = nrel5mw::turbine();
+    let lin = LinearTurbine::at(turbine, 20.0, 0.0).unwrap();
+    let lc = kaimal_length_scale_m(90.55);
+    let kaimal = Kaimal {
+        mean_speed_m_per_s: 20.0,
+        sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(20.0),
+        length_scale_m: lc,
+    };
+    let wind = RotorWind {
+        radius_m: turbine.rotor.tip_radius_m,
+        blades: 3,
+        rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+        mean_wind_m_per_s: 20.0,
+        coherence_length_m: lc,
+        harmonics: 4,
+    };
+    let engine = hub_response(
+        &lin,
+        &wind,
+        |f| kaimal.psd_per_hz(f),
+        &mode,
+        QuadratureConfig::default(),
+    )
+    .unwrap();
+    let std = g(&rotor["displacement"]["std_m"]);
+    assert!(
+        (std - engine.std_m).abs() <= 1e-12 * engine.std_m,
+        "{std} against {}",
+        engine.std_m
+    );
+    assert!((g(&rotor["displacement"]["mean_m"]) - engine.mean_m).abs() <= 1e-12);
+    assert!(std < 0.5 * g(&thesis["displacement"]["std_m"]));
+    assert!((g(&s["aerodynamic_damping_ratio"]) - engine.aerodynamic_damping_ratio).abs() < 1e-15);
+    assert_eq!(rotor["force"]["spectrum"], "rotor");
+}
+
+/// `aerodynamics: rotor` where it cannot run is refused by pointer, nothing queued: an SDOF,
+/// the thesis' `thrust` coefficients, a `white_noise` load, AR(1) forcing, sections, and the
+/// routes it has not reached; an unknown name is refused by the schema.
+#[test]
+fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
+    use serde_json::json;
+    use stochtower::processes::{self, ProcessError};
+    let wind = json!({"wind": {"v_ref_m_per_s": 12}});
+    let tower = json!({"tower": "nrel5mw-thesis"});
+    let cases = [
+        (
+            "analytic",
+            json!({"structure": {"sdof": {"mass_kg": 1, "stiffness_n_per_m": 10, "damping_ratio": 0.05}}, "load": wind, "aerodynamics": "rotor"}),
+            "/inputs/aerodynamics",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12, "thrust": {"c_mean": 1e5}}}, "aerodynamics": "rotor"}),
+            "/inputs/load/wind/thrust",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": {"white_noise": {"mean_n": 0, "std_n": 1}}, "aerodynamics": "rotor"}),
+            "/inputs/load",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12, "forcing": "ar1"}}, "aerodynamics": "rotor"}),
+            "/inputs/load/wind/forcing",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": wind, "sections": {"heights_m": [0]}, "aerodynamics": "rotor"}),
+            "/inputs/aerodynamics",
+        ),
+        (
+            "pde",
+            json!({"structure": tower, "load": wind, "aerodynamics": "rotor"}),
+            "/inputs/aerodynamics",
+        ),
+        (
+            "monte-carlo",
+            json!({"structure": tower, "load": wind, "aerodynamics": "rotor"}),
+            "/inputs/aerodynamics",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": wind, "aerodynamics": "blade"}),
+            "/inputs/aerodynamics",
+        ),
+    ];
+    for (process, inputs, pointer) in cases {
+        match processes::find(process)
+            .unwrap()
+            .prepare(&inputs, &Default::default())
+        {
+            Err(ProcessError::InvalidInputs(errors)) => assert!(
+                errors.iter().any(|e| e.pointer == pointer),
+                "{process} {inputs}: expected {pointer}, got {errors:?}"
+            ),
+            Err(other) => panic!("{process} {inputs}: expected invalid inputs, got {other:?}"),
+            Ok(_) => panic!("{process} {inputs}: accepted"),
+        }
+    }
+    // `thesis` is accepted everywhere it was.
+    for process in ["analytic", "pde", "monte-carlo"] {
+        let inputs = json!({"structure": tower, "load": wind, "aerodynamics": "thesis"});
+        assert!(
+            processes::find(process)
+                .unwrap()
+                .prepare(&inputs, &Default::default())
+                .is_ok(),
+            "{process}"
+        );
+    }
+}

@@ -2,6 +2,7 @@
 //! monopile, the PDE's grid — their JSON Schemas, and their validation by JSON pointer into
 //! the study tier's typed problems (parse, don't validate later).
 
+pub mod aerodynamics;
 pub mod climate;
 pub mod grid;
 pub mod load;
@@ -12,6 +13,7 @@ pub mod sections;
 pub mod structure;
 pub mod validate;
 
+pub use aerodynamics::*;
 pub use climate::*;
 pub use grid::*;
 pub use load::*;

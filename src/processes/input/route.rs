@@ -21,6 +21,8 @@ macro_rules! route_inputs {
             pub sections: Option<$crate::processes::input::sections::SectionsInput>,
             pub fatigue: Option<$crate::processes::input::sections::FatigueInput>,
             pub extremes: Option<$crate::processes::input::sections::ExtremesInput>,
+            /// `thesis` (default so far) or `rotor` (`analytic` only so far).
+            pub aerodynamics: Option<$crate::processes::input::aerodynamics::AerodynamicsInput>,
         }
 
         impl $name {
@@ -35,6 +37,25 @@ macro_rules! route_inputs {
                     &self.discretisation.structural(),
                     &self.load,
                     route,
+                    checks,
+                )
+            }
+
+            /// Whether the rotor runs (see [`resolve_aerodynamics`]); `route_has_rotor` is
+            /// false where the route has no rotor yet.
+            ///
+            /// [`resolve_aerodynamics`]: $crate::processes::input::aerodynamics::resolve_aerodynamics
+            pub fn rotor(
+                &self,
+                route_has_rotor: bool,
+                checks: &mut $crate::processes::input::validate::Checks,
+            ) -> bool {
+                $crate::processes::input::aerodynamics::resolve_aerodynamics(
+                    self.aerodynamics,
+                    &self.structure,
+                    &self.load,
+                    self.sections.is_some() || self.fatigue.is_some() || self.extremes.is_some(),
+                    route_has_rotor,
                     checks,
                 )
             }
