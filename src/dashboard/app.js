@@ -65,11 +65,12 @@ const PRESETS = [
   },
   {
     id: "tower-lc", title: "NREL 5-MW tower, IEC class B load case", processes: ["analytic", "pde", "monte-carlo"],
-    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 20, turbulence_class: "B" } } },
+    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 20, turbulence_class: "B" } }, aerodynamics: "thesis" },
     fields: [
       { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
       { pointer: "/structure/mode", label: "Mode", unit: "–", range: "1 … 20", step: 1 },
-      { pointer: "/load/wind/forcing", label: "Forcing", unit: "", kind: "select", options: ["kaimal", "ar1", "white"] }],
+      { pointer: "/load/wind/forcing", label: "Forcing", unit: "", kind: "select", options: ["kaimal", "ar1", "white"] },
+      { pointer: "/aerodynamics", label: "Aerodynamics (rotor: analytic, Kaimal forcing, so far)", unit: "", kind: "select", options: ["thesis", "rotor"] }],
   },
   {
     id: "tower-drag", title: "Tower drag, load case 2", processes: ["tower-drag", "pde", "monte-carlo"],
@@ -747,6 +748,10 @@ function renderResults() {
     if (ref && r.process !== "analytic") rows.push(["Gaussian reference std x [m]", ref.std_m]);
     if (r.convergence) rows.push(["iterations", r.convergence.iterations], ["residual", r.convergence.residual], ["solver", r.convergence.solver]);
     if (r.samples) rows.push(["samples", r.samples]);
+    const rot = r.settings && r.settings.rotor;
+    if (rot) rows.push(["aerodynamics", `rotor at ${rot.wind_m_per_s} m/s: ${rot.rotor_speed_rpm.toFixed(2)} rpm, pitch ${rot.pitch_deg.toFixed(2)}°, region ${rot.region}`],
+      ["aerodynamic damping ratio (speed and pitch held)", `${rot.aerodynamic_damping_ratio.toFixed(4)} (${rot.frozen_aerodynamic_damping_ratio.toFixed(4)})`],
+      ["mean thrust [N]", rot.thrust_n]);
     box.append(table(rows));
     const x = r.displacement.pdf.x_m;
     const series = [{ label: `${r.process} f(x)`, y: r.displacement.pdf.density }];

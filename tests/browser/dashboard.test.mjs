@@ -195,3 +195,23 @@ test("the landing page is JSON for API clients and HTML for browsers", async () 
   const asset = await fetch(base + "/dashboard/vendor/uPlot.iife.min.js");
   assert.equal(asset.status, 200);
 });
+
+test("the tower load case runs with the rotor on the analytic route and states its damping", async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const problems = [];
+  page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
+  page.on("pageerror", (e) => problems.push(String(e)));
+  await page.goto(base + "/", { waitUntil: "networkidle" });
+  await page.getByRole("button", { name: "NREL 5-MW tower, IEC class B load case" }).click();
+  await page.getByLabel("Process", { exact: true }).selectOption("analytic");
+  await page.getByLabel(/^Aerodynamics/).selectOption("rotor");
+  await page.getByRole("button", { name: "Submit" }).click();
+  await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  await page.waitForSelector('[data-plot="Displacement PDF"] canvas');
+  const rows = await page.$eval("table.moments", (t) => t.textContent);
+  // 20 m/s, class B, mode 1 of the thesis tower: rated speed, pitched, about 4.7 % from the rotor.
+  assert.match(rows, /rotor at 20 m\/s: 12\.10 rpm/);
+  assert.match(rows, /aerodynamic damping ratio \(speed and pitch held\)0\.04\d+ \(0\.04\d+\)/);
+  assert.deepEqual(problems, [], "console errors");
+  await page.close();
+});
