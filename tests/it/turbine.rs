@@ -538,3 +538,86 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
         );
     }
 }
+
+/// The linearisation against the turbine itself in time: the BEM at every step, the rotor's
+/// speed integrated (one inertia), the torque law on the low-pass filtered generator speed and
+/// DISCON's PI pitch with its gain scheduled at the last pitch command (anti-windup, limits),
+/// under a wind of 0.05 m/s amplitude at 0.3 rad/s (between the loops' corners: the inertia,
+/// the torque law's slope and the pitch gains all set the answer there). The thrust's
+/// amplitude and phase, projected on the forcing over the last two periods, are T_u(0.3i) to
+/// 0.5 % of |T_u| below rated (measured 0.04 % at 6 m/s, 0.1 % at 10) and 2 % above (0.9 % at
+/// 16 m/s, where the schedule's linearisation in the pitch matters).
+#[test]
+fn the_linearisation_is_the_turbine_in_time_at_small_amplitude() {
+    use stochtower::rotor::bem::{Fidelity, WarmStart};
+    use stochtower::rotor::OperatingPoint;
+    let turbine = nrel5mw::turbine();
+    let (d, c) = (&turbine.drivetrain, &turbine.controller);
+    let n = d.gearbox_ratio;
+    let j = d.rotor_inertia_kg_m2 + n * n * d.generator_inertia_kg_m2;
+    let (w, amp, dt) = (0.3, 0.05, 0.005);
+    let period = 2.0 * std::f64::consts::PI / w;
+    // Not 8 m/s: its steady state sits on the corner between regions 1½ and 2 of the torque
+    // law (871 rpm on the generator), where no linearisation holds both sides.
+    for v0 in [6.0, 10.0, 16.0] {
+        let lin = LinearTurbine::at(turbine, v0, 0.0).unwrap();
+        let s = &lin.steady;
+        let (mut omega, mut pitch) = (s.rotor_speed_rad_per_s, s.pitch_rad);
+        let mut filtered = n * omega;
+        let mut integral = pitch / (c.gain_schedule(pitch) * c.pitch_ki);
+        let mut warm = WarmStart::default();
+        let alpha = 1.0 - (-c.corner_frequency_rad_per_s * dt).exp();
+        let steps = (6.0 * period / dt) as usize;
+        let fit_from = steps - (2.0 * period / dt) as usize;
+        let (mut sin_sum, mut cos_sum, mut mean, mut count) = (0.0, 0.0, 0.0, 0.0);
+        let mut record = Vec::new();
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let wind = v0 + amp * (w * t).sin();
+            let op = OperatingPoint {
+                wind_m_per_s: wind,
+                rotor_speed_rad_per_s: omega,
+                pitch_rad: pitch,
+                shear_exponent: 0.0,
+            };
+            let loads = turbine
+                .rotor
+                .loads_from(&op, Fidelity::Full, &mut warm)
+                .unwrap();
+            if k >= fit_from {
+                record.push((t, loads.thrust_n));
+                mean += loads.thrust_n;
+                count += 1.0;
+            }
+            filtered += alpha * (n * omega - filtered);
+            let (gen_torque, _) = c.generator_torque(filtered, pitch);
+            omega += dt * (loads.torque_n_m - gen_torque * n / d.gearbox_efficiency) / j;
+            let error = filtered - c.pitch_reference_speed_rad_per_s;
+            let gk = c.gain_schedule(pitch);
+            integral = (integral + error * dt).clamp(
+                c.pitch_min_rad / (gk * c.pitch_ki),
+                c.pitch_max_rad / (gk * c.pitch_ki),
+            );
+            pitch = (gk * (c.pitch_kp_s * error + c.pitch_ki * integral))
+                .clamp(c.pitch_min_rad, c.pitch_max_rad);
+        }
+        mean /= count;
+        for (t, thrust) in &record {
+            sin_sum += (thrust - mean) * (w * t).sin();
+            cos_sum += (thrust - mean) * (w * t).cos();
+        }
+        let (re, im) = (2.0 * sin_sum / count / amp, 2.0 * cos_sum / count / amp);
+        let linear = lin.thrust_per_wind(w);
+        let gap = ((re - linear.re).powi(2) + (im - linear.im).powi(2)).sqrt() / linear.norm();
+        println!(
+            "V {v0}: time ({re:.1}, {im:.1}) linear ({:.1}, {:.1}) gap {gap:.4}",
+            linear.re, linear.im
+        );
+        let tol = if lin.pitch_gains.is_some() {
+            0.02
+        } else {
+            0.005
+        };
+        assert!(gap < tol, "V {v0}: ({re}, {im}) against {linear}");
+    }
+}
