@@ -79,6 +79,31 @@ fn main() {
         }
         process_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
+    // With the rotor (issue 23): one load case, and the 15 of mode 1; the coherence table is
+    // built once per process, here in a first call outside the timing (reported apart).
+    let rotor_case = |v: f64| {
+        json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1}, "aerodynamics": "rotor",
+               "load": {"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}}})
+    };
+    let t0 = Instant::now();
+    black_box(run_to_completion("analytic", &rotor_case(20.0), &Silent).unwrap());
+    let first_ms = t0.elapsed().as_secs_f64() * 1e3;
+    let mut one_ms = Vec::new();
+    for _ in 0..9 {
+        let t0 = Instant::now();
+        black_box(run_to_completion("analytic", &rotor_case(20.0), &Silent).unwrap());
+        one_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
+    let mut all_ms = Vec::new();
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        for case in cases {
+            black_box(
+                run_to_completion("analytic", &rotor_case(case.v_ref_m_per_s), &Silent).unwrap(),
+            );
+        }
+        all_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
     println!("| what (15 load cases × modes 1-3 = 45 responses) | median time |");
     println!("| --- | --- |");
     println!(
@@ -89,4 +114,13 @@ fn main() {
         "| whole `analytic` process per case (modal analysis, PDFs, JSON document) | {:.1} ms |",
         median(process_ms)
     );
+    println!(
+        "| `analytic` with `aerodynamics: rotor`, one load case (20 m/s, mode 1; target < 5 ms) | {:.1} ms |",
+        median(one_ms)
+    );
+    println!(
+        "| the same, 15 load cases of mode 1 | {:.1} ms |",
+        median(all_ms)
+    );
+    println!("| first rotor call of a process (builds the coherence table) | {first_ms:.0} ms |");
 }

@@ -174,6 +174,67 @@ pub fn disk_coherence(harmonic: usize, decay_per_m: f64, radius_m: f64) -> f64 {
         .sum()
 }
 
+/// C_k(β) tabulated on the unit disk against ln β (β = bR) for interpolation: [`TABLE_BETA_MIN`]
+/// to [`TABLE_BETA_MAX`], [`TABLE_PER_DECADE`] points a decade, each the exact transform.
+struct CoherenceTable {
+    /// `g[m][i]`: C_m(β_i)·(1 + β_i)², smooth and of order one across the range (C_k falls as
+    /// 2/β² at large β).
+    g: Vec<Vec<f64>>,
+}
+
+const TABLE_BETA_MIN: f64 = 1e-3;
+const TABLE_BETA_MAX: f64 = 1e5;
+const TABLE_PER_DECADE: usize = 40;
+
+fn coherence_table() -> &'static CoherenceTable {
+    static TABLE: OnceLock<CoherenceTable> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let decades = (TABLE_BETA_MAX / TABLE_BETA_MIN).log10();
+        let n = (decades * TABLE_PER_DECADE as f64).round() as usize + 1;
+        let g = (0..=MAX_HARMONIC)
+            .map(|m| {
+                (0..n)
+                    .map(|i| {
+                        let beta = table_beta(i);
+                        disk_coherence(m, beta, 1.0) * (1.0 + beta).powi(2)
+                    })
+                    .collect()
+            })
+            .collect();
+        CoherenceTable { g }
+    })
+}
+
+fn table_beta(i: usize) -> f64 {
+    TABLE_BETA_MIN * 10f64.powf(i as f64 / TABLE_PER_DECADE as f64)
+}
+
+/// C_k(b) on a disk of radius `radius_m` from the table: cubic (Catmull–Rom) in ln β between
+/// its points, the exact transform outside its range; within 5e-6 of [`disk_coherence`]
+/// relative to C_0 (checked in the tests).
+pub fn disk_coherence_interpolated(harmonic: usize, decay_per_m: f64, radius_m: f64) -> f64 {
+    let beta = decay_per_m * radius_m;
+    if harmonic > MAX_HARMONIC {
+        return 0.0;
+    }
+    if !(beta > TABLE_BETA_MIN * 10f64.powf(1.0 / TABLE_PER_DECADE as f64)
+        && beta < TABLE_BETA_MAX / 10f64.powf(2.0 / TABLE_PER_DECADE as f64))
+    {
+        return disk_coherence(harmonic, decay_per_m, radius_m);
+    }
+    let g = &coherence_table().g[harmonic];
+    let x = (beta / TABLE_BETA_MIN).log10() * TABLE_PER_DECADE as f64;
+    let i = x.floor() as usize;
+    let t = x - i as f64;
+    let (p0, p1, p2, p3) = (g[i - 1], g[i], g[i + 1], g[i + 2]);
+    let value = p1
+        + 0.5
+            * t
+            * (p2 - p0
+                + t * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + t * (3.0 * (p1 - p2) + p3 - p0)));
+    value / (1.0 + beta).powi(2)
+}
+
 /// The rotor-effective wind's spectrum: a rotor of radius R with B blades at speed Ω in a wind
 /// of mean V with IEC coherence length L_c.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -205,7 +266,7 @@ impl RotorWind {
                 let g = (frequency_hz - sign * m as f64 * b * f_rot).abs();
                 let decay =
                     coherence_decay_per_m(g, self.mean_wind_m_per_s, self.coherence_length_m);
-                total += disk_coherence(k, decay, self.radius_m) * point(g);
+                total += disk_coherence_interpolated(k, decay, self.radius_m) * point(g);
             }
         }
         total

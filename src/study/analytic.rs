@@ -43,6 +43,9 @@ pub struct RotorAerodynamics {
     pub blade_harmonics: usize,
 }
 
+/// The relative tolerance of the spectral integrals with the rotor.
+pub const ROTOR_RELATIVE_TOLERANCE: f64 = 1e-7;
+
 /// What the rotor's run states: its operating point and what it did to the mode.
 #[derive(Debug, Clone, Serialize)]
 pub struct RotorSettings {
@@ -338,7 +341,15 @@ impl AnalyticProblem {
             spectrum,
         };
         observer.report(0.6, "spectral integrals");
-        let quadrature = QuadratureConfig::default();
+        // With the rotor the effective wind is read from a table good to ~1e-5 (and the model
+        // to far less): its integrals to 1e-7 (the thesis' to 1e-10, as its goldens).
+        let quadrature = match &self.rotor {
+            None => QuadratureConfig::default(),
+            Some(_) => QuadratureConfig {
+                relative_tolerance: ROTOR_RELATIVE_TOLERANCE,
+                ..QuadratureConfig::default()
+            },
+        };
         let (moments, discrete, force, rotor) = match &self.rotor {
             None => (
                 response_moments(&modal_load, quadrature)?,

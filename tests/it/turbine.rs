@@ -442,14 +442,11 @@ fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
         coherence_length_m: lc,
         harmonics: 4,
     };
-    let engine = hub_response(
-        &lin,
-        &wind,
-        |f| kaimal.psd_per_hz(f),
-        &mode,
-        QuadratureConfig::default(),
-    )
-    .unwrap();
+    let config = QuadratureConfig {
+        relative_tolerance: stochtower::study::analytic::ROTOR_RELATIVE_TOLERANCE,
+        ..QuadratureConfig::default()
+    };
+    let engine = hub_response(&lin, &wind, |f| kaimal.psd_per_hz(f), &mode, config).unwrap();
     let std = g(&rotor["displacement"]["std_m"]);
     assert!(
         (std - engine.std_m).abs() <= 1e-12 * engine.std_m,
@@ -619,5 +616,61 @@ fn the_linearisation_is_the_turbine_in_time_at_small_amplitude() {
             0.005
         };
         assert!(gap < tol, "V {v0}: ({re}, {im}) against {linear}");
+    }
+}
+
+/// The effective wind reads C_k from a table in ln β (40 points a decade, cubic between): at
+/// points between the table's, for every harmonic, within 5e-6 of C_0 of the exact transform
+/// (measured 2.5e-6; the kernel itself is good to 3e-5).
+#[test]
+fn the_coherence_table_interpolates_the_exact_transform() {
+    use stochtower::rotor::turbulence::disk_coherence_interpolated;
+    let mut worst: f64 = 0.0;
+    for i in 0..300 {
+        let beta = 2e-3 * 10f64.powf(i as f64 * 0.0237);
+        let scale = disk_coherence(0, beta, 1.0);
+        for k in [0, 3, 6, 9, 12, 24] {
+            let (a, b) = (
+                disk_coherence_interpolated(k, beta, 1.0),
+                disk_coherence(k, beta, 1.0),
+            );
+            worst = worst.max((a - b).abs() / scale);
+        }
+    }
+    println!("worst {worst:e}");
+    assert!(worst < 5e-6, "{worst}");
+}
+
+/// The torque law's slope on the rotor shaft, N² dQ_g/dω_g / η, is the law's own in each region:
+/// at 8 m/s (region 1½, on its corner with region 2: the slope of the side the steady state is
+/// on) the line's, at 9.5 m/s region 2's 2Kω_g, at 16 m/s constant power's −P/ω_g².
+#[test]
+fn the_torque_laws_slope_is_its_regions() {
+    use stochtower::rotor::Region;
+    let turbine = nrel5mw::turbine();
+    let (c, d) = (&turbine.controller, &turbine.drivetrain);
+    let n2 = d.gearbox_ratio.powi(2) / d.gearbox_efficiency;
+    for (v, region) in [
+        (8.0, Region::OneAndHalf),
+        (9.5, Region::Two),
+        (16.0, Region::Three),
+    ] {
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        let wg = lin.steady.generator_speed_rad_per_s;
+        assert_eq!(lin.steady.region, region, "V {v}");
+        let expected = n2
+            * match region {
+                Region::OneAndHalf => {
+                    c.region2_gain * c.region2_start_rad_per_s.powi(2)
+                        / (c.region2_start_rad_per_s - c.cut_in_speed_rad_per_s)
+                }
+                Region::Two => 2.0 * c.region2_gain * wg,
+                _ => -c.rated_power_w / (wg * wg),
+            };
+        let got = lin.torque_law_slope_n_m_s_per_rad;
+        assert!(
+            (got - expected).abs() <= 1e-5 * expected.abs(),
+            "V {v}: {got} against {expected}"
+        );
     }
 }
