@@ -9,6 +9,8 @@
 //! the mode and damps it through the same transfer. The mean is φ² T̄ / K̃ with the steady
 //! thrust along the shaft.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use realfft::num_complex::Complex64;
@@ -89,23 +91,31 @@ pub fn hub_response(
     points.retain(|p| p.is_finite() && *p >= 0.0);
     points.sort_by(f64::total_cmp);
     points.dedup();
-    // Per rad/s: S(ω) = S_hz(ω/2π)/2π.
-    let spectrum = |w: f64| wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI)) / (2.0 * PI);
+    // Per rad/s: S(ω) = S_hz(ω/2π)/2π. The four integrals share most of their nodes (the same
+    // breakpoints, the same rule): each ω's spectrum and transfers are computed once.
+    let memo = RefCell::new(HashMap::<u64, (f64, f64)>::new());
+    let at = |w: f64| {
+        if let Some(v) = memo.borrow().get(&w.to_bits()) {
+            return *v;
+        }
+        let spectrum = wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI)) / (2.0 * PI);
+        let v = (
+            hub_transfer_squared(lin, mode, w) * spectrum,
+            lin.thrust_per_wind(w).norm_sqr() * spectrum,
+        );
+        memo.borrow_mut().insert(w.to_bits(), v);
+        v
+    };
     let moment = |power: i32| {
         integrate(
-            |w| w.powi(power) * hub_transfer_squared(lin, mode, w) * spectrum(w),
+            |w| w.powi(power) * at(w).0,
             &points,
             Upper::Infinity,
             config,
         )
     };
     let (m0, m2, m4) = (moment(0)?, moment(2)?, moment(4)?);
-    let thrust = integrate(
-        |w| lin.thrust_per_wind(w).norm_sqr() * spectrum(w),
-        &points,
-        Upper::Infinity,
-        config,
-    )?;
+    let thrust = integrate(|w| at(w).1, &points, Upper::Infinity, config)?;
     let rel = |i: &crate::model::quadrature::Integral| {
         if i.value > 0.0 {
             i.error_estimate / i.value
