@@ -6,7 +6,9 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::declare::process;
-use super::input::{resolve_plan, route_inputs, Checks, DiscretisationInput, LoadRoute};
+use super::input::{
+    resolve_plan, route_inputs, AerodynamicsInput, Checks, DiscretisationInput, LoadRoute,
+};
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
 use crate::rotor::nrel5mw;
@@ -36,6 +38,10 @@ pub struct AnalyticOptions {
     /// Half-width of the grids in standard deviations about the mean (default 5).
     #[schema(exclusive_minimum = 0.0, maximum = 40.0)]
     pub std_range: Option<f64>,
+    /// With `aerodynamics: rotor`: the turbulence the rotating blades sample, its
+    /// blade-passing harmonics 3P … 12P in the thrust (default true); false keeps the disk
+    /// average alone.
+    pub rotational_sampling: Option<bool>,
 }
 
 process! {
@@ -80,6 +86,19 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let grid = resolve_grid(&raw.options, &mut checks);
     let sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
     let rotor = raw.rotor(true, &mut checks);
+    if raw.options.rotational_sampling.is_some()
+        && raw.aerodynamics != Some(AerodynamicsInput::Rotor)
+    {
+        checks.error(
+            "/inputs/options/rotational_sampling",
+            "rotational sampling is the rotor's: give it with `aerodynamics: rotor`",
+        );
+    }
+    let harmonics = if raw.options.rotational_sampling.unwrap_or(true) {
+        BLADE_HARMONICS
+    } else {
+        0
+    };
     checks.finish()?;
     let (structure, load, time_step_s) = basis.resolved()?;
     Ok(Box::new(AnalyticProblem {
@@ -90,7 +109,7 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
         sections,
         rotor: rotor.then(|| RotorAerodynamics {
             turbine: nrel5mw::turbine().clone(),
-            blade_harmonics: BLADE_HARMONICS,
+            blade_harmonics: harmonics,
         }),
     }))
 }

@@ -674,3 +674,42 @@ fn the_torque_laws_slope_is_its_regions() {
         );
     }
 }
+
+/// `options.rotational_sampling: false` keeps the disk average alone (no blade harmonics in
+/// the settings); at 4 m/s, where 3P sits on the tower's frequency, σ falls by more than a
+/// third. Without the rotor the switch is refused by pointer.
+#[test]
+fn rotational_sampling_is_a_switch_of_the_rotor() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::{self, run_to_completion, ProcessError};
+    let inputs = |sampling: bool| {
+        json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "rotor",
+               "load": {"wind": {"v_ref_m_per_s": 4}}, "options": {"rotational_sampling": sampling}})
+    };
+    let on = run_to_completion("analytic", &inputs(true), &Silent).unwrap();
+    let off = run_to_completion("analytic", &inputs(false), &Silent).unwrap();
+    assert_eq!(on["settings"]["rotor"]["blade_harmonics"], 4);
+    assert_eq!(off["settings"]["rotor"]["blade_harmonics"], 0);
+    let std = |r: &serde_json::Value| r["displacement"]["std_m"].as_f64().unwrap();
+    assert!(
+        std(&off) < 0.67 * std(&on),
+        "{} against {}",
+        std(&off),
+        std(&on)
+    );
+    let thesis = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 4}},
+                        "options": {"rotational_sampling": false}});
+    match processes::find("analytic")
+        .unwrap()
+        .prepare(&thesis, &Default::default())
+    {
+        Err(ProcessError::InvalidInputs(errors)) => {
+            assert!(errors
+                .iter()
+                .any(|e| e.pointer == "/inputs/options/rotational_sampling"))
+        }
+        Err(other) => panic!("expected invalid inputs, got {other:?}"),
+        Ok(_) => panic!("accepted"),
+    }
+}
