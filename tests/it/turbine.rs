@@ -259,19 +259,24 @@ fn below_rated_the_aerodynamic_damping_is_the_frozen_rotors() {
     }
 }
 
+/// The thesis tower's first mode (table 6: M̃, K̃, C̃; shape 1 at the top).
+fn thesis_mode_1() -> stochtower::rotor::response::TowerMode {
+    stochtower::rotor::response::TowerMode {
+        modal_mass_kg: 405_574.9,
+        modal_stiffness_n_per_m: 1_809_033.4,
+        modal_damping_kg_per_s: 17_131.2,
+        participation: 1.0,
+    }
+}
+
 /// The hub's transfer from the effective wind has its two limits: quasi-static, φ² T_u(0)/K̃
 /// (the controlled steady slope over the stiffness), and at resonance φ² T_u / (iω_n (C̃ +
 /// φ² T_u)) — the rotor damps what it drives.
 #[test]
 fn the_hubs_transfer_is_quasi_static_below_and_damped_by_the_rotor_at_resonance() {
-    use stochtower::rotor::response::{hub_transfer_squared, TowerMode};
+    use stochtower::rotor::response::hub_transfer_squared;
     let turbine = nrel5mw::turbine();
-    let mode = TowerMode {
-        modal_mass_kg: 405_574.9,
-        modal_stiffness_n_per_m: 1_809_033.4,
-        modal_damping_kg_per_s: 17_131.2,
-        participation: 1.0,
-    };
+    let mode = thesis_mode_1();
     let wn = mode.natural_frequency_rad_per_s();
     for v in [6.0, 9.0, 16.0] {
         let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
@@ -304,14 +309,9 @@ fn the_rotor_on_the_thesis_tower_against_the_thesis_model() {
     use stochtower::model::presets::thesis_thrust_model;
     use stochtower::model::quadrature::QuadratureConfig;
     use stochtower::model::spectra::{Kaimal, TurbulenceClass};
-    use stochtower::rotor::response::{hub_response, TowerMode};
+    use stochtower::rotor::response::hub_response;
     let turbine = nrel5mw::turbine();
-    let mode = TowerMode {
-        modal_mass_kg: 405_574.9,
-        modal_stiffness_n_per_m: 1_809_033.4,
-        modal_damping_kg_per_s: 17_131.2,
-        participation: 1.0,
-    };
+    let mode = thesis_mode_1();
     let lc = kaimal_length_scale_m(90.55);
     for k in 1..=15 {
         let v = 2.0 * k as f64;
@@ -460,8 +460,9 @@ fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
 }
 
 /// `aerodynamics: rotor` where it cannot run is refused by pointer, nothing queued: an SDOF,
-/// the thesis' `thrust` coefficients, a `white_noise` load, AR(1) forcing, sections, and the
-/// routes it has not reached; an unknown name is refused by the schema.
+/// the thesis' `thrust` coefficients, a `white_noise` load, AR(1) forcing, sections, a wind past
+/// the rotor's 50 m/s (50 accepted), and the routes it has not reached; an unknown name is
+/// refused by the schema.
 #[test]
 fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
     use serde_json::json;
@@ -495,6 +496,11 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
             "/inputs/aerodynamics",
         ),
         (
+            "analytic",
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 50.01}}, "aerodynamics": "rotor"}),
+            "/inputs/load/wind/v_ref_m_per_s",
+        ),
+        (
             "pde",
             json!({"structure": tower, "load": wind, "aerodynamics": "rotor"}),
             "/inputs/aerodynamics",
@@ -524,6 +530,12 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
         }
     }
     // `thesis` is accepted everywhere it was.
+    // At the rotor's wind limit the inputs are accepted (one step past it, refused above).
+    let at_limit = json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 50}}, "aerodynamics": "rotor"});
+    assert!(processes::find("analytic")
+        .unwrap()
+        .prepare(&at_limit, &Default::default())
+        .is_ok());
     for process in ["analytic", "pde", "monte-carlo"] {
         let inputs = json!({"structure": tower, "load": wind, "aerodynamics": "thesis"});
         assert!(

@@ -14,6 +14,9 @@ use super::structure::{StructureInput, TowerInput};
 use super::validate::Checks;
 use crate::model::presets::NREL5MW_THESIS;
 
+/// The highest mean wind the rotor's steady states cover, m/s.
+pub const MAX_ROTOR_WIND_M_PER_S: f64 = 50.0;
+
 /// Which aerodynamics a route runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
@@ -58,6 +61,15 @@ pub fn resolve_aerodynamics(
     }
     match load {
         LoadInput::Wind(w) => {
+            if !(w.v_ref_m_per_s > 0.0 && w.v_ref_m_per_s <= MAX_ROTOR_WIND_M_PER_S) {
+                checks.error(
+                    "/inputs/load/wind/v_ref_m_per_s",
+                    format!(
+                        "the rotor's steady states cover 0 to {MAX_ROTOR_WIND_M_PER_S} m/s at the hub"
+                    ),
+                );
+                ok = false;
+            }
             if w.thrust.is_some() {
                 checks.error(
                     "/inputs/load/wind/thrust",
