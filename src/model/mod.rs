@@ -16,6 +16,7 @@ pub mod optimize;
 pub mod oscillator;
 pub mod presets;
 pub mod quadrature;
+pub mod rna;
 pub mod sections;
 pub mod spectra;
 pub mod stiffness;

@@ -61,6 +61,42 @@ pub fn beam_flexibility(
     }))
 }
 
+/// The flexibility of [`beam_flexibility`] extended by the top's rotation: generalised loads
+/// (P₁ … Pₙ, M at the top), displacements (u₁ … uₙ, θ at the top). A top moment bends the
+/// cantilever uniformly, so u(a) per unit moment is ∫₀^a (a − s)/EI ds (also θ per unit load
+/// at a, by reciprocity) and θ per unit moment is ∫₀^H ds/EI; the same piecewise-constant EI.
+pub fn beam_flexibility_with_top_rotation(
+    tower: &TowerParams,
+    n_dofs: usize,
+    n_elements: usize,
+) -> Result<DMatrix<f64>, ModelError> {
+    let translations = beam_flexibility(tower, n_dofs, n_elements)?;
+    let l = tower.height_m / n_elements as f64;
+    let step = n_elements / n_dofs;
+    let compliance =
+        |e: usize| 1.0 / (tower.youngs_modulus_pa * tower.second_moment_m4((e as f64 + 0.5) * l));
+    // ∫₀^a (a − s) c ds over whole elements below a = m·l.
+    let per_moment = |m: usize| {
+        let a = m as f64 * l;
+        (0..m)
+            .map(|e| {
+                let (lo, hi) = (e as f64 * l, (e + 1) as f64 * l);
+                compliance(e) * (a * (hi - lo) - 0.5 * (hi * hi - lo * lo))
+            })
+            .sum::<f64>()
+    };
+    let n = n_dofs;
+    let mut f = DMatrix::zeros(n + 1, n + 1);
+    f.view_mut((0, 0), (n, n)).copy_from(&translations);
+    for dof in 0..n {
+        let v = per_moment((dof + 1) * step);
+        f[(dof, n)] = v;
+        f[(n, dof)] = v;
+    }
+    f[(n, n)] = (0..n_elements).map(|e| compliance(e) * l).sum();
+    Ok(f)
+}
+
 /// Stiffness K = f⁻¹ of a symmetric flexibility matrix, symmetrised against round-off.
 ///
 /// No definiteness is required: the thesis' rounded table 11 has an indefinite inverse, which the

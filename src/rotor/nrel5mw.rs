@@ -10,6 +10,7 @@ use serde::Deserialize;
 use super::controller::{Controller, Drivetrain, Turbine};
 use super::geometry::{Rotor, Station};
 use super::polar::{AirfoilAerodynamics, Polar, UnsteadyCoefficients};
+use crate::model::rna::RnaBody;
 
 const ROTOR_JSON: &str = include_str!("../../presets/rotor_nrel5mw.json");
 const OPENFAST_RIGID_JSON: &str = include_str!("../../presets/rotor_nrel5mw_openfast_rigid.json");
@@ -26,7 +27,13 @@ struct File {
 
 #[derive(Deserialize)]
 struct Masses {
+    hub_mass_kg: f64,
     hub_inertia_kgm2: f64,
+    nacelle_mass_kg: f64,
+    nacelle_cm_xn_m: f64,
+    nacelle_cm_zn_m: f64,
+    blade_mass_elastodyn_summary_kg: f64,
+    blade_cm_from_root_elastodyn_summary_m: f64,
     rotor_inertia_elastodyn_summary_kgm2: f64,
 }
 
@@ -46,6 +53,9 @@ struct RotorBlock {
     precone_deg: f64,
     shaft_tilt_deg: f64,
     hub_height_m: f64,
+    overhang_m: f64,
+    twr2shft_m: f64,
+    hub_cm_m: f64,
 }
 
 #[derive(Deserialize)]
@@ -203,6 +213,59 @@ fn build_turbine() -> Turbine {
 pub fn turbine() -> &'static Turbine {
     static TURBINE: OnceLock<Turbine> = OnceLock::new();
     TURBINE.get_or_init(build_turbine)
+}
+
+/// The NREL 5-MW rotor-nacelle assembly as ElastoDyn's onshore model has it, a rigid body on
+/// the tower top (x downwind, z up from the yaw bearing):
+/// - the hub, a point mass HubCM = 0 from the rotor apex, which sits OverHang along the shaft
+///   tilted ShftTilt from a point Twr2Shft above the top: (−5.000, 2.400) m;
+/// - three blades of ElastoDyn's summary mass, their centre of mass BldCM from the root along
+///   the blade coned PreCone, so the rotor's is that far upwind of the apex along the shaft;
+/// - the nacelle, a point mass at (NacCMxn, NacCMzn): ElastoDyn gives it no pitch inertia
+///   (only NacYIner, about the yaw axis);
+/// - the rotor's nodding inertia about the apex: half its inertia about the shaft (three or
+///   more blades in the rotor plane are isotropic in it; the hub's taken the same way).
+///
+/// The thrust acts at the apex along the shaft.
+pub fn rna_body() -> RnaBody {
+    let f = file();
+    let (m, r) = (&f.masses, &f.rotor);
+    let tilt = r.shaft_tilt_deg.to_radians();
+    let (st, ct) = tilt.sin_cos();
+    // The apex: OverHang along the shaft from the shaft's point above the top.
+    // The shaft's downwind axis is (cos tilt, sin tilt): down going downwind for the NREL
+    // 5-MW's tilt of −5°.
+    let apex = (r.overhang_m * ct, r.twr2shft_m + r.overhang_m * st);
+    let upwind = (-ct, -st);
+    let hub = (apex.0 + r.hub_cm_m * ct, apex.1 + r.hub_cm_m * st);
+    let blades_mass = r.blades as f64 * m.blade_mass_elastodyn_summary_kg;
+    let blade_cm_radius = r.hub_radius_m + m.blade_cm_from_root_elastodyn_summary_m;
+    let shift = -blade_cm_radius * r.precone_deg.to_radians().sin();
+    let blades = (apex.0 + shift * upwind.0, apex.1 + shift * upwind.1);
+    let nacelle = (m.nacelle_cm_xn_m, m.nacelle_cm_zn_m);
+    let parts = [
+        (m.hub_mass_kg, hub),
+        (blades_mass, blades),
+        (m.nacelle_mass_kg, nacelle),
+    ];
+    let mass: f64 = parts.iter().map(|p| p.0).sum();
+    let cm = (
+        parts.iter().map(|p| p.0 * p.1 .0).sum::<f64>() / mass,
+        parts.iter().map(|p| p.0 * p.1 .1).sum::<f64>() / mass,
+    );
+    let about_cm: f64 = parts
+        .iter()
+        .map(|(mi, (x, z))| mi * ((x - cm.0).powi(2) + (z - cm.1).powi(2)))
+        .sum();
+    RnaBody {
+        mass_kg: mass,
+        cm_downwind_m: cm.0,
+        cm_above_top_m: cm.1,
+        pitch_inertia_kg_m2: about_cm + 0.5 * m.rotor_inertia_elastodyn_summary_kgm2,
+        hub_downwind_m: apex.0,
+        hub_above_top_m: apex.1,
+        thrust_tilt_rad: -tilt,
+    }
 }
 
 /// OpenFAST's steady states of the rigid NREL 5-MW turbine (welib's stepped-wind run with

@@ -17,6 +17,7 @@ mod offshore_pde;
 mod offshore_structures;
 mod pde;
 mod processes;
+mod rna;
 mod rotor;
 mod scale_out;
 mod sections;

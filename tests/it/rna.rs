@@ -1,0 +1,178 @@
+//! The rotor-nacelle assembly as a rigid body on the tower top, and P-Δ (issue 23, item 3).
+
+use stochtower::model::presets::nrel5mw_thesis_tower;
+use stochtower::model::rna::{tower_with_rna, RnaBody, GRAVITY_M_PER_S2};
+use stochtower::model::stiffness::{beam_flexibility, beam_flexibility_with_top_rotation};
+use stochtower::model::structure::{StiffnessRoute, TowerModel};
+use stochtower::model::tower::TowerParams;
+use stochtower::rotor::nrel5mw;
+
+/// A uniform tube: the cantilever's closed forms hold.
+fn uniform_tower() -> TowerParams {
+    TowerParams {
+        base_outer_diameter_m: 4.0,
+        top_outer_diameter_m: 4.0,
+        base_wall_thickness_m: 0.03,
+        top_wall_thickness_m: 0.03,
+        ..nrel5mw_thesis_tower()
+    }
+}
+
+/// A point mass at the top: no offset, the thrust at the top, and a rotary inertia of 1 kg·m²
+/// (the mass matrix must be definite; the tower's modes see ~10⁻⁹ of it).
+fn point_body(mass_kg: f64) -> RnaBody {
+    RnaBody {
+        mass_kg,
+        cm_downwind_m: 0.0,
+        cm_above_top_m: 0.0,
+        pitch_inertia_kg_m2: 1.0,
+        hub_downwind_m: 0.0,
+        hub_above_top_m: 0.0,
+        thrust_tilt_rad: 0.0,
+    }
+}
+
+/// The extended flexibility of a uniform cantilever of length L: a top moment gives
+/// u(z) = Mz²/(2EI) and θ = ML/EI; a top load θ = PL²/(2EI) (to round-off: EI is constant).
+#[test]
+fn the_top_rotation_flexibility_is_the_cantilevers_closed_form() {
+    let t = uniform_tower();
+    let (n, e) = (20, 40);
+    let f = beam_flexibility_with_top_rotation(&t, n, e).unwrap();
+    let ei = t.youngs_modulus_pa * t.second_moment_m4(0.0);
+    let l = t.height_m;
+    let plain = beam_flexibility(&t, n, e).unwrap();
+    for i in 0..n {
+        for j in 0..n {
+            assert_eq!(f[(i, j)], plain[(i, j)]);
+        }
+        let z = l * (i + 1) as f64 / n as f64;
+        let want = z * z / (2.0 * ei);
+        assert!((f[(i, n)] - want).abs() <= 1e-12 * want, "{i}");
+        assert_eq!(f[(i, n)], f[(n, i)]);
+    }
+    assert!((f[(n, n)] - l / ei).abs() <= 1e-12 * l / ei);
+    assert!((f[(n - 1, n - 1)] - l.powi(3) / (3.0 * ei)).abs() <= 1e-12 * l.powi(3) / ei);
+}
+
+/// A body with neither offset nor (but a token) rotary inertia, without P-Δ, is the point-mass
+/// model: the rotation carries no mass, so condensing it is exact and every frequency is the
+/// same (to 1e-5: the token inertia moves the higher modes by ~1e-6); the rotation's own mode
+/// lies above.
+#[test]
+fn a_point_body_is_the_point_mass_model() {
+    let params = nrel5mw_thesis_tower();
+    let point = TowerModel {
+        name: "t".into(),
+        params: params.clone(),
+        dofs: 20,
+        stiffness: StiffnessRoute::BeamFe,
+        elements: Some(40),
+    }
+    .analyse()
+    .unwrap();
+    let rna = tower_with_rna(&params, 20, 40, &point_body(params.top_mass_kg()), false).unwrap();
+    assert_eq!(rna.modes.len(), 21);
+    for (a, b) in point.modal.modes.iter().zip(&rna.modes) {
+        let rel = (a.frequency_hz - b.frequency_hz).abs() / a.frequency_hz;
+        assert!(rel < 1e-5, "mode {}: {} vs {}", a.mode, a.frequency_hz, b.frequency_hz);
+        assert!(
+            (a.modal_mass_kg - b.modal_mass_kg).abs() < 1e-5 * a.modal_mass_kg,
+            "mode {}: {} vs {}",
+            a.mode,
+            a.modal_mass_kg,
+            b.modal_mass_kg
+        );
+        assert!((b.thrust_participation - b.top()).abs() < 1e-12);
+    }
+    assert!(rna.modes[20].frequency_hz > rna.modes[19].frequency_hz);
+}
+
+/// P-Δ against the beam-column's closed form: a massless uniform cantilever under an axial top
+/// load P (k = √(P/EI)) has the lateral tip flexibility (tan kL − kL)/(Pk), which runs from
+/// L³/3EI at P → 0 to ∞ at Euler's π²EI/4L². The lumped chords of 20 segments: within 0.3 %
+/// at a tenth and at half of the buckling load.
+#[test]
+fn p_delta_is_the_beam_columns_tip_flexibility() {
+    let t = TowerParams {
+        density_kg_per_m3: 1e-9,
+        rotor_mass_kg: 0.0,
+        nacelle_mass_kg: 0.0,
+        ..uniform_tower()
+    };
+    let ei = t.youngs_modulus_pa * t.second_moment_m4(0.0);
+    let l = t.height_m;
+    let euler = std::f64::consts::PI.powi(2) * ei / (4.0 * l * l);
+    for share in [0.1, 0.5] {
+        let p = share * euler;
+        let body = point_body(p / GRAVITY_M_PER_S2);
+        let with = tower_with_rna(&t, 20, 40, &body, true).unwrap();
+        let k = (p / ei).sqrt();
+        let want = ((k * l).tan() - k * l) / (p * k);
+        let rel = with.top_flexibility_m_per_n / want - 1.0;
+        assert!(rel.abs() < 3e-3, "P/Pcr {share}: {rel}");
+        let without = tower_with_rna(&t, 20, 40, &body, false).unwrap();
+        let plain = l.powi(3) / (3.0 * ei);
+        assert!((without.top_flexibility_m_per_n / plain - 1.0).abs() < 1e-9);
+    }
+}
+
+/// The NREL 5-MW RNA from ElastoDyn's figures: 349.4 t (the thesis lumps 350 t), its centre of
+/// mass 0.41 m upwind and 1.97 m above the yaw bearing, the apex 5.00 m upwind and 2.40 m up
+/// (hub height 90.0 m on the 87.6 m tower), the thrust 5° down going downwind.
+#[test]
+fn the_nrel5mw_rna_is_elastodyns() {
+    let b = nrel5mw::rna_body();
+    assert!((b.mass_kg - 349_389.8).abs() < 1.0, "{}", b.mass_kg);
+    assert!((b.hub_downwind_m + 5.0000).abs() < 1e-3, "{}", b.hub_downwind_m);
+    assert!((b.hub_above_top_m - 2.4000).abs() < 1e-3, "{}", b.hub_above_top_m);
+    assert!((b.thrust_tilt_rad - 5f64.to_radians()).abs() < 1e-12);
+    // Hand sums: hub 56 780 kg at (−5.000, 2.400), blades 52 609.8 kg 0.966 m further up
+    // the shaft, nacelle 240 000 kg at (1.9, 1.75).
+    let blades = (-5.0 - 0.9662 * 5f64.to_radians().cos(), 2.4 + 0.9662 * 5f64.to_radians().sin());
+    let xc = (56_780.0 * -5.0 + 52_609.842 * blades.0 + 240_000.0 * 1.9) / b.mass_kg;
+    let zc = (56_780.0 * 2.4 + 52_609.842 * blades.1 + 240_000.0 * 1.75) / b.mass_kg;
+    assert!((b.cm_downwind_m - xc).abs() < 2e-3, "{} vs {xc}", b.cm_downwind_m);
+    assert!((b.cm_above_top_m - zc).abs() < 2e-3, "{} vs {zc}", b.cm_above_top_m);
+    // Nodding inertia: half the rotor's 38.68e6 about the shaft plus the parts' offsets.
+    assert!(b.pitch_inertia_kg_m2 > 0.5 * 38_677_040.6 + 4.0e6);
+    assert!(b.pitch_inertia_kg_m2 < 0.5 * 38_677_040.6 + 6.0e6);
+}
+
+/// The thesis tower's first fore-aft mode with the NREL 5-MW RNA: the body (its centre of mass
+/// 2 m above the top, its nodding inertia) and the weights' P-Δ each lower it from the
+/// point-mass 0.336 Hz, to 0.316 Hz. Published for the full system (Jonkman et al. 2009, table
+/// 9-1): FAST 0.3240 Hz, ADAMS 0.3195 Hz, both with flexible blades, which lower the tower's
+/// mode further; FAST's tower is two assumed shapes (a Rayleigh–Ritz upper bound), ADAMS's
+/// finely discretised. The rigid RNA lands 2.5 % below FAST and 1.1 % below ADAMS: nothing
+/// tuned, the test pins those bounds.
+#[test]
+fn the_rna_and_p_delta_lower_the_first_mode_towards_elastodyns() {
+    let params = nrel5mw_thesis_tower();
+    let body = nrel5mw::rna_body();
+    let point = TowerModel {
+        name: "t".into(),
+        params: params.clone(),
+        dofs: 20,
+        stiffness: StiffnessRoute::BeamFe,
+        elements: Some(40),
+    }
+    .analyse()
+    .unwrap();
+    let f_point = point.modal.modes[0].frequency_hz;
+    let rigid = tower_with_rna(&params, 20, 40, &body, false).unwrap();
+    let full = tower_with_rna(&params, 20, 40, &body, true).unwrap();
+    let (f_rigid, f_full) = (rigid.modes[0].frequency_hz, full.modes[0].frequency_hz);
+    println!(
+        "f1 point mass {f_point:.4} Hz, rigid RNA {f_rigid:.4}, with P-Δ {f_full:.4}; f2 {:.4} / {:.4} / {:.4}",
+        point.modal.modes[1].frequency_hz, rigid.modes[1].frequency_hz, full.modes[1].frequency_hz
+    );
+    assert!((f_point - 0.336).abs() < 0.002, "{f_point}");
+    assert!(f_rigid < f_point && f_full < f_rigid);
+    assert!(f_full < 0.3240 && f_full > 0.3240 * 0.97, "{f_full}");
+    assert!((f_full / 0.3195 - 1.0).abs() < 0.015, "{f_full}");
+    let m = &full.modes[0];
+    assert!((m.top() - 1.0).abs() < 1e-12);
+    // The hub moves further than the top (the top rotates downwind with it).
+    assert!(m.top_rotation_rad > 0.0 && m.thrust_participation > 1.0);
+}
