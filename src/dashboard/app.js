@@ -29,7 +29,8 @@ function setAt(obj, pointer, value) {
   const keys = pointer.split("/").slice(1);
   let o = obj;
   keys.slice(0, -1).forEach((k) => { if (typeof o[k] !== "object" || o[k] === null) o[k] = {}; o = o[k]; });
-  o[keys[keys.length - 1]] = value;
+  if (value === undefined) delete o[keys[keys.length - 1]];
+  else o[keys[keys.length - 1]] = value;
 }
 
 const SDOF = { sdof: { mass_kg: 1, stiffness_n_per_m: 10, damping_ratio: 0.05 } };
@@ -65,12 +66,12 @@ const PRESETS = [
   },
   {
     id: "tower-lc", title: "NREL 5-MW tower, IEC class B load case", processes: ["analytic", "pde", "monte-carlo"],
-    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 20, turbulence_class: "B" } }, aerodynamics: "thesis" },
+    inputs: { structure: { tower: "nrel5mw-thesis", mode: 1 }, load: { wind: { v_ref_m_per_s: 20, turbulence_class: "B" } } },
     fields: [
       { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
       { pointer: "/structure/mode", label: "Mode", unit: "–", range: "1 … 20", step: 1 },
       { pointer: "/load/wind/forcing", label: "Forcing", unit: "", kind: "select", options: ["kaimal", "ar1", "white"] },
-      { pointer: "/aerodynamics", label: "Aerodynamics (rotor: analytic, Kaimal forcing, so far)", unit: "", kind: "select", options: ["thesis", "rotor"] }],
+      { pointer: "/aerodynamics", label: "Aerodynamics (default: the rotor on analytic, the thesis' model on pde and Monte Carlo so far)", unit: "", kind: "select", options: ["", "rotor", "thesis"] }],
   },
   {
     id: "tower-drag", title: "Tower drag, load case 2", processes: ["tower-drag", "pde", "monte-carlo"],
@@ -264,7 +265,7 @@ function renderFields() {
     input.addEventListener("change", () => {
       const raw = input.value;
       const value = raw.trim() === "" ? undefined
-        : f.kind === "select" ? raw
+        : f.kind === "select" ? (raw === "" ? undefined : raw)
         : f.kind === "list" ? raw.split(/[\s,;]+/).filter((t) => t !== "").map(Number)
         : Number(raw);
       setAt(state.inputs, f.pointer, value);
@@ -751,7 +752,8 @@ function renderResults() {
     const rot = r.settings && r.settings.rotor;
     if (rot) rows.push(["aerodynamics", `rotor at ${rot.wind_m_per_s} m/s: ${rot.rotor_speed_rpm.toFixed(2)} rpm, pitch ${rot.pitch_deg.toFixed(2)}°, region ${rot.region}`],
       ["aerodynamic damping ratio (speed and pitch held)", `${rot.aerodynamic_damping_ratio.toFixed(4)} (${rot.frozen_aerodynamic_damping_ratio.toFixed(4)})`],
-      ["mean thrust [N]", rot.thrust_n]);
+      ["mean thrust [N]", rot.thrust_n],
+      ["tower mode with the rigid RNA and P-Δ [Hz] (RNA a point mass)", `${rot.structure.frequency_hz.toFixed(4)} (${rot.structure.point_mass_frequency_hz.toFixed(4)})`]);
     box.append(table(rows));
     const x = r.displacement.pdf.x_m;
     const series = [{ label: `${r.process} f(x)`, y: r.displacement.pdf.density }];

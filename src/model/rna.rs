@@ -126,13 +126,13 @@ pub fn tower_with_rna(
     if p_delta {
         k -= geometric_stiffness(&lumped.heights_m, &masses, body);
     }
-    let top_flexibility = k
-        .clone()
-        .try_inverse()
-        .map(|f| f[(n - 1, n - 1)])
-        .ok_or(ModelError::Singular {
-            what: "the tower's stiffness under its weights",
-        })?;
+    let top_flexibility =
+        k.clone()
+            .try_inverse()
+            .map(|f| f[(n - 1, n - 1)])
+            .ok_or(ModelError::Singular {
+                what: "the tower's stiffness under its weights",
+            })?;
     let mut m = DMatrix::zeros(n + 1, n + 1);
     for (i, mi) in masses.iter().enumerate() {
         m[(i, i)] = *mi;
@@ -146,10 +146,9 @@ pub fn tower_with_rna(
         what: "the tower's mass matrix with the RNA",
     })?;
     let l = chol.l();
-    let l_inv = l
-        .clone()
-        .try_inverse()
-        .ok_or(ModelError::Singular { what: "mass matrix" })?;
+    let l_inv = l.clone().try_inverse().ok_or(ModelError::Singular {
+        what: "mass matrix",
+    })?;
     let mut a = &l_inv * &k * l_inv.transpose();
     a = (&a + a.transpose()) * 0.5;
     let eig = SymmetricEigen::new(a);

@@ -85,13 +85,14 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let basis = raw.basis(&GAUSSIAN_LOADS, &mut checks);
     let grid = resolve_grid(&raw.options, &mut checks);
     let sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
-    let rotor = raw.rotor(true, &mut checks);
+    let choice = raw.rotor(true, &mut checks);
     if raw.options.rotational_sampling.is_some()
+        && !choice.rotor
         && raw.aerodynamics != Some(AerodynamicsInput::Rotor)
     {
         checks.error(
             "/inputs/options/rotational_sampling",
-            "rotational sampling is the rotor's: give it with `aerodynamics: rotor`",
+            "rotational sampling is the rotor's: it runs with `aerodynamics: rotor` (the default for the NREL 5-MW tower under wind)",
         );
     }
     let harmonics = if raw.options.rotational_sampling.unwrap_or(true) {
@@ -107,9 +108,11 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
         time_step_s,
         grid,
         sections,
-        rotor: rotor.then(|| RotorAerodynamics {
+        aerodynamics_note: choice.default_declined,
+        rotor: choice.rotor.then(|| RotorAerodynamics {
             turbine: nrel5mw::turbine().clone(),
             blade_harmonics: harmonics,
+            body: nrel5mw::rna_body(),
         }),
     }))
 }

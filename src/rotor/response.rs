@@ -3,11 +3,13 @@
 //! φ (the shape at the hub), the hub's fore-aft displacement x = φη answers the effective wind
 //! v through
 //!
-//! x/v = φ² T_u(iω) / (K̃ − M̃ω² + iω C̃ + iω φ² T_u(iω)),
+//! x/v = φ_o φ T_u(iω) / (K̃ − M̃ω² + iω C̃ + iω φ² T_u(iω)),
 //!
 //! T_u the thrust's transfer from the relative wind (see [`super::linear`]): the rotor forces
-//! the mode and damps it through the same transfer. The mean is φ² T̄ / K̃ with the steady
-//! thrust along the shaft.
+//! the mode and damps it through the same transfer, φ the hub's motion along the shaft per unit
+//! modal coordinate, φ_o the reported point's (the tower top). The mean is φ_o (φ T̄ + F_g)/K̃
+//! with the steady thrust along the shaft and F_g the other steady modal force (the RNA's
+//! overhung weight).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -26,8 +28,13 @@ pub struct TowerMode {
     pub modal_mass_kg: f64,
     pub modal_stiffness_n_per_m: f64,
     pub modal_damping_kg_per_s: f64,
-    /// The mode's shape at the hub (1 for a first mode normalised there).
+    /// The hub's displacement along the shaft per unit modal coordinate (the thrust's modal
+    /// force per newton; 1 for a point-mass top normalised there).
     pub participation: f64,
+    /// The reported point's displacement per unit modal coordinate (the tower top).
+    pub output: f64,
+    /// A steady modal force beside the thrust's (the RNA's overhung weight), N.
+    pub steady_modal_force_n: f64,
 }
 
 impl TowerMode {
@@ -36,7 +43,7 @@ impl TowerMode {
     }
 }
 
-/// The hub's response in one mode.
+/// The reported point's response in one mode (the tower top; the hub's for a point-mass top).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HubResponse {
     pub mean_m: f64,
@@ -54,7 +61,7 @@ pub struct HubResponse {
     pub evaluations: usize,
 }
 
-/// |x/v|² at ω.
+/// |x/v|² at ω, x the reported point's displacement.
 pub fn hub_transfer_squared(lin: &LinearTurbine, mode: &TowerMode, omega: f64) -> f64 {
     let t = lin.thrust_per_wind(omega);
     let p2 = mode.participation * mode.participation;
@@ -64,7 +71,7 @@ pub fn hub_transfer_squared(lin: &LinearTurbine, mode: &TowerMode, omega: f64) -
         0.0,
     ) + s * mode.modal_damping_kg_per_s
         + s * t * p2;
-    (t * p2 / dynamic).norm_sqr()
+    (t * (mode.participation * mode.output) / dynamic).norm_sqr()
 }
 
 /// The hub's mean and standard deviations in `mode` under the effective wind of `wind` from the
@@ -124,7 +131,9 @@ pub fn hub_response(
         }
     };
     Ok(HubResponse {
-        mean_m: p2 * lin.steady.loads.thrust_n / mode.modal_stiffness_n_per_m,
+        mean_m: mode.output
+            * (mode.participation * lin.steady.loads.thrust_n + mode.steady_modal_force_n)
+            / mode.modal_stiffness_n_per_m,
         std_m: m0.value.max(0.0).sqrt(),
         std_m_per_s: m2.value.max(0.0).sqrt(),
         std_m_per_s2: m4.value.max(0.0).sqrt(),

@@ -17,7 +17,8 @@ use crate::model::analytic::{
 };
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
-use crate::model::structure::{Structure, StructureSettings};
+use crate::model::rna::{tower_with_rna, RnaBody, RnaMode};
+use crate::model::structure::{StiffnessRoute, Structure, StructureSettings};
 use crate::observe::Observer;
 use crate::rotor::response::{hub_response, TowerMode};
 use crate::rotor::turbulence::RotorWind;
@@ -41,6 +42,26 @@ pub struct RotorAerodynamics {
     pub turbine: Turbine,
     /// The blade-passing harmonics of the effective wind (3P, 6P, …) kept.
     pub blade_harmonics: usize,
+    /// The rotor-nacelle assembly on the tower top (in place of the tower's point mass).
+    pub body: RnaBody,
+}
+
+/// The tower the rotor stands on: its mode with the RNA as a rigid body and P-Δ, beside the
+/// thesis' point-mass mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct RnaStructureSettings {
+    pub model: &'static str,
+    pub body: RnaBody,
+    pub geometric_stiffness: &'static str,
+    pub frequency_hz: f64,
+    /// The same mode with the RNA a point mass on the top DOF (the thesis' model).
+    pub point_mass_frequency_hz: f64,
+    /// The hub's motion along the shaft per unit top displacement in the mode.
+    pub thrust_participation: f64,
+    /// The top's rotation per metre of its displacement in the mode, rad/m.
+    pub top_rotation_rad_per_m: f64,
+    /// The overhung weight's share of the mean top displacement, m.
+    pub overhung_weight_mean_m: f64,
 }
 
 /// The relative tolerance of the spectral integrals with the rotor.
@@ -67,6 +88,7 @@ pub struct RotorSettings {
     pub turbulence: &'static str,
     pub blade_harmonics: usize,
     pub controller: &'static str,
+    pub structure: RnaStructureSettings,
 }
 
 /// An analytic problem.
@@ -82,6 +104,8 @@ pub struct AnalyticProblem {
     pub sections: Option<SectionPlan>,
     /// The rotor instead of the thesis' thrust model (`aerodynamics: rotor`).
     pub rotor: Option<RotorAerodynamics>,
+    /// Why the thesis' model ran where the rotor was the default (a warning of the outcome).
+    pub aerodynamics_note: Option<String>,
 }
 
 /// Acceleration of the tower top (or SDOF).
@@ -248,7 +272,7 @@ impl AnalyticProblem {
         r: &RotorAerodynamics,
         system: &crate::model::structure::ModalSystem,
         quadrature: QuadratureConfig,
-    ) -> Result<(ResponseMoments, ForceSummary, RotorSettings), StudyError> {
+    ) -> Result<(ResponseMoments, ForceSummary, RotorSettings, RnaMode), StudyError> {
         let wind = self
             .load
             .wind()
@@ -264,12 +288,43 @@ impl AnalyticProblem {
             coherence_length_m: wind.kaimal.length_scale_m,
             harmonics: r.blade_harmonics,
         };
-        let mode = TowerMode {
-            modal_mass_kg: system.oscillator.mass_kg,
-            modal_stiffness_n_per_m: system.oscillator.stiffness_n_per_m,
-            modal_damping_kg_per_s: system.oscillator.damping_kg_per_s,
-            participation: system.participation,
+        let Structure::Tower { model, mode } = &self.structure else {
+            return Err(StudyError::invalid(
+                Part::Structure,
+                "the rotor stands on a tower",
+            ));
         };
+        if model.stiffness != StiffnessRoute::BeamFe {
+            return Err(StudyError::invalid(
+                Part::Structure,
+                "the RNA's rigid body needs the top's rotation: the beam-fe stiffness",
+            ));
+        }
+        let rna = tower_with_rna(
+            &model.params,
+            model.dofs,
+            model.elements.unwrap_or(2 * model.dofs),
+            &r.body,
+            true,
+        )?;
+        let m = rna
+            .modes
+            .get(mode.wrapping_sub(1))
+            .ok_or(crate::model::ModelError::ModeOutOfRange {
+                requested: *mode,
+                available: rna.modes.len(),
+            })?
+            .clone();
+        let top = m.top();
+        let tower_mode = TowerMode {
+            modal_mass_kg: m.modal_mass_kg,
+            modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
+            modal_damping_kg_per_s: m.modal_damping_kg_per_s,
+            participation: m.thrust_participation,
+            output: top,
+            steady_modal_force_n: m.weight_modal_force_n,
+        };
+        let mode = tower_mode;
         let kaimal = wind.kaimal;
         let hub = hub_response(
             &lin,
@@ -308,8 +363,21 @@ impl AnalyticProblem {
             turbulence: "IEC 61400-1 exponential coherence averaged uniformly over the rotor disk, with the blade-passing harmonics of rotational sampling",
             blade_harmonics: r.blade_harmonics,
             controller: "baseline (DISCON) linearised: rotor and generator inertia, torque law on the filtered speed, gain-scheduled PI pitch (schedule linearised in the pitch)",
+            structure: RnaStructureSettings {
+                model: "the tower's lumped DOFs and the top's rotation; the RNA a rigid body (mass, offset centre of mass, nodding inertia) in place of the point mass; the thrust along the shaft at the hub",
+                body: r.body,
+                geometric_stiffness: "P-Δ of the weights: each segment under the tower and RNA above it, the RNA's weight above the top",
+                frequency_hz: m.frequency_hz,
+                point_mass_frequency_hz: system
+                    .oscillator
+                    .natural_frequency_rad_per_s()
+                    / (2.0 * std::f64::consts::PI),
+                thrust_participation: m.thrust_participation / top,
+                top_rotation_rad_per_m: m.top_rotation_rad / top,
+                overhung_weight_mean_m: top * m.weight_modal_force_n / m.modal_stiffness_n_per_m,
+            },
         };
-        Ok((moments, force, settings))
+        Ok((moments, force, settings, m))
     }
 
     /// The grids it fills and the spectral integrals' work (a few hundred thousand evaluations
@@ -350,6 +418,7 @@ impl AnalyticProblem {
                 ..QuadratureConfig::default()
             },
         };
+        let mut oscillator = OscillatorSummary::of(&system.oscillator, system.participation);
         let (moments, discrete, force, rotor) = match &self.rotor {
             None => (
                 response_moments(&modal_load, quadrature)?,
@@ -358,7 +427,15 @@ impl AnalyticProblem {
                 None,
             ),
             Some(r) => {
-                let (moments, force, settings) = self.rotor_response(r, &system, quadrature)?;
+                let (moments, force, settings, m) = self.rotor_response(r, &system, quadrature)?;
+                oscillator = OscillatorSummary::of(
+                    &Oscillator {
+                        mass_kg: m.modal_mass_kg,
+                        stiffness_n_per_m: m.modal_stiffness_n_per_m,
+                        damping_kg_per_s: m.modal_damping_kg_per_s,
+                    },
+                    m.top(),
+                );
                 (moments, None, force, Some(settings))
             }
         };
@@ -366,6 +443,7 @@ impl AnalyticProblem {
         let (displacement, velocity, joint_pdf, upcrossing) =
             gaussian_documents(&moments, &self.grid);
         let mut warnings = system.warnings.clone();
+        warnings.extend(self.aerodynamics_note.iter().cloned());
         let sections = match (&self.sections, &self.structure, &system.analysis) {
             (Some(plan), Structure::Tower { model, .. }, Some(analysis)) => {
                 observer.report(0.8, "sections");
@@ -394,7 +472,7 @@ impl AnalyticProblem {
                 time_step_s: self.time_step_s,
             }),
             force,
-            oscillator: OscillatorSummary::of(&system.oscillator, system.participation),
+            oscillator,
             extremes: sections.as_ref().map(|o| o.top.extremes.clone()),
             sections: sections.map(|o| o.sections.into_iter().map(|s| s.document).collect()),
             warnings,

@@ -196,7 +196,7 @@ test("the landing page is JSON for API clients and HTML for browsers", async () 
   assert.equal(asset.status, 200);
 });
 
-test("the tower load case runs with the rotor on the analytic route and states its damping", async () => {
+test("the tower load case runs the rotor by default on the analytic route and states its damping and frequencies", async () => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const problems = [];
   page.on("console", (m) => { if (m.type() === "error") problems.push(m.text()); });
@@ -204,7 +204,8 @@ test("the tower load case runs with the rotor on the analytic route and states i
   await page.goto(base + "/", { waitUntil: "networkidle" });
   await page.getByRole("button", { name: "NREL 5-MW tower, IEC class B load case" }).click();
   await page.getByLabel("Process", { exact: true }).selectOption("analytic");
-  await page.getByLabel(/^Aerodynamics/).selectOption("rotor");
+  assert.equal(await page.getByLabel(/^Aerodynamics/).inputValue(), "");
+  assert.doesNotMatch(await page.$eval("#json", (t) => t.value), /aerodynamics/);
   await page.getByRole("button", { name: "Submit" }).click();
   await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
   await page.waitForSelector('[data-plot="Displacement PDF"] canvas');
@@ -212,6 +213,7 @@ test("the tower load case runs with the rotor on the analytic route and states i
   // 20 m/s, class B, mode 1 of the thesis tower: rated speed, pitched, about 4.7 % from the rotor.
   assert.match(rows, /rotor at 20 m\/s: 12\.10 rpm/);
   assert.match(rows, /aerodynamic damping ratio \(speed and pitch held\)0\.04\d+ \(0\.04\d+\)/);
+  assert.match(rows, /RNA a point mass\)0\.3160 \(0\.3361\)/);
   assert.deepEqual(problems, [], "console errors");
   await page.close();
 });

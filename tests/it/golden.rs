@@ -112,6 +112,11 @@ fn cases() -> Vec<(&'static str, &'static str, Value)> {
         ("preset-ar1-fit", "ar1-fit", ar1_fit),
         // The other routes, loads and structures.
         (
+            "analytic-thesis-tower-lc",
+            "analytic",
+            with(&tower_lc, json!({"aerodynamics": "thesis"})),
+        ),
+        (
             "modal-flexibility-matrix",
             "modal",
             json!({"structure": {"tower": "nrel5mw-thesis"}, "discretisation": {"stiffness": "flexibility-matrix"}}),

@@ -75,7 +75,13 @@ fn a_point_body_is_the_point_mass_model() {
     assert_eq!(rna.modes.len(), 21);
     for (a, b) in point.modal.modes.iter().zip(&rna.modes).take(5) {
         let rel = (a.frequency_hz - b.frequency_hz).abs() / a.frequency_hz;
-        assert!(rel < 1e-5, "mode {}: {} vs {}", a.mode, a.frequency_hz, b.frequency_hz);
+        assert!(
+            rel < 1e-5,
+            "mode {}: {} vs {}",
+            a.mode,
+            a.frequency_hz,
+            b.frequency_hz
+        );
         assert!(
             (a.modal_mass_kg - b.modal_mass_kg).abs() < 1e-5 * a.modal_mass_kg,
             "mode {}: {} vs {}",
@@ -124,16 +130,35 @@ fn p_delta_is_the_beam_columns_tip_flexibility() {
 fn the_nrel5mw_rna_is_elastodyns() {
     let b = nrel5mw::rna_body();
     assert!((b.mass_kg - 349_389.8).abs() < 1.0, "{}", b.mass_kg);
-    assert!((b.hub_downwind_m + 5.0000).abs() < 1e-3, "{}", b.hub_downwind_m);
-    assert!((b.hub_above_top_m - 2.4000).abs() < 1e-3, "{}", b.hub_above_top_m);
+    assert!(
+        (b.hub_downwind_m + 5.0000).abs() < 1e-3,
+        "{}",
+        b.hub_downwind_m
+    );
+    assert!(
+        (b.hub_above_top_m - 2.4000).abs() < 1e-3,
+        "{}",
+        b.hub_above_top_m
+    );
     assert!((b.thrust_tilt_rad - 5f64.to_radians()).abs() < 1e-12);
     // Hand sums: hub 56 780 kg at (−5.000, 2.400), blades 52 609.8 kg 0.966 m further up
     // the shaft, nacelle 240 000 kg at (1.9, 1.75).
-    let blades = (-5.0 - 0.9662 * 5f64.to_radians().cos(), 2.4 + 0.9662 * 5f64.to_radians().sin());
+    let blades = (
+        -5.0 - 0.9662 * 5f64.to_radians().cos(),
+        2.4 + 0.9662 * 5f64.to_radians().sin(),
+    );
     let xc = (56_780.0 * -5.0 + 52_609.842 * blades.0 + 240_000.0 * 1.9) / b.mass_kg;
     let zc = (56_780.0 * 2.4 + 52_609.842 * blades.1 + 240_000.0 * 1.75) / b.mass_kg;
-    assert!((b.cm_downwind_m - xc).abs() < 2e-3, "{} vs {xc}", b.cm_downwind_m);
-    assert!((b.cm_above_top_m - zc).abs() < 2e-3, "{} vs {zc}", b.cm_above_top_m);
+    assert!(
+        (b.cm_downwind_m - xc).abs() < 2e-3,
+        "{} vs {xc}",
+        b.cm_downwind_m
+    );
+    assert!(
+        (b.cm_above_top_m - zc).abs() < 2e-3,
+        "{} vs {zc}",
+        b.cm_above_top_m
+    );
     // Nodding inertia: half the rotor's 38.68e6 about the shaft plus the parts' offsets.
     assert!(b.pitch_inertia_kg_m2 > 0.5 * 38_677_040.6 + 4.0e6);
     assert!(b.pitch_inertia_kg_m2 < 0.5 * 38_677_040.6 + 6.0e6);

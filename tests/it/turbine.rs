@@ -266,6 +266,8 @@ fn thesis_mode_1() -> stochtower::rotor::response::TowerMode {
         modal_stiffness_n_per_m: 1_809_033.4,
         modal_damping_kg_per_s: 17_131.2,
         participation: 1.0,
+        output: 1.0,
+        steady_modal_force_n: 0.0,
     }
 }
 
@@ -391,10 +393,11 @@ fn the_rotor_on_the_thesis_tower_against_the_thesis_model() {
     }
 }
 
-/// `analytic` with `aerodynamics: rotor` on the thesis tower: its σ is the engine's for the
-/// mode the route solved (the same modal mass, stiffness, damping and shape, read back from the
-/// document), below the thesis model's at 20 m/s, with the operating point and the damping
-/// ratios in the settings; the default still names `thesis` and is unchanged.
+/// `analytic` on the NREL 5-MW tower runs the rotor by default: its σ is the engine's for the
+/// mode the route solved (the RNA mode's modal mass, stiffness, damping, its hub and top
+/// participations and the overhung weight, read back from the document), below the thesis
+/// model's at 20 m/s, with the operating point and the damping ratios in the settings;
+/// `"aerodynamics": "thesis"` names the thesis' model, and `"rotor"` given is the default.
 #[test]
 fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
     use serde_json::json;
@@ -405,10 +408,14 @@ fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
     use stochtower::rotor::response::{hub_response, TowerMode};
     let base = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
                       "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B"}}});
-    let mut with = base.clone();
-    with["aerodynamics"] = json!("rotor");
-    let thesis = run_to_completion("analytic", &base, &Silent).unwrap();
-    let rotor = run_to_completion("analytic", &with, &Silent).unwrap();
+    let mut named = base.clone();
+    named["aerodynamics"] = json!("thesis");
+    let mut given = base.clone();
+    given["aerodynamics"] = json!("rotor");
+    let thesis = run_to_completion("analytic", &named, &Silent).unwrap();
+    let rotor = run_to_completion("analytic", &base, &Silent).unwrap();
+    let explicit = run_to_completion("analytic", &given, &Silent).unwrap();
+    assert_eq!(rotor["displacement"], explicit["displacement"]);
     assert_eq!(thesis["settings"]["aerodynamics"], "thesis");
     assert!(thesis["settings"].get("rotor").is_none());
     assert_eq!(rotor["settings"]["aerodynamics"], "rotor");
@@ -420,12 +427,22 @@ fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
     assert_eq!(s["region"], "3");
     let osc = &rotor["oscillator"];
     let g = |v: &serde_json::Value| v.as_f64().unwrap();
+    let st = &s["structure"];
+    let top = g(&osc["participation"]);
+    assert!((top - 1.0).abs() < 1e-12);
     let mode = TowerMode {
         modal_mass_kg: g(&osc["mass_kg"]),
         modal_stiffness_n_per_m: g(&osc["stiffness_n_per_m"]),
         modal_damping_kg_per_s: g(&osc["damping_kg_per_s"]),
-        participation: g(&osc["participation"]),
+        participation: g(&st["thrust_participation"]) * top,
+        output: top,
+        steady_modal_force_n: g(&st["overhung_weight_mean_m"]) * g(&osc["stiffness_n_per_m"]) / top,
     };
+    // The RNA mode beside the point mass's: lower (the body and P-Δ).
+    let f = g(&st["frequency_hz"]);
+    assert!((g(&osc["natural_frequency_hz"]) - f).abs() < 1e-9 * f);
+    assert!(f < g(&st["point_mass_frequency_hz"]) - 0.015, "{st}");
+    assert!(g(&st["overhung_weight_mean_m"]) < 0.0, "{st}");
     let turbine = nrel5mw::turbine();
     let lin = LinearTurbine::at(turbine, 20.0, 0.0).unwrap();
     let lc = kaimal_length_scale_m(90.55);
@@ -453,7 +470,7 @@ fn analytic_with_the_rotor_is_the_engines_answer_for_the_routes_mode() {
         "{std} against {}",
         engine.std_m
     );
-    assert!((g(&rotor["displacement"]["mean_m"]) - engine.mean_m).abs() <= 1e-12);
+    assert!((g(&rotor["displacement"]["mean_m"]) - engine.mean_m).abs() <= 1e-9);
     assert!(std < 0.5 * g(&thesis["displacement"]["std_m"]));
     assert!((g(&s["aerodynamic_damping_ratio"]) - engine.aerodynamic_damping_ratio).abs() < 1e-15);
     assert_eq!(rotor["force"]["spectrum"], "rotor");
@@ -499,6 +516,11 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
             "analytic",
             json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 50.01}}, "aerodynamics": "rotor"}),
             "/inputs/load/wind/v_ref_m_per_s",
+        ),
+        (
+            "analytic",
+            json!({"structure": tower, "load": wind, "discretisation": {"stiffness": "flexibility-matrix"}, "aerodynamics": "rotor"}),
+            "/inputs/discretisation/stiffness",
         ),
         (
             "pde",
@@ -688,8 +710,8 @@ fn the_torque_laws_slope_is_its_regions() {
 }
 
 /// `options.rotational_sampling: false` keeps the disk average alone (no blade harmonics in
-/// the settings); at 4 m/s, where 3P sits on the tower's frequency, σ falls by more than a
-/// third. Without the rotor the switch is refused by pointer.
+/// the settings); at 4 m/s, where 3P (0.357 Hz) sits 13 % above the tower's 0.316 Hz, σ falls
+/// by a fifth. Without the rotor the switch is refused by pointer.
 #[test]
 fn rotational_sampling_is_a_switch_of_the_rotor() {
     use serde_json::json;
@@ -705,13 +727,13 @@ fn rotational_sampling_is_a_switch_of_the_rotor() {
     assert_eq!(off["settings"]["rotor"]["blade_harmonics"], 0);
     let std = |r: &serde_json::Value| r["displacement"]["std_m"].as_f64().unwrap();
     assert!(
-        std(&off) < 0.67 * std(&on),
+        std(&off) < 0.8 * std(&on),
         "{} against {}",
         std(&off),
         std(&on)
     );
     let thesis = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 4}},
-                        "options": {"rotational_sampling": false}});
+                        "aerodynamics": "thesis", "options": {"rotational_sampling": false}});
     match processes::find("analytic")
         .unwrap()
         .prepare(&thesis, &Default::default())
@@ -724,4 +746,111 @@ fn rotational_sampling_is_a_switch_of_the_rotor() {
         Err(other) => panic!("expected invalid inputs, got {other:?}"),
         Ok(_) => panic!("accepted"),
     }
+}
+
+/// The default `analytic` on the NREL 5-MW tower: its mean top displacement is the steady one
+/// (the mean thrust along the shaft at the hub, the overhung weight, P-Δ), against OpenFAST's
+/// flexible steady states (`TTDspFA`, tests/data/nrel5mw_operating_points.json) within 7 % from
+/// 4 to 20 m/s (−12 % at 24: ours falls faster above rated, with the thrust within 1 %; flexible
+/// blades and the rotor's aerodynamic tilt moment are what OpenFAST has beside). The overhung
+/// weight (−16 mm) is what brings 2–4 m/s in: without it 4 m/s would be 32 % high.
+#[test]
+fn the_default_mean_top_displacement_is_openfasts_steady_one() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let data: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string("tests/data/nrel5mw_operating_points.json").unwrap(),
+    )
+    .unwrap();
+    let flexible = &data["openfast_steady_state"]["flexible"];
+    let cols: Vec<&str> = flexible["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let ttd = cols.iter().position(|c| *c == "TTDspFA").unwrap();
+    for v in [4.0, 6.0, 8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0] {
+        let row = flexible["rows"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r[0].as_f64() == Some(v))
+            .unwrap();
+        let want = row[ttd].as_f64().unwrap();
+        let doc = run_to_completion(
+            "analytic",
+            &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": v}}}),
+            &Silent,
+        )
+        .unwrap();
+        let mean = doc["displacement"]["mean_m"].as_f64().unwrap();
+        let weight = doc["settings"]["rotor"]["structure"]["overhung_weight_mean_m"]
+            .as_f64()
+            .unwrap();
+        assert!((weight + 0.0162).abs() < 5e-4, "{weight}");
+        let rel = mean / want - 1.0;
+        assert!(rel.abs() < 0.07, "V {v}: {mean} against OpenFAST's {want}");
+        if v == 4.0 {
+            assert!((mean - weight) / want - 1.0 > 0.25);
+        }
+    }
+}
+
+/// Where the rotor is the default but cannot run (sections so far, the thesis' flexibility
+/// matrix), the thesis' model runs and the warnings say why, naming the field; where the
+/// inputs are not the thesis' wind on a structure with a rotor (white noise, the thesis
+/// model's own `thrust` coefficients or sampled forcing, an SDOF) the thesis' model runs as
+/// before, silently; the other routes keep it.
+#[test]
+fn the_default_falls_back_to_the_thesis_by_name() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let tower = json!({"tower": "nrel5mw-thesis"});
+    let run = |inputs: serde_json::Value| run_to_completion("analytic", &inputs, &Silent).unwrap();
+    for (inputs, why) in [
+        (
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}}),
+            "/inputs/aerodynamics: sections",
+        ),
+        (
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "discretisation": {"stiffness": "flexibility-matrix"}}),
+            "/inputs/discretisation/stiffness",
+        ),
+    ] {
+        let doc = run(inputs.clone());
+        assert_eq!(doc["settings"]["aerodynamics"], "thesis", "{inputs}");
+        let warnings = doc["warnings"].to_string();
+        assert!(
+            warnings.contains("the default aerodynamics is the rotor") && warnings.contains(why),
+            "{warnings}"
+        );
+        let mut named = inputs.clone();
+        named["aerodynamics"] = json!("thesis");
+        let thesis = run(named);
+        assert_eq!(doc["displacement"], thesis["displacement"]);
+    }
+    for inputs in [
+        json!({"structure": tower, "load": {"white_noise": {"mean_n": 1e5, "std_n": 1e4}}}),
+        json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12, "thrust": {"c_mean": 1e5}}}}),
+        json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12, "forcing": "ar1"}}}),
+        json!({"structure": {"sdof": {"mass_kg": 4e5, "stiffness_n_per_m": 1.8e6, "damping_ratio": 0.01}},
+               "load": {"wind": {"v_ref_m_per_s": 12}}}),
+    ] {
+        let doc = run(inputs.clone());
+        assert_eq!(doc["settings"]["aerodynamics"], "thesis", "{inputs}");
+        assert!(
+            !doc["warnings"].to_string().contains("aerodynamics"),
+            "{inputs}"
+        );
+    }
+    let pde = stochtower::processes::find("pde").unwrap();
+    assert!(pde
+        .prepare(
+            &json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}}),
+            &Default::default()
+        )
+        .is_ok());
 }

@@ -2,9 +2,10 @@
 //! whole model (point-mass RNA, table-7 thrust at the hub point, hub-point Kaimal, no
 //! aerodynamic damping), or `"rotor"`, the NREL 5-MW rotor linearised with its baseline
 //! controller at the load case's steady state (aerodynamic damping, disk-averaged and
-//! rotationally sampled turbulence). Today `"thesis"` is the default on every route and
-//! `"rotor"` runs on `analytic` alone, one tower mode, no sections; the others refuse it by
-//! pointer until Rotor II reaches them.
+//! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` runs on
+//! `analytic` so far, one tower mode, no sections, and is its default there for the NREL 5-MW
+//! tower under a wind load; the other routes keep `"thesis"` as their default and refuse
+//! `"rotor"` by pointer until Rotor II reaches them.
 
 use serde::Deserialize;
 use utoipa::ToSchema;
@@ -13,6 +14,7 @@ use super::load::LoadInput;
 use super::structure::{StructureInput, TowerInput};
 use super::validate::Checks;
 use crate::model::presets::NREL5MW_THESIS;
+use crate::model::structure::StiffnessRoute;
 
 /// The highest mean wind the rotor's steady states cover, m/s.
 pub const MAX_ROTOR_WIND_M_PER_S: f64 = 50.0;
@@ -21,89 +23,163 @@ pub const MAX_ROTOR_WIND_M_PER_S: f64 = 50.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AerodynamicsInput {
-    /// The NREL 5-MW rotor and its controller, linearised at the load case's steady state
-    /// (`analytic` only so far; the NREL 5-MW tower preset, a `wind` load).
+    /// The NREL 5-MW rotor and its controller, linearised at the load case's steady state,
+    /// on the tower with its rigid RNA (`analytic` so far, where it is the default for the
+    /// NREL 5-MW tower preset under a `wind` load).
     Rotor,
-    /// The thesis' model: table-7 thrust at the hub point, hub-point Kaimal turbulence, no
-    /// aerodynamic damping (the default so far).
+    /// The thesis' model: point-mass RNA, table-7 thrust at the hub point, hub-point Kaimal
+    /// turbulence, no aerodynamic damping (the other routes' default so far).
     Thesis,
 }
 
-/// Whether the rotor runs: `"rotor"` needs `route_has_rotor`, the NREL 5-MW tower preset, a
-/// `wind` load with Kaimal turbulence and without `thrust` coefficients (the thesis model's),
-/// and no sections, fatigue or extremes yet; each refusal names its field.
-pub fn resolve_aerodynamics(
-    given: Option<AerodynamicsInput>,
+/// What runs: the rotor, or the thesis' model with, where the rotor was the default but could
+/// not run, the reason (the results' warnings say it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AerodynamicsChoice {
+    pub rotor: bool,
+    pub default_declined: Option<String>,
+}
+
+/// Whether the structure carries a rotor: the NREL 5-MW tower preset (the only one so far).
+pub fn structure_has_rotor(structure: &StructureInput) -> bool {
+    matches!(&structure.tower, Some(TowerInput::Preset(name)) if name == NREL5MW_THESIS)
+}
+
+/// Why the rotor cannot run on these inputs (pointer, message), all at once; empty when it can.
+fn rotor_obstacles(
     structure: &StructureInput,
+    stiffness: Option<StiffnessRoute>,
     load: &LoadInput,
     sections_asked: bool,
     route_has_rotor: bool,
-    checks: &mut Checks,
-) -> bool {
-    if given != Some(AerodynamicsInput::Rotor) {
-        return false;
-    }
+) -> Vec<(&'static str, String)> {
     let p = "/inputs/aerodynamics";
+    let mut out = Vec::new();
     if !route_has_rotor {
-        checks.error(
+        out.push((
             p,
-            "`rotor` runs on `analytic` so far (Rotor II reaches the other routes next): use `thesis`",
-        );
-        return false;
+            "`rotor` runs on `analytic` so far (Rotor II reaches the other routes next): use `thesis`"
+                .to_string(),
+        ));
+        return out;
     }
-    let mut ok = true;
-    if !matches!(&structure.tower, Some(TowerInput::Preset(name)) if name == NREL5MW_THESIS) {
-        checks.error(
+    if !structure_has_rotor(structure) {
+        out.push((
             p,
             format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW)"),
-        );
-        ok = false;
+        ));
+    }
+    if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {
+        out.push((
+            "/inputs/discretisation/stiffness",
+            "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".to_string(),
+        ));
     }
     match load {
         LoadInput::Wind(w) => {
             if !(w.v_ref_m_per_s > 0.0 && w.v_ref_m_per_s <= MAX_ROTOR_WIND_M_PER_S) {
-                checks.error(
+                out.push((
                     "/inputs/load/wind/v_ref_m_per_s",
                     format!(
                         "the rotor's steady states cover 0 to {MAX_ROTOR_WIND_M_PER_S} m/s at the hub"
                     ),
-                );
-                ok = false;
+                ));
             }
             if w.thrust.is_some() {
-                checks.error(
+                out.push((
                     "/inputs/load/wind/thrust",
-                    "`thrust` holds the thesis model's coefficients: not with `aerodynamics: rotor`",
-                );
-                ok = false;
+                    "`thrust` holds the thesis model's coefficients: not with `aerodynamics: rotor`"
+                        .to_string(),
+                ));
             }
             if w.forcing
                 .is_some_and(|f| f != crate::study::load::Forcing::Kaimal)
             {
-                checks.error(
+                out.push((
                     "/inputs/load/wind/forcing",
-                    "the rotor's turbulence is the disk-averaged Kaimal spectrum: `forcing` must be `kaimal`",
-                );
-                ok = false;
+                    "the rotor's turbulence is the disk-averaged Kaimal spectrum: `forcing` must be `kaimal`".to_string(),
+                ));
             }
         }
-        other => {
-            checks.error(
-                "/inputs/load",
-                format!(
-                    "`aerodynamics: rotor` needs a `wind` load, not `{}`",
-                    other.kind()
-                ),
-            );
-            ok = false;
-        }
+        other => out.push((
+            "/inputs/load",
+            format!(
+                "`aerodynamics: rotor` needs a `wind` load, not `{}`",
+                other.kind()
+            ),
+        )),
     }
     if sections_asked {
-        checks.error(
+        out.push((
             p,
-            "sections, fatigue and extremes with `rotor` come with Rotor II's section moments: use `thesis` for them",
-        );
-        ok = false;
+            "sections, fatigue and extremes with `rotor` come with Rotor II's section moments: use `thesis` for them".to_string(),
+        ));
     }
-    ok
+    out
+}
+
+/// Whether the rotor runs. `"rotor"` given: it must be able to (`route_has_rotor`, the NREL
+/// 5-MW tower preset on the beam-fe stiffness, a `wind` load with Kaimal turbulence and without
+/// the thesis model's `thrust` coefficients, no sections, fatigue or extremes yet), each
+/// refusal at its field. Nothing given: the rotor is the default where the structure has one
+/// and a wind load is the thesis' wind (Kaimal, no `thrust`); where it cannot run on such
+/// inputs the thesis' model runs and the choice says why. `"thesis"`: the thesis' model.
+pub fn resolve_aerodynamics(
+    given: Option<AerodynamicsInput>,
+    structure: &StructureInput,
+    stiffness: Option<StiffnessRoute>,
+    load: &LoadInput,
+    sections_asked: bool,
+    route_has_rotor: bool,
+    checks: &mut Checks,
+) -> AerodynamicsChoice {
+    let thesis = AerodynamicsChoice {
+        rotor: false,
+        default_declined: None,
+    };
+    match given {
+        Some(AerodynamicsInput::Thesis) => thesis,
+        Some(AerodynamicsInput::Rotor) => {
+            let obstacles =
+                rotor_obstacles(structure, stiffness, load, sections_asked, route_has_rotor);
+            let rotor = obstacles.is_empty();
+            for (pointer, message) in obstacles {
+                checks.error(pointer, message);
+            }
+            AerodynamicsChoice {
+                rotor,
+                default_declined: None,
+            }
+        }
+        None => {
+            // The default reaches a structure with a rotor under the thesis' wind load; other
+            // loads (white, AR(1), drag, a tabulated law) and the thesis model's own thrust
+            // coefficients or sampled forcing keep their meaning.
+            let thesis_wind = matches!(load, LoadInput::Wind(w)
+                if w.thrust.is_none()
+                    && w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal));
+            if !structure_has_rotor(structure) || !thesis_wind {
+                return thesis;
+            }
+            let obstacles =
+                rotor_obstacles(structure, stiffness, load, sections_asked, route_has_rotor);
+            if obstacles.is_empty() {
+                return AerodynamicsChoice {
+                    rotor: true,
+                    default_declined: None,
+                };
+            }
+            let why = obstacles
+                .iter()
+                .map(|(p, m)| format!("{p}: {m}"))
+                .collect::<Vec<_>>()
+                .join("; ");
+            AerodynamicsChoice {
+                rotor: false,
+                default_declined: Some(format!(
+                    "the default aerodynamics is the rotor, which cannot run on these inputs ({why}): this is the thesis' model, as `aerodynamics: thesis` gives it"
+                )),
+            }
+        }
+    }
 }

@@ -21,7 +21,8 @@ macro_rules! route_inputs {
             pub sections: Option<$crate::processes::input::sections::SectionsInput>,
             pub fatigue: Option<$crate::processes::input::sections::FatigueInput>,
             pub extremes: Option<$crate::processes::input::sections::ExtremesInput>,
-            /// `thesis` (default so far) or `rotor` (`analytic` only so far).
+            /// `rotor` (on `analytic` so far, its default for the NREL 5-MW tower under wind) or
+            /// `thesis` (the thesis' whole model; the other routes' default so far).
             pub aerodynamics: Option<$crate::processes::input::aerodynamics::AerodynamicsInput>,
         }
 
@@ -49,10 +50,11 @@ macro_rules! route_inputs {
                 &self,
                 route_has_rotor: bool,
                 checks: &mut $crate::processes::input::validate::Checks,
-            ) -> bool {
+            ) -> $crate::processes::input::aerodynamics::AerodynamicsChoice {
                 $crate::processes::input::aerodynamics::resolve_aerodynamics(
                     self.aerodynamics,
                     &self.structure,
+                    self.discretisation.structural().stiffness,
                     &self.load,
                     self.sections.is_some() || self.fatigue.is_some() || self.extremes.is_some(),
                     route_has_rotor,
