@@ -29,7 +29,7 @@ fn single_slope() -> Value {
 /// DEL (m 4) +6.6 %, +5.3 %, +4.1 %.
 #[test]
 fn tower_base_spectral_methods_against_ten_hours_of_rainflow() {
-    let base = json!({"structure": {"tower": "nrel5mw-thesis"},
+    let base = json!({"aerodynamics": "thesis", "structure": {"tower": "nrel5mw-thesis"},
         "load": {"wind": {"v_ref_m_per_s": 12}},
         "sections": {"heights_m": [0.0]}, "fatigue": single_slope()});
     let analytic = run("analytic", base.clone());
@@ -99,7 +99,7 @@ fn tower_base_spectral_methods_against_ten_hours_of_rainflow() {
 /// excursion here.
 #[test]
 fn poisson_maximum_against_davenport_and_block_maxima() {
-    let base = json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1]},
+    let base = json!({"aerodynamics": "thesis", "structure": {"tower": "nrel5mw-thesis", "modes": [1]},
         "load": {"wind": {"v_ref_m_per_s": 12}},
         "sections": {"heights_m": [0.0]}, "extremes": {"duration_s": 600}});
     let a = run("analytic", base.clone());

@@ -145,7 +145,7 @@ fn analytic_tower_load_cases_2_and_10_mode_1() {
     for (v, mean, std) in [(4.0, 0.1180, 0.026044337), (20.0, 0.2389, 0.111607354)] {
         let r = run(
             "analytic",
-            json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
+            json!({"aerodynamics": "thesis", "structure": {"tower": "nrel5mw-thesis", "mode": 1},
                    "load": {"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}},
                    "discretisation": {"stiffness": "flexibility-matrix"}}),
         );
@@ -161,7 +161,7 @@ fn analytic_tower_load_cases_2_and_10_mode_1() {
 
 #[test]
 fn analytic_higher_modes_use_the_top_participation() {
-    let base = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 2},
+    let base = json!({"aerodynamics": "thesis", "structure": {"tower": "nrel5mw-thesis", "mode": 2},
                       "load": {"wind": {"v_ref_m_per_s": 20}},
                       "discretisation": {"stiffness": "flexibility-matrix"}});
     let r = run("analytic", base);
