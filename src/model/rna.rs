@@ -105,6 +105,61 @@ pub struct RnaTowerModes {
     pub top_flexibility_m_per_n: f64,
     /// Non-positive eigenvalues (rad²/s²) left out (a tower buckling under its weights).
     pub discarded_eigenvalues: Vec<f64>,
+    /// The DOFs' heights, bottom to top, m.
+    pub heights_m: Vec<f64>,
+    /// The beam's elastic stiffness K on (u₁ … uₙ, θ): its forces are what the sections carry.
+    #[serde(skip)]
+    pub elastic_stiffness: DMatrix<f64>,
+    /// K − K_g (K with P-Δ).
+    #[serde(skip)]
+    pub stiffness: DMatrix<f64>,
+    /// The thrust's generalised force per newton (`RnaBody::thrust_direction`) and the
+    /// overhung weight's moment, N·m.
+    pub thrust_direction: (f64, f64),
+    pub weight_moment_n_m: f64,
+}
+
+impl RnaTowerModes {
+    /// The static displacements (u₁ … uₙ, θ) under a steady thrust `thrust_n` along the shaft
+    /// and the overhung weight: (K − K_g)⁻¹ (T b + W).
+    pub fn static_response(&self, thrust_n: f64) -> Result<Vec<f64>, ModelError> {
+        let n = self.heights_m.len();
+        let mut f = DVector::zeros(n + 1);
+        f[n - 1] = thrust_n * self.thrust_direction.0;
+        f[n] = thrust_n * self.thrust_direction.1 + self.weight_moment_n_m;
+        let q = self
+            .stiffness
+            .clone()
+            .lu()
+            .solve(&f)
+            .ok_or(ModelError::Singular {
+                what: "the tower's stiffness under its weights",
+            })?;
+        Ok(q.iter().copied().collect())
+    }
+
+    /// The fore-aft bending moment at height `z_m` carried by the displacements `q` (u₁ … uₙ,
+    /// θ): the elastic forces K q above the section times their levers, and the top's moment.
+    pub fn moment_n_m(&self, q: &[f64], z_m: f64) -> f64 {
+        let n = self.heights_m.len();
+        let q = DVector::from_column_slice(q);
+        let f = &self.elastic_stiffness * q;
+        let mut m = f[n];
+        for i in 0..n {
+            if self.heights_m[i] > z_m {
+                m += f[i] * (self.heights_m[i] - z_m);
+            }
+        }
+        m
+    }
+
+    /// The moment at `z_m` per unit modal coordinate of `mode` (its index in `modes`).
+    pub fn modal_moment_n_m(&self, mode: usize, z_m: f64) -> f64 {
+        let m = &self.modes[mode];
+        let mut q = m.shape.clone();
+        q.push(m.top_rotation_rad);
+        self.moment_n_m(&q, z_m)
+    }
 }
 
 /// The modes of `tower` (its top mass replaced by `body`) on `n_dofs` lumped DOFs plus the top
@@ -122,7 +177,8 @@ pub fn tower_with_rna(
     let mut masses = lumped.lumped_masses_kg.clone();
     masses[n - 1] -= tower.top_mass_kg();
     let flex = beam_flexibility_with_top_rotation(tower, n_dofs, n_elements)?;
-    let mut k = stiffness_from_flexibility(&flex)?;
+    let elastic = stiffness_from_flexibility(&flex)?;
+    let mut k = elastic.clone();
     if p_delta {
         k -= geometric_stiffness(&lumped.heights_m, &masses, body);
     }
@@ -192,6 +248,11 @@ pub fn tower_with_rna(
         geometric_stiffness: p_delta,
         top_flexibility_m_per_n: top_flexibility,
         discarded_eigenvalues: discarded,
+        heights_m: lumped.heights_m,
+        elastic_stiffness: elastic,
+        stiffness: k,
+        thrust_direction: body.thrust_direction(),
+        weight_moment_n_m: body.weight_moment_n_m(),
     })
 }
 

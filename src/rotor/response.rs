@@ -50,6 +50,8 @@ pub struct HubResponse {
     pub std_m: f64,
     pub std_m_per_s: f64,
     pub std_m_per_s2: f64,
+    /// λ₁ = ∫ ω S_x(ω) dω, m²/s (Dirlik's and Tovo–Benasciutti's bandwidth).
+    pub first_moment_m2_per_s: f64,
     /// The thrust's fluctuation on a tower held still: √∫ |T_u|² S_eff dω, N.
     pub thrust_std_n: f64,
     /// The rotor's damping ratio of the mode, Re T_u(iω_n) φ² / (2 M̃ ω_n), with the controller.
@@ -72,6 +74,19 @@ pub fn hub_transfer_squared(lin: &LinearTurbine, mode: &TowerMode, omega: f64) -
     ) + s * mode.modal_damping_kg_per_s
         + s * t * p2;
     (t * (mode.participation * mode.output) / dynamic).norm_sqr()
+}
+
+/// The reported point's one-sided PSD per rad/s at ω under the effective wind of `wind` from
+/// the hub-point spectrum `point_per_hz`, m²·s/rad.
+pub fn output_psd(
+    lin: &LinearTurbine,
+    wind: &RotorWind,
+    point_per_hz: impl Fn(f64) -> f64,
+    mode: &TowerMode,
+    omega: f64,
+) -> f64 {
+    hub_transfer_squared(lin, mode, omega) * wind.spectrum_per_hz(&point_per_hz, omega / (2.0 * PI))
+        / (2.0 * PI)
 }
 
 /// The hub's mean and standard deviations in `mode` under the effective wind of `wind` from the
@@ -121,7 +136,7 @@ pub fn hub_response(
             config,
         )
     };
-    let (m0, m2, m4) = (moment(0)?, moment(2)?, moment(4)?);
+    let (m0, m1, m2, m4) = (moment(0)?, moment(1)?, moment(2)?, moment(4)?);
     let thrust = integrate(|w| at(w).1, &points, Upper::Infinity, config)?;
     let rel = |i: &crate::model::quadrature::Integral| {
         if i.value > 0.0 {
@@ -137,10 +152,19 @@ pub fn hub_response(
         std_m: m0.value.max(0.0).sqrt(),
         std_m_per_s: m2.value.max(0.0).sqrt(),
         std_m_per_s2: m4.value.max(0.0).sqrt(),
+        first_moment_m2_per_s: m1.value.max(0.0),
         thrust_std_n: thrust.value.max(0.0).sqrt(),
         aerodynamic_damping_ratio: zeta_aero,
         frozen_aerodynamic_damping_ratio: lin.frozen_damping_n_s_per_m() * p2 / critical,
-        relative_error_estimate: rel(&m0).max(rel(&m2)).max(rel(&m4)).max(rel(&thrust)),
-        evaluations: m0.evaluations + m2.evaluations + m4.evaluations + thrust.evaluations,
+        relative_error_estimate: rel(&m0)
+            .max(rel(&m1))
+            .max(rel(&m2))
+            .max(rel(&m4))
+            .max(rel(&thrust)),
+        evaluations: m0.evaluations
+            + m1.evaluations
+            + m2.evaluations
+            + m4.evaluations
+            + thrust.evaluations,
     })
 }

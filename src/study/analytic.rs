@@ -10,19 +10,18 @@ use super::documents::{linspace, Displacement, DisplacementPdf, JointPdf, Veloci
 use super::error::{Part, StudyError};
 use super::load::{ForceSummary, Load, WindLoad};
 use super::sections::analytic::analytic_sections;
-use super::sections::{ExtremesDocument, SectionDocument, SectionPlan, SectionsSettings};
+use super::sections::{
+    ExtremesDocument, SectionDocument, SectionPlan, SectionsOutcome, SectionsSettings,
+};
 use super::Needs;
 use crate::model::analytic::{
     discrete_time_moments, response_moments, DiscreteMoments, ModalLoad, ResponseMoments,
 };
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
-use crate::model::rna::{tower_with_rna, RnaBody, RnaMode};
-use crate::model::structure::{StiffnessRoute, Structure, StructureSettings};
+use crate::model::rna::RnaMode;
+use crate::model::structure::{Structure, StructureSettings};
 use crate::observe::Observer;
-use crate::rotor::response::{hub_response, TowerMode};
-use crate::rotor::turbulence::RotorWind;
-use crate::rotor::{LinearTurbine, Turbine};
 
 /// The output grids of a Gaussian response.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -35,37 +34,9 @@ pub struct GridSettings {
     pub std_range: f64,
 }
 
-/// The rotor on the tower (`aerodynamics: rotor`): a turbine linearised at the load case's
-/// steady state and the blade harmonics its turbulence keeps.
-#[derive(Debug, Clone)]
-pub struct RotorAerodynamics {
-    pub turbine: Turbine,
-    /// The blade-passing harmonics of the effective wind (3P, 6P, …) kept.
-    pub blade_harmonics: usize,
-    /// The rotor-nacelle assembly on the tower top (in place of the tower's point mass).
-    pub body: RnaBody,
-}
-
-/// The tower the rotor stands on: its mode with the RNA as a rigid body and P-Δ, beside the
-/// thesis' point-mass mode.
-#[derive(Debug, Clone, Serialize)]
-pub struct RnaStructureSettings {
-    pub model: &'static str,
-    pub body: RnaBody,
-    pub geometric_stiffness: &'static str,
-    pub frequency_hz: f64,
-    /// The same mode with the RNA a point mass on the top DOF (the thesis' model).
-    pub point_mass_frequency_hz: f64,
-    /// The hub's motion along the shaft per unit top displacement in the mode.
-    pub thrust_participation: f64,
-    /// The top's rotation per metre of its displacement in the mode, rad/m.
-    pub top_rotation_rad_per_m: f64,
-    /// The overhung weight's share of the mean top displacement, m.
-    pub overhung_weight_mean_m: f64,
-}
-
-/// The relative tolerance of the spectral integrals with the rotor.
-pub const ROTOR_RELATIVE_TOLERANCE: f64 = 1e-7;
+/// The rotor on the tower (`aerodynamics: rotor`).
+pub use super::turbine::TurbineOnTower as RotorAerodynamics;
+pub use super::turbine::{RnaStructureSettings, ROTOR_RELATIVE_TOLERANCE};
 
 /// What the rotor's run states: its operating point and what it did to the mode.
 #[derive(Debug, Clone, Serialize)]
@@ -266,74 +237,36 @@ pub fn gaussian_documents(
 }
 
 impl AnalyticProblem {
-    /// The mode under the linearised turbine at the wind load's mean speed (rotor::response).
+    /// The RNA mode under the linearised turbine at the wind load's mean speed, and its
+    /// sections when asked for.
+    #[allow(clippy::type_complexity)]
     fn rotor_response(
         &self,
         r: &RotorAerodynamics,
         system: &crate::model::structure::ModalSystem,
-        quadrature: QuadratureConfig,
-    ) -> Result<(ResponseMoments, ForceSummary, RotorSettings, RnaMode), StudyError> {
+    ) -> Result<
+        (
+            ResponseMoments,
+            ForceSummary,
+            RotorSettings,
+            RnaMode,
+            Option<SectionsOutcome>,
+        ),
+        StudyError,
+    > {
         let wind = self
             .load
             .wind()
             .ok_or_else(|| StudyError::invalid(Part::Load, "the rotor needs a wind load"))?;
-        let v = wind.v_ref_m_per_s;
-        let lin = LinearTurbine::at(&r.turbine, v, 0.0)
-            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
-        let effective = RotorWind {
-            radius_m: r.turbine.rotor.tip_radius_m,
-            blades: r.turbine.rotor.blades,
-            rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
-            mean_wind_m_per_s: v,
-            coherence_length_m: wind.kaimal.length_scale_m,
-            harmonics: r.blade_harmonics,
-        };
         let Structure::Tower { model, mode } = &self.structure else {
             return Err(StudyError::invalid(
                 Part::Structure,
                 "the rotor stands on a tower",
             ));
         };
-        if model.stiffness != StiffnessRoute::BeamFe {
-            return Err(StudyError::invalid(
-                Part::Structure,
-                "the RNA's rigid body needs the top's rotation: the beam-fe stiffness",
-            ));
-        }
-        let rna = tower_with_rna(
-            &model.params,
-            model.dofs,
-            model.elements.unwrap_or(2 * model.dofs),
-            &r.body,
-            true,
-        )?;
-        let m = rna
-            .modes
-            .get(mode.wrapping_sub(1))
-            .ok_or(crate::model::ModelError::ModeOutOfRange {
-                requested: *mode,
-                available: rna.modes.len(),
-            })?
-            .clone();
-        let top = m.top();
-        let tower_mode = TowerMode {
-            modal_mass_kg: m.modal_mass_kg,
-            modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
-            modal_damping_kg_per_s: m.modal_damping_kg_per_s,
-            participation: m.thrust_participation,
-            output: top,
-            steady_modal_force_n: m.weight_modal_force_n,
-        };
-        let mode = tower_mode;
-        let kaimal = wind.kaimal;
-        let hub = hub_response(
-            &lin,
-            &effective,
-            |f| kaimal.psd_per_hz(f),
-            &mode,
-            quadrature,
-        )?;
-        let s = &lin.steady;
+        let tower = r.tower(model, *mode)?;
+        let case = r.case(&tower, wind)?;
+        let hub = &case.response;
         let moments = ResponseMoments {
             mean_m: hub.mean_m,
             std_m: hub.std_m,
@@ -342,6 +275,8 @@ impl AnalyticProblem {
             relative_error_estimate: hub.relative_error_estimate,
             evaluations: hub.evaluations,
         };
+        let s = case.steady();
+        let lin = &case.linear;
         let force = ForceSummary {
             mean_n: s.loads.thrust_n,
             std_n: hub.thrust_std_n,
@@ -351,7 +286,7 @@ impl AnalyticProblem {
         };
         let settings = RotorSettings {
             rotor: "nrel5mw",
-            wind_m_per_s: v,
+            wind_m_per_s: wind.v_ref_m_per_s,
             rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
             pitch_deg: s.pitch_rad.to_degrees(),
             region: s.region.name(),
@@ -363,21 +298,17 @@ impl AnalyticProblem {
             turbulence: "IEC 61400-1 exponential coherence averaged uniformly over the rotor disk, with the blade-passing harmonics of rotational sampling",
             blade_harmonics: r.blade_harmonics,
             controller: "baseline (DISCON) linearised: rotor and generator inertia, torque law on the filtered speed, gain-scheduled PI pitch (schedule linearised in the pitch)",
-            structure: RnaStructureSettings {
-                model: "the tower's lumped DOFs and the top's rotation; the RNA a rigid body (mass, offset centre of mass, nodding inertia) in place of the point mass; the thrust along the shaft at the hub",
-                body: r.body,
-                geometric_stiffness: "P-Δ of the weights: each segment under the tower and RNA above it, the RNA's weight above the top",
-                frequency_hz: m.frequency_hz,
-                point_mass_frequency_hz: system
-                    .oscillator
-                    .natural_frequency_rad_per_s()
-                    / (2.0 * std::f64::consts::PI),
-                thrust_participation: m.thrust_participation / top,
-                top_rotation_rad_per_m: m.top_rotation_rad / top,
-                overhung_weight_mean_m: top * m.weight_modal_force_n / m.modal_stiffness_n_per_m,
-            },
+            structure: RnaStructureSettings::of(
+                &tower,
+                &r.body,
+                system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI),
+            ),
         };
-        Ok((moments, force, settings, m))
+        let sections = self
+            .sections
+            .as_ref()
+            .map(|plan| case.sections(&tower, plan, true));
+        Ok((moments, force, settings, tower.solved().clone(), sections))
     }
 
     /// The grids it fills and the spectral integrals' work (a few hundred thousand evaluations
@@ -409,8 +340,8 @@ impl AnalyticProblem {
             spectrum,
         };
         observer.report(0.6, "spectral integrals");
-        // With the rotor the effective wind is read from a table good to ~1e-5 (and the model
-        // to far less): its integrals to 1e-7 (the thesis' to 1e-10, as its goldens).
+        // With the rotor its integrals run to ROTOR_RELATIVE_TOLERANCE (the thesis' to 1e-10,
+        // as its goldens).
         let quadrature = match &self.rotor {
             None => QuadratureConfig::default(),
             Some(_) => QuadratureConfig {
@@ -418,6 +349,7 @@ impl AnalyticProblem {
                 ..QuadratureConfig::default()
             },
         };
+        let mut rotor_sections = None;
         let mut oscillator = OscillatorSummary::of(&system.oscillator, system.participation);
         let (moments, discrete, force, rotor) = match &self.rotor {
             None => (
@@ -427,7 +359,8 @@ impl AnalyticProblem {
                 None,
             ),
             Some(r) => {
-                let (moments, force, settings, m) = self.rotor_response(r, &system, quadrature)?;
+                let (moments, force, settings, m, sections) = self.rotor_response(r, &system)?;
+                rotor_sections = sections;
                 oscillator = OscillatorSummary::of(
                     &Oscillator {
                         mass_kg: m.modal_mass_kg,
@@ -445,6 +378,7 @@ impl AnalyticProblem {
         let mut warnings = system.warnings.clone();
         warnings.extend(self.aerodynamics_note.iter().cloned());
         let sections = match (&self.sections, &self.structure, &system.analysis) {
+            _ if rotor_sections.is_some() => rotor_sections,
             (Some(plan), Structure::Tower { model, .. }, Some(analysis)) => {
                 observer.report(0.8, "sections");
                 let outcome =

@@ -15,6 +15,7 @@ use super::monte_carlo::MonteCarloProblem;
 use super::pde::PdeStudy;
 use super::sections::analytic::analytic_sections;
 use super::sections::{SectionPlan, SectionsOutcome, SectionsSettings};
+use super::turbine::{TowerWithRna, TurbineOnTower};
 use crate::fatigue::assess::{MethodValues, HOURS_PER_YEAR};
 use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::lifetime::{lifetime_damage, lifetime_del, mixture_pdf, return_level};
@@ -68,8 +69,21 @@ pub struct LifetimeSettings {
     pub availability: f64,
     pub time_step_s: f64,
     pub sections: SectionsSettings,
+    /// `rotor` or `thesis`.
+    pub aerodynamics: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<LifetimeRotorSettings>,
     pub long_term_rate: &'static str,
     pub bins: &'static str,
+}
+
+/// The turbine a lifetime's cases ran with.
+#[derive(Debug, Clone, Serialize)]
+pub struct LifetimeRotorSettings {
+    pub rotor: &'static str,
+    pub body: crate::model::rna::RnaBody,
+    pub blade_harmonics: usize,
+    pub cases: &'static str,
 }
 
 /// The structure of a lifetime.
@@ -95,6 +109,10 @@ pub struct LifetimeProblem {
     pub operating_range_m_per_s: [f64; 2],
     pub time_step_s: f64,
     pub memory_budget_bytes: u64,
+    /// The turbine on the tower (`aerodynamics: rotor`, the analytic route's cases).
+    pub turbine: Option<TurbineOnTower>,
+    /// Why the thesis' model ran where the rotor was the default (a warning).
+    pub aerodynamics_note: Option<String>,
 }
 
 /// One section in one load case.
@@ -198,10 +216,26 @@ impl LifetimeProblem {
         &self,
         k: usize,
         system: Option<&ModalSystem>,
+        tower: Option<&TowerWithRna>,
         observer: &dyn Observer,
     ) -> Result<SectionsOutcome, StudyError> {
         let case = &self.cases[k];
         let (outcome, warnings) = match &self.routes[k] {
+            CaseRoute::Analytic if tower.is_some() => {
+                let (Some(turbine), Some(tower)) = (&self.turbine, tower) else {
+                    unreachable!("a tower with the RNA comes with the turbine")
+                };
+                let mut o = turbine
+                    .case(tower, &case.wind)?
+                    .sections(tower, &self.plan, false);
+                let v_ref = case.wind.v_ref_m_per_s;
+                o.warnings = o
+                    .warnings
+                    .iter()
+                    .map(|w| format!("load case at {v_ref} m/s: {w}"))
+                    .collect();
+                return Ok(o);
+            }
             CaseRoute::Analytic => {
                 let (Structure::Tower { model, mode }, Some(system)) = (&self.structure, system)
                 else {
@@ -252,6 +286,15 @@ impl LifetimeProblem {
             LifetimeMethod::Analytic => Some(self.structure.modal()?),
             _ => None,
         };
+        // The tower with the turbine's RNA once, for the rotor's cases.
+        let tower = match (&self.turbine, &self.structure) {
+            (Some(t), Structure::Tower { model, mode })
+                if self.method == LifetimeMethod::Analytic =>
+            {
+                Some(t.tower(model, *mode)?)
+            }
+            _ => None,
+        };
         let shares = Shares::new(observer, 0.95, total);
         let one = |k: &usize| {
             if observer.is_cancelled() {
@@ -259,7 +302,7 @@ impl LifetimeProblem {
             }
             let v = self.cases[*k].wind.v_ref_m_per_s;
             let part = shares.part(format!("load case at {v} m/s"));
-            let o = self.solve_case(*k, system.as_ref(), &part);
+            let o = self.solve_case(*k, system.as_ref(), tower.as_ref(), &part);
             shares.finish(|n| format!("load case at {v} m/s done ({n} of {total})"));
             o
         };
@@ -379,7 +422,7 @@ impl LifetimeProblem {
     }
 
     fn assemble(&self, operating: &[usize], outcomes: &[SectionsOutcome]) -> LifetimeOutcome {
-        let mut warnings: Vec<String> = Vec::new();
+        let mut warnings: Vec<String> = self.aerodynamics_note.iter().cloned().collect();
         for o in outcomes {
             for w in &o.warnings {
                 if !warnings.contains(w) {
@@ -451,6 +494,13 @@ impl LifetimeProblem {
             availability: self.availability,
             time_step_s: self.time_step_s,
             sections: self.plan.settings(),
+            aerodynamics: if self.turbine.is_some() { "rotor" } else { "thesis" },
+            rotor: self.turbine.as_ref().map(|t| LifetimeRotorSettings {
+                rotor: "nrel5mw",
+                body: t.body,
+                blade_harmonics: t.blade_harmonics,
+                cases: "each case as analytic's: the RNA mode under the rotor linearised with its baseline controller at the case's steady state, the disk-averaged and rotationally sampled Kaimal wind; the mean moment by statics of the static response, the fluctuation the solved mode's",
+            }),
             long_term_rate: "nu_LT(a) = sum_k p_k nu_k(a) over the operating cases (availability not applied to extremes)",
             bins: "each case stands for the bin halfway to its neighbours, clipped to the operating range",
         }

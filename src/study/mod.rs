@@ -10,7 +10,9 @@
 //! - [`climate`]: the long-term wind at hub height and its bins;
 //! - [`offshore`]: a tower on a monopile under wind and waves, and its climate;
 //! - [`modal`], [`ar1_fit`], [`tower_drag`]: the modes, an AR(1) description, drag's modal force;
-//! - [`rotor`]: a rotor and its controller alone: the operating curve, Cp/Ct surfaces, spanwise loads.
+//! - [`rotor`]: a rotor and its controller alone: the operating curve, Cp/Ct surfaces, spanwise loads;
+//! - [`turbine`]: the turbine on the tower (the RNA mode under the linearised rotor, its sections),
+//!   shared by `analytic` and `lifetime`.
 
 pub mod analytic;
 pub mod ar1_fit;
@@ -26,6 +28,7 @@ pub mod pde;
 pub mod rotor;
 pub mod sections;
 pub mod tower_drag;
+pub mod turbine;
 
 pub use error::StudyError;
 

@@ -112,6 +112,11 @@ fn cases() -> Vec<(&'static str, &'static str, Value)> {
         ("preset-ar1-fit", "ar1-fit", ar1_fit),
         // The other routes, loads and structures.
         (
+            "lifetime-thesis",
+            "lifetime",
+            with(&lifetime, json!({"aerodynamics": "thesis"})),
+        ),
+        (
             "analytic-thesis-tower-lc",
             "analytic",
             with(&tower_lc, json!({"aerodynamics": "thesis"})),

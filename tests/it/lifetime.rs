@@ -638,11 +638,12 @@ fn section_and_lifetime_limits_hold_at_their_value() {
     );
 }
 
-/// The top section carries no moment from the top load: every route gives zero stress, empty
-/// densities and no damage there, not NaN or an overflowed density.
+/// The top section carries no moment from the thesis' top load: every route gives zero stress,
+/// empty densities and no damage there, not NaN or an overflowed density. (The rotor's thrust
+/// acts at the hub above the top, its weight off the axis: the top carries their moment.)
 #[test]
 fn a_section_without_moment_is_zero_on_every_route() {
-    let base = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 12}},
+    let base = json!({"aerodynamics": "thesis", "structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 12}},
         "sections": {"heights_m": [87.6]}});
     let mut mc = base.clone();
     mc["discretisation"] = json!({"duration_s": 1200});

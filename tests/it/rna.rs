@@ -201,3 +201,103 @@ fn the_rna_and_p_delta_lower_the_first_mode_towards_elastodyns() {
     // The hub moves further than the top (the top rotates downwind with it).
     assert!(m.top_rotation_rad > 0.0 && m.thrust_participation > 1.0);
 }
+
+/// The sections under the rotor, by statics in the deformed configuration. The mean base
+/// moment from the beam's elastic forces is the thrust's moment about the base (its horizontal
+/// part at the hub's height, its vertical part at the hub's offset), the overhung weight's, and
+/// every weight times its static sway (P-Δ: Σ g mᵢ ūᵢ, the RNA's at its centre of mass); the
+/// fluctuation is the mode's: its inertial forces' moment plus its own P-Δ, times the modal
+/// coordinate, σ_top / φ_top.
+#[test]
+fn the_rotors_sections_are_the_deformed_towers_statics() {
+    use serde_json::json;
+    use stochtower::model::sections::Section;
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let params = nrel5mw_thesis_tower();
+    let body = nrel5mw::rna_body();
+    let tower = tower_with_rna(&params, 20, 40, &body, true).unwrap();
+    let lumped = params.discretise(20);
+    let mut masses = lumped.lumped_masses_kg.clone();
+    masses[19] -= params.top_mass_kg();
+    let h = params.height_m;
+    let g = GRAVITY_M_PER_S2;
+    for v in [8.0, 12.0, 20.0] {
+        let doc = run_to_completion(
+            "analytic",
+            &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": v}},
+                    "sections": {"heights_m": [0.0, 87.6]}, "fatigue": {"sn_curve": "dnv-d"}}),
+            &Silent,
+        )
+        .unwrap();
+        assert_eq!(doc["settings"]["aerodynamics"], "rotor");
+        assert_eq!(doc["settings"]["sections"]["modes"], json!([1]));
+        let thrust = doc["settings"]["rotor"]["thrust_n"].as_f64().unwrap();
+        let q = tower.static_response(thrust).unwrap();
+        let (s, c) = body.thrust_tilt_rad.sin_cos();
+        let theta = q[20];
+        let external = thrust * c * (h + body.hub_above_top_m)
+            + thrust * s * body.hub_downwind_m
+            + body.mass_kg * g * body.cm_downwind_m;
+        let sway: f64 = (0..20).map(|i| g * masses[i] * q[i]).sum::<f64>()
+            + body.mass_kg * g * (q[19] + body.cm_above_top_m * theta);
+        let base = &doc["sections"][0];
+        let mean = base["moment"]["mean_n_m"].as_f64().unwrap();
+        let want = external + sway;
+        assert!(
+            (mean / want - 1.0).abs() < 1e-9,
+            "V {v}: {mean} against {want}"
+        );
+        assert!(
+            sway > 0.01 * external && sway < 0.05 * external,
+            "V {v}: {sway}"
+        );
+        // The top section carries the thrust's lever above it and the weight off its axis,
+        // displaced by the top's rotation.
+        let at_top = doc["sections"][1]["moment"]["mean_n_m"].as_f64().unwrap();
+        let want_top = thrust * (c * body.hub_above_top_m + s * body.hub_downwind_m)
+            + body.mass_kg * g * (body.cm_downwind_m + body.cm_above_top_m * theta);
+        assert!(
+            (at_top / want_top - 1.0).abs() < 1e-9,
+            "V {v}: {at_top} against {want_top}"
+        );
+        // The mode's base moment per unit coordinate from its inertial forces (K φ = ω² M φ +
+        // K_g φ): the tower's lumped masses, the body's (uₙ, θ) forces at the top, its P-Δ.
+        let m = &tower.modes[0];
+        let w2 = m.angular_frequency_rad_per_s.powi(2);
+        let (phi, th) = (&m.shape, m.top_rotation_rad);
+        let zc = body.cm_above_top_m;
+        let f_u = body.mass_kg * (phi[19] + zc * th);
+        let f_t = body.mass_kg * zc * phi[19]
+            + (body.mass_kg * (zc * zc + body.cm_downwind_m.powi(2)) + body.pitch_inertia_kg_m2)
+                * th;
+        let inertial = w2
+            * ((0..20)
+                .map(|i| masses[i] * phi[i] * lumped.heights_m[i])
+                .sum::<f64>()
+                + f_u * h
+                + f_t);
+        let p_delta = (0..20).map(|i| g * masses[i] * phi[i]).sum::<f64>()
+            + body.mass_kg * g * (phi[19] + zc * th);
+        let per_top = (inertial + p_delta) / m.top();
+        let std = base["moment"]["std_n_m"].as_f64().unwrap();
+        let top_std = doc["displacement"]["std_m"].as_f64().unwrap();
+        assert!(
+            (std / (per_top * top_std) - 1.0).abs() < 1e-6,
+            "V {v}: {std} against {}",
+            per_top * top_std
+        );
+        // The stress is the moment's over the section modulus.
+        let sec = Section::of(&params, 0.0);
+        assert!(
+            (base["stress"]["std_mpa"].as_f64().unwrap() - sec.stress_mpa(std)).abs()
+                < 1e-9 * sec.stress_mpa(std)
+        );
+        assert!(
+            base["fatigue"]["damage_per_hour"]["dirlik"]
+                .as_f64()
+                .unwrap()
+                > 0.0
+        );
+    }
+}

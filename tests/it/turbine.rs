@@ -509,8 +509,8 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
         ),
         (
             "analytic",
-            json!({"structure": tower, "load": wind, "sections": {"heights_m": [0]}, "aerodynamics": "rotor"}),
-            "/inputs/aerodynamics",
+            json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": wind, "sections": {"heights_m": [0]}, "aerodynamics": "rotor"}),
+            "/inputs/structure/modes",
         ),
         (
             "analytic",
@@ -798,8 +798,9 @@ fn the_default_mean_top_displacement_is_openfasts_steady_one() {
     }
 }
 
-/// Where the rotor is the default but cannot run (sections so far, the thesis' flexibility
-/// matrix), the thesis' model runs and the warnings say why, naming the field; where the
+/// Where the rotor is the default but cannot run (superposed modes for sections so far, the
+/// thesis' flexibility matrix), the thesis' model runs and the warnings say why, naming the
+/// field; where the
 /// inputs are not the thesis' wind on a structure with a rotor (white noise, the thesis
 /// model's own `thrust` coefficients or sampled forcing, an SDOF) the thesis' model runs as
 /// before, silently; the other routes keep it.
@@ -812,8 +813,8 @@ fn the_default_falls_back_to_the_thesis_by_name() {
     let run = |inputs: serde_json::Value| run_to_completion("analytic", &inputs, &Silent).unwrap();
     for (inputs, why) in [
         (
-            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}}),
-            "/inputs/aerodynamics: sections",
+            json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}}),
+            "/inputs/structure/modes",
         ),
         (
             json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "discretisation": {"stiffness": "flexibility-matrix"}}),
@@ -853,4 +854,67 @@ fn the_default_falls_back_to_the_thesis_by_name() {
             &Default::default()
         )
         .is_ok());
+}
+
+/// `lifetime` runs the rotor by default on the analytic method: each case is `analytic`'s with
+/// the same sections (the base's σ at 12 m/s to 1e-12), the 20-year life at the base is decades
+/// where the thesis' model gives under one year (0.83), and an explicit `rotor` with the Monte
+/// Carlo method is refused by pointer (the default there stays the thesis', with a warning).
+#[test]
+fn lifetime_runs_the_rotor_by_default() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::{self, run_to_completion, ProcessError};
+    let base = json!({"structure": {"tower": "nrel5mw-thesis"}, "sections": {"heights_m": [0.0]},
+                      "fatigue": {"sn_curve": "dnv-d"}});
+    let rotor = run_to_completion("lifetime", &base, &Silent).unwrap();
+    assert_eq!(rotor["settings"]["aerodynamics"], "rotor");
+    let mut named = base.clone();
+    named["aerodynamics"] = json!("thesis");
+    let thesis = run_to_completion("lifetime", &named, &Silent).unwrap();
+    assert_eq!(thesis["settings"]["aerodynamics"], "thesis");
+    let life = |d: &serde_json::Value| {
+        d["sections"][0]["fatigue_life_years"]["dirlik"]
+            .as_f64()
+            .unwrap()
+    };
+    println!(
+        "base life (Dirlik): rotor {:.1} y, thesis {:.2} y",
+        life(&rotor),
+        life(&thesis)
+    );
+    assert!(life(&thesis) < 1.0);
+    assert!(life(&rotor) > 20.0);
+    let case = rotor["load_cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["v_ref_m_per_s"] == 12.0)
+        .unwrap();
+    let one = run_to_completion(
+        "analytic",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 12}},
+                "sections": {"heights_m": [0.0]}, "fatigue": {"sn_curve": "dnv-d"}}),
+        &Silent,
+    )
+    .unwrap();
+    let a = one["sections"][0]["stress"]["std_mpa"].as_f64().unwrap();
+    let b = case["sections"][0]["std_mpa"].as_f64().unwrap();
+    assert!((a - b).abs() <= 1e-12 * a, "{a} against {b}");
+    let mut mc = base.clone();
+    mc["method"] = json!("monte-carlo");
+    mc["aerodynamics"] = json!("rotor");
+    match processes::find("lifetime")
+        .unwrap()
+        .prepare(&mc, &Default::default())
+    {
+        Err(ProcessError::InvalidInputs(errors)) => {
+            assert!(
+                errors.iter().any(|e| e.pointer == "/inputs/aerodynamics"),
+                "{errors:?}"
+            )
+        }
+        Err(other) => panic!("{other:?}"),
+        Ok(_) => panic!("accepted"),
+    }
 }

@@ -3,14 +3,14 @@
 //! aerodynamic damping), or `"rotor"`, the NREL 5-MW rotor linearised with its baseline
 //! controller at the load case's steady state (aerodynamic damping, disk-averaged and
 //! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` runs on
-//! `analytic` so far, one tower mode, no sections, and is its default there for the NREL 5-MW
+//! `analytic` so far, one tower mode and its sections, and is its default there for the NREL 5-MW
 //! tower under a wind load; the other routes keep `"thesis"` as their default and refuse
 //! `"rotor"` by pointer until Rotor II reaches them.
 
 use serde::Deserialize;
 use utoipa::ToSchema;
 
-use super::load::LoadInput;
+use super::load::{LoadInput, WindInput};
 use super::structure::{StructureInput, TowerInput};
 use super::validate::Checks;
 use crate::model::presets::NREL5MW_THESIS;
@@ -110,17 +110,24 @@ fn rotor_obstacles(
         )),
     }
     if sections_asked {
-        out.push((
-            p,
-            "sections, fatigue and extremes with `rotor` come with Rotor II's section moments: use `thesis` for them".to_string(),
-        ));
+        let mode = structure.mode.unwrap_or(1);
+        if structure
+            .modes
+            .as_ref()
+            .is_some_and(|m| m.as_slice() != [mode])
+        {
+            out.push((
+                "/inputs/structure/modes",
+                format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
+            ));
+        }
     }
     out
 }
 
 /// Whether the rotor runs. `"rotor"` given: it must be able to (`route_has_rotor`, the NREL
 /// 5-MW tower preset on the beam-fe stiffness, a `wind` load with Kaimal turbulence and without
-/// the thesis model's `thrust` coefficients, no sections, fatigue or extremes yet), each
+/// the thesis model's `thrust` coefficients, sections of the solved mode alone), each
 /// refusal at its field. Nothing given: the rotor is the default where the structure has one
 /// and a wind load is the thesis' wind (Kaimal, no `thrust`); where it cannot run on such
 /// inputs the thesis' model runs and the choice says why. `"thesis"`: the thesis' model.
@@ -181,5 +188,121 @@ pub fn resolve_aerodynamics(
                 )),
             }
         }
+    }
+}
+
+/// Whether a lifetime's cases run the rotor: as [`resolve_aerodynamics`] for each of its wind
+/// load cases (the 15 IEC class-B cases when none are given), on the `analytic` method only so
+/// far. Past the rotor's 50 m/s, cases outside the operating range are not solved and do not
+/// count against it.
+pub fn resolve_lifetime_aerodynamics(
+    given: Option<AerodynamicsInput>,
+    structure: &StructureInput,
+    stiffness: Option<StiffnessRoute>,
+    analytic: bool,
+    load_cases: Option<&[WindInput]>,
+    operating_range_m_per_s: [f64; 2],
+    checks: &mut Checks,
+) -> AerodynamicsChoice {
+    let thesis = AerodynamicsChoice {
+        rotor: false,
+        default_declined: None,
+    };
+    if given == Some(AerodynamicsInput::Thesis) {
+        return thesis;
+    }
+    let cases = load_cases.unwrap_or(&[]);
+    let thesis_wind = cases.iter().all(|w| {
+        w.thrust.is_none()
+            && (w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal))
+    });
+    if given.is_none() && (!structure_has_rotor(structure) || !thesis_wind) {
+        return thesis;
+    }
+    let p = "/inputs/aerodynamics";
+    let mut out: Vec<(String, String)> = Vec::new();
+    if !analytic {
+        out.push((
+            p.into(),
+            "`rotor` runs on the `analytic` method so far (Rotor II reaches Monte Carlo and the PDE next): use `thesis`".into(),
+        ));
+    }
+    if !structure_has_rotor(structure) {
+        out.push((
+            p.into(),
+            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW)"),
+        ));
+    }
+    if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {
+        out.push((
+            "/inputs/discretisation/stiffness".into(),
+            "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".into(),
+        ));
+    }
+    let mode = structure.mode.unwrap_or(1);
+    if structure
+        .modes
+        .as_ref()
+        .is_some_and(|m| m.as_slice() != [mode])
+    {
+        out.push((
+            "/inputs/structure/modes".into(),
+            format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
+        ));
+    }
+    for (k, w) in cases.iter().enumerate() {
+        let at = format!("/inputs/load_cases/{k}");
+        if w.thrust.is_some() {
+            out.push((
+                format!("{at}/thrust"),
+                "`thrust` holds the thesis model's coefficients: not with `aerodynamics: rotor`"
+                    .into(),
+            ));
+        }
+        if w.forcing
+            .is_some_and(|f| f != crate::study::load::Forcing::Kaimal)
+        {
+            out.push((
+                format!("{at}/forcing"),
+                "the rotor's turbulence is the disk-averaged Kaimal spectrum: `forcing` must be `kaimal`".into(),
+            ));
+        }
+        let v = w.v_ref_m_per_s;
+        let operating = v >= operating_range_m_per_s[0] && v <= operating_range_m_per_s[1];
+        if operating && !(v > 0.0 && v <= MAX_ROTOR_WIND_M_PER_S) {
+            out.push((
+                format!("{at}/v_ref_m_per_s"),
+                format!(
+                    "the rotor's steady states cover 0 to {MAX_ROTOR_WIND_M_PER_S} m/s at the hub"
+                ),
+            ));
+        }
+    }
+    if given == Some(AerodynamicsInput::Rotor) {
+        let rotor = out.is_empty();
+        for (pointer, message) in out {
+            checks.error(pointer, message);
+        }
+        return AerodynamicsChoice {
+            rotor,
+            default_declined: None,
+        };
+    }
+    if out.is_empty() {
+        return AerodynamicsChoice {
+            rotor: true,
+            default_declined: None,
+        };
+    }
+    let why = out
+        .iter()
+        .map(|(p, m)| format!("{p}: {m}"))
+        .collect::<Vec<_>>()
+        .join("; ");
+    AerodynamicsChoice {
+        rotor: false,
+        default_declined: Some(format!(
+            "the default aerodynamics is the rotor, which cannot run on these inputs ({why}): this is the thesis' model, as `aerodynamics: thesis` gives it"
+        )),
     }
 }

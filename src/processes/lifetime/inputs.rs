@@ -50,6 +50,10 @@ pub struct LifetimeInputs {
     pub sections: Option<SectionsInput>,
     pub fatigue: Option<FatigueInput>,
     pub extremes: Option<ExtremesInput>,
+    /// `rotor` (the default for the NREL 5-MW tower on the `analytic` method: the turbine on
+    /// the tower in every case, the solved mode's sections) or `thesis` (the thesis' model;
+    /// the default elsewhere so far).
+    pub aerodynamics: Option<crate::processes::input::AerodynamicsInput>,
 }
 
 discretisation! {

@@ -35,6 +35,12 @@ fn refuse_onshore_members(raw: &LifetimeInputs, checks: &mut Checks) {
     ];
     let why = "not with wind-and-wave cases: they need a tower on a monopile, `structure.monopile`";
     checks.refuse(p, &onshore, why);
+    if raw.aerodynamics == Some(crate::processes::input::AerodynamicsInput::Rotor) {
+        checks.error(
+            "/inputs/aerodynamics",
+            "the rotor on a monopile's tower comes with Rotor II's offshore step: use `thesis`",
+        );
+    }
     let d = &raw.discretisation;
     let route_members = d.dofs.is_some()
         || d.stiffness.is_some()

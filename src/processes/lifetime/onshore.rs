@@ -11,6 +11,8 @@ use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
 use crate::pde::engine::GridSpec;
+use crate::processes::analytic::BLADE_HARMONICS;
+use crate::processes::input::resolve_lifetime_aerodynamics;
 use crate::processes::input::{
     check_forcing, resolve_grid, resolve_life, resolve_operating_range, resolve_options,
     resolve_plan, resolve_structure, resolve_time_step, resolve_wind_climate, resolve_wind_forced,
@@ -22,6 +24,7 @@ use crate::processes::monte_carlo::{
 use crate::processes::process::{
     document, onshore_pointer, Limits, Preparation, Prepared, ProcessError,
 };
+use crate::rotor::nrel5mw;
 use crate::study::climate::{Weights, WindClimate};
 use crate::study::lifetime::{
     CaseRoute, LifetimeCase, LifetimeMethod, LifetimeOutcome, LifetimeProblem, LifetimeSettings,
@@ -30,6 +33,7 @@ use crate::study::load::{Forcing, Load, WindLoad};
 use crate::study::monte_carlo::{Integration, MonteCarloProblem};
 use crate::study::pde::PdeProblem;
 use crate::study::sections::SectionPlan;
+use crate::study::turbine::TurbineOnTower;
 
 /// The settings of a lifetime's results: the study's and the discretisation as given.
 #[derive(Debug, Clone, Serialize)]
@@ -293,6 +297,15 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         "/inputs/operating_range_m_per_s",
         &mut checks,
     );
+    let choice = resolve_lifetime_aerodynamics(
+        raw.aerodynamics,
+        &raw.structure,
+        disc.stiffness,
+        method == LifetimeMethod::Analytic,
+        raw.load_cases.as_deref(),
+        range,
+        &mut checks,
+    );
     let (design_life_years, availability) = resolve_life(
         raw.design_life_years,
         raw.availability,
@@ -324,7 +337,11 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         check_histogram(q, &weights, range, &mut checks);
     }
     checks.finish()?;
-    let plan = plan.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid"))?;
+    let mut plan = plan.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid"))?;
+    if choice.rotor {
+        // The rotor's sections are the solved mode's (superposed modes under it: not yet).
+        plan.modes = vec![mode];
+    }
     let structure = resolved(structure)?;
     let cases: Vec<LifetimeCase> = winds
         .into_iter()
@@ -363,6 +380,12 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating_range_m_per_s: range,
             time_step_s,
             memory_budget_bytes: limits.memory_budget_bytes,
+            turbine: choice.rotor.then(|| TurbineOnTower {
+                turbine: nrel5mw::turbine().clone(),
+                blade_harmonics: BLADE_HARMONICS,
+                body: nrel5mw::rna_body(),
+            }),
+            aerodynamics_note: choice.default_declined,
         },
         discretisation: raw.discretisation.clone(),
     })

@@ -1,0 +1,325 @@
+//! The turbine on the tower (`aerodynamics: rotor`, issue 23): the tower's mode with the RNA as
+//! a rigid body and P-Δ ([`crate::model::rna`]), the rotor linearised with its controller at a
+//! load case's steady state and the wind its disk and blades see ([`crate::rotor`]), the top's
+//! response and the sections' stresses. Shared by `analytic` and `lifetime`.
+
+use serde::Serialize;
+
+use super::error::{Part, StudyError};
+use super::load::WindLoad;
+use super::sections::{
+    gaussian_pdf, section_document, tabulate, ExtremesDocument, SectionExtremes, SectionPlan,
+    SectionResult, SectionsOutcome, StressPsd, TopResult, PDF_POINTS, PDF_STD_RANGE,
+};
+use crate::fatigue::assess::SectionFatigue;
+use crate::fatigue::extremes::CrossingModel;
+use crate::fatigue::spectral::Moments;
+use crate::model::quadrature::QuadratureConfig;
+use crate::model::rna::{tower_with_rna, RnaBody, RnaMode, RnaTowerModes};
+use crate::model::sections::Section;
+use crate::model::spectra::Kaimal;
+use crate::model::structure::{StiffnessRoute, TowerModel};
+use crate::model::ModelError;
+use crate::rotor::response::{hub_response, output_psd, HubResponse, TowerMode};
+use crate::rotor::turbulence::RotorWind;
+use crate::rotor::{LinearTurbine, SteadyState, Turbine};
+use crate::study::documents::linspace;
+
+/// The relative tolerance of the spectral integrals with the rotor: the effective wind is read
+/// from a table good to ~1e-5, the model to far less.
+pub const ROTOR_RELATIVE_TOLERANCE: f64 = 1e-7;
+
+/// The turbine a tower carries: its rotor and controller, the blade harmonics kept, its RNA.
+#[derive(Debug, Clone)]
+pub struct TurbineOnTower {
+    pub turbine: Turbine,
+    /// The blade-passing harmonics of the effective wind (3P, 6P, …) kept.
+    pub blade_harmonics: usize,
+    /// The rotor-nacelle assembly on the tower top (in place of the tower's point mass).
+    pub body: RnaBody,
+}
+
+/// A tower with the turbine's RNA: its modes and the solved one.
+#[derive(Debug, Clone)]
+pub struct TowerWithRna {
+    pub params: crate::model::tower::TowerParams,
+    pub modes: RnaTowerModes,
+    /// The index of the solved mode in `modes.modes`.
+    pub mode: usize,
+}
+
+impl TowerWithRna {
+    pub fn solved(&self) -> &RnaMode {
+        &self.modes.modes[self.mode]
+    }
+}
+
+/// One load case of the turbine on the tower.
+#[derive(Debug, Clone)]
+pub struct TurbineCase {
+    pub linear: LinearTurbine,
+    pub wind: RotorWind,
+    pub kaimal: Kaimal,
+    pub mode: TowerMode,
+    pub response: HubResponse,
+    /// The static displacements (u₁ … uₙ, θ) under the steady thrust and the overhung weight.
+    pub static_response: Vec<f64>,
+}
+
+impl TurbineOnTower {
+    /// The tower's modes with the RNA and P-Δ, `mode` (1-based) solved; beam-fe stiffness only.
+    pub fn tower(&self, model: &TowerModel, mode: usize) -> Result<TowerWithRna, StudyError> {
+        if model.stiffness != StiffnessRoute::BeamFe {
+            return Err(StudyError::invalid(
+                Part::Structure,
+                "the RNA's rigid body needs the top's rotation: the beam-fe stiffness",
+            ));
+        }
+        let modes = tower_with_rna(
+            &model.params,
+            model.dofs,
+            model.elements.unwrap_or(2 * model.dofs),
+            &self.body,
+            true,
+        )?;
+        if mode == 0 || mode > modes.modes.len() {
+            return Err(ModelError::ModeOutOfRange {
+                requested: mode,
+                available: modes.modes.len(),
+            }
+            .into());
+        }
+        Ok(TowerWithRna {
+            params: model.params.clone(),
+            modes,
+            mode: mode - 1,
+        })
+    }
+
+    /// The load case `wind` on `tower`: the turbine linearised at its mean speed, the top's
+    /// response in the solved mode.
+    pub fn case(&self, tower: &TowerWithRna, wind: &WindLoad) -> Result<TurbineCase, StudyError> {
+        let v = wind.v_ref_m_per_s;
+        let linear = LinearTurbine::at(&self.turbine, v, 0.0)
+            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
+        let effective = RotorWind {
+            radius_m: self.turbine.rotor.tip_radius_m,
+            blades: self.turbine.rotor.blades,
+            rotor_speed_rad_per_s: linear.steady.rotor_speed_rad_per_s,
+            mean_wind_m_per_s: v,
+            coherence_length_m: wind.kaimal.length_scale_m,
+            harmonics: self.blade_harmonics,
+        };
+        let m = tower.solved();
+        let mode = TowerMode {
+            modal_mass_kg: m.modal_mass_kg,
+            modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
+            modal_damping_kg_per_s: m.modal_damping_kg_per_s,
+            participation: m.thrust_participation,
+            output: m.top(),
+            steady_modal_force_n: m.weight_modal_force_n,
+        };
+        let kaimal = wind.kaimal;
+        let config = QuadratureConfig {
+            relative_tolerance: ROTOR_RELATIVE_TOLERANCE,
+            ..QuadratureConfig::default()
+        };
+        let response = hub_response(&linear, &effective, |f| kaimal.psd_per_hz(f), &mode, config)?;
+        let static_response = tower.modes.static_response(linear.steady.loads.thrust_n)?;
+        Ok(TurbineCase {
+            linear,
+            wind: effective,
+            kaimal,
+            mode,
+            response,
+            static_response,
+        })
+    }
+}
+
+impl TurbineCase {
+    pub fn steady(&self) -> &SteadyState {
+        &self.linear.steady
+    }
+
+    /// The top displacement's one-sided PSD per rad/s at ω.
+    pub fn top_psd(&self, omega: f64) -> f64 {
+        let k = self.kaimal;
+        output_psd(
+            &self.linear,
+            &self.wind,
+            |f| k.psd_per_hz(f),
+            &self.mode,
+            omega,
+        )
+    }
+
+    /// The top's spectral moments λ₀, λ₁, λ₂, λ₄.
+    pub fn top_moments(&self) -> Moments {
+        let r = &self.response;
+        Moments {
+            l0: r.std_m * r.std_m,
+            l1: r.first_moment_m2_per_s,
+            l2: r.std_m_per_s * r.std_m_per_s,
+            l4: r.std_m_per_s2 * r.std_m_per_s2,
+        }
+    }
+
+    /// The sections of `plan` in the solved mode: the mean moment by statics of the static
+    /// response (thrust at the hub, overhung weight, P-Δ), the fluctuation the mode's moment
+    /// shape times its coordinate; spectral fatigue and Rice's extremes as the thesis' route.
+    /// Without `documents` (the lifetime's cases) the PDFs, PSDs and tables are left empty.
+    pub fn sections(
+        &self,
+        tower: &TowerWithRna,
+        plan: &SectionPlan,
+        documents: bool,
+    ) -> SectionsOutcome {
+        let top_phi = tower.solved().top();
+        let top = self.top_moments();
+        let omega = if documents {
+            self.psd_grid()
+        } else {
+            Vec::new()
+        };
+        let psd: Vec<f64> = omega.iter().map(|w| self.top_psd(*w)).collect();
+        let e = &plan.extremes;
+        let mut sections = Vec::with_capacity(plan.heights_m.len());
+        for z in &plan.heights_m {
+            let section = Section::of(&tower.params, *z);
+            // Stress per metre of top displacement in the mode.
+            let c = section.stress_mpa(tower.modes.modal_moment_n_m(tower.mode, *z)) / top_phi;
+            let m = Moments {
+                l0: c * c * top.l0,
+                l1: c * c * top.l1,
+                l2: c * c * top.l2,
+                l4: c * c * top.l4,
+            };
+            let mean = section.stress_mpa(tower.modes.moment_n_m(&self.static_response, *z));
+            let std = m.l0.sqrt();
+            let nu0 = if std > 0.0 {
+                m.zero_upcrossing_rate_hz()
+            } else {
+                0.0
+            };
+            let crossing = CrossingModel::Gaussian {
+                mean,
+                std,
+                nu0_hz: nu0,
+            };
+            let levels = if std > 0.0 && documents {
+                linspace(
+                    mean - PDF_STD_RANGE * std,
+                    mean + PDF_STD_RANGE * std,
+                    PDF_POINTS,
+                )
+            } else {
+                Vec::new()
+            };
+            let document = section_document(
+                &section,
+                mean,
+                std,
+                gaussian_pdf(mean, if documents { std } else { 0.0 }),
+                documents.then(|| StressPsd {
+                    psd_mpa2_s_per_rad: psd.iter().map(|p| c * c * p).collect(),
+                    omega_rad_per_s: omega.clone(),
+                }),
+                tabulate(&crossing, levels),
+                SectionFatigue::spectral(&m, &plan.fatigue, section.thickness_m, documents),
+                SectionExtremes {
+                    duration_s: e.duration_s,
+                    stress_max_mpa: if documents {
+                        crossing.max_distribution(e.duration_s, &e.quantiles)
+                    } else {
+                        crossing.max_distribution_without_mean(e.duration_s, &e.quantiles)
+                    },
+                },
+            );
+            sections.push(SectionResult { document, crossing });
+        }
+        let n = tower.modes.heights_m.len();
+        let (mean, std) = (self.static_response[n - 1], top.l0.sqrt());
+        let crossing = CrossingModel::Gaussian {
+            mean,
+            std,
+            nu0_hz: if top.l0 > 0.0 {
+                (top.l2 / top.l0).sqrt() / (2.0 * std::f64::consts::PI)
+            } else {
+                0.0
+            },
+        };
+        let pdf = gaussian_pdf(mean, std);
+        SectionsOutcome {
+            sections,
+            top: TopResult {
+                x_m: pdf.stress_mpa,
+                density: pdf.density,
+                extremes: ExtremesDocument {
+                    duration_s: e.duration_s,
+                    displacement_max_m: crossing.max_distribution(e.duration_s, &e.quantiles),
+                },
+                crossing,
+            },
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Log-spaced from a thirtieth of the mode's frequency to past 12P, dense at the resonance
+    /// and at each blade harmonic.
+    fn psd_grid(&self) -> Vec<f64> {
+        let w0 = self.mode.natural_frequency_rad_per_s();
+        let bp = self.wind.rotor_speed_rad_per_s * self.wind.blades as f64;
+        let lo = w0 / 30.0;
+        let hi = (4.0 * w0).max(1.2 * bp * self.wind.harmonics.max(1) as f64);
+        let n = 160;
+        let mut grid: Vec<f64> = (0..n)
+            .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+            .collect();
+        let z = (self.mode.modal_damping_kg_per_s / (2.0 * self.mode.modal_mass_kg * w0)
+            + self.response.aerodynamic_damping_ratio.max(0.0))
+        .max(1e-3);
+        grid.extend((-12..=12).map(|k| w0 * (1.0 + 0.5 * k as f64 * z)));
+        for h in 1..=self.wind.harmonics {
+            grid.extend((-4..=4).map(|k| h as f64 * bp * (1.0 + 0.01 * k as f64)));
+        }
+        grid.retain(|x| *x > 0.0 && *x <= hi);
+        grid.sort_by(f64::total_cmp);
+        grid.dedup();
+        grid
+    }
+}
+
+/// What a run with the turbine states about the tower it stands on.
+#[derive(Debug, Clone, Serialize)]
+pub struct RnaStructureSettings {
+    pub model: &'static str,
+    pub body: RnaBody,
+    pub geometric_stiffness: &'static str,
+    pub frequency_hz: f64,
+    /// The same mode with the RNA a point mass on the top DOF (the thesis' model).
+    pub point_mass_frequency_hz: f64,
+    /// The hub's motion along the shaft per unit top displacement in the mode.
+    pub thrust_participation: f64,
+    /// The top's rotation per metre of its displacement in the mode, rad/m.
+    pub top_rotation_rad_per_m: f64,
+    /// The overhung weight's share of the mean top displacement in the mode, m.
+    pub overhung_weight_mean_m: f64,
+}
+
+impl RnaStructureSettings {
+    pub fn of(tower: &TowerWithRna, body: &RnaBody, point_mass_frequency_hz: f64) -> Self {
+        let m = tower.solved();
+        let top = m.top();
+        Self {
+            model: "the tower's lumped DOFs and the top's rotation; the RNA a rigid body (mass, offset centre of mass, nodding inertia) in place of the point mass; the thrust along the shaft at the hub",
+            body: *body,
+            geometric_stiffness: "P-Δ of the weights: each segment under the tower and RNA above it, the RNA's weight above the top",
+            frequency_hz: m.frequency_hz,
+            point_mass_frequency_hz,
+            thrust_participation: m.thrust_participation / top,
+            top_rotation_rad_per_m: m.top_rotation_rad / top,
+            overhung_weight_mean_m: top * m.weight_modal_force_n / m.modal_stiffness_n_per_m,
+        }
+    }
+}
