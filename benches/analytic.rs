@@ -71,7 +71,7 @@ fn main() {
         for case in cases {
             for mode in 1..=3 {
                 let inputs = json!({
-                    "structure": {"tower": "nrel5mw-thesis", "mode": mode},
+                    "structure": {"tower": "nrel5mw-thesis", "mode": mode}, "aerodynamics": "thesis",
                     "load": {"wind": {"v_ref_m_per_s": case.v_ref_m_per_s, "turbulence_class": "B"}},
                 });
                 black_box(run_to_completion("analytic", &inputs, &Silent).unwrap());
@@ -79,10 +79,11 @@ fn main() {
         }
         process_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
-    // With the rotor (issue 23): one load case, and the 15 of mode 1; the coherence table is
-    // built once per process, here in a first call outside the timing (reported apart).
+    // The default on the NREL 5-MW tower, the rotor (issue 23): one load case, and the 15 of
+    // mode 1; the coherence table is built once per process, here in a first call outside the
+    // timing (reported apart). The rows above name the thesis' model.
     let rotor_case = |v: f64| {
-        json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1}, "aerodynamics": "rotor",
+        json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
                "load": {"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}}})
     };
     let t0 = Instant::now();
@@ -111,11 +112,11 @@ fn main() {
         median(solve_ms)
     );
     println!(
-        "| whole `analytic` process per case (modal analysis, PDFs, JSON document) | {:.1} ms |",
+        "| whole `analytic` process per case (`aerodynamics: thesis`; modal analysis, PDFs, JSON document) | {:.1} ms |",
         median(process_ms)
     );
     println!(
-        "| `analytic` with `aerodynamics: rotor`, one load case (20 m/s, mode 1; target < 5 ms) | {:.1} ms |",
+        "| `analytic` by default (the rotor), one load case (20 m/s, mode 1; target < 5 ms) | {:.1} ms |",
         median(one_ms)
     );
     println!(

@@ -1,8 +1,9 @@
 //! Fatigue benchmark: `cargo bench --bench fatigue` (issue 10's speed targets).
 //!
-//! 1. `lifetime` by the analytic route with its defaults — 3 modes, the base and every DOF below
-//!    the top (20 sections), narrow-band, Dirlik and Tovo–Benasciutti — over all 15 IEC class-B
-//!    cases (operating range widened to [2, 30] m/s so that every case is solved), on one core.
+//! 1. `lifetime` by the analytic route with its defaults — the rotor's solved mode (the thesis'
+//!    model beside it: 3 modes), the base and every DOF below the top (20 sections),
+//!    narrow-band, Dirlik and Tovo–Benasciutti — over all 15 IEC class-B cases (operating range
+//!    widened to [2, 30] m/s so that every case is solved), on one core.
 //! 2. Rainflow counting of a 10⁷-sample broad-band record on one core, against the PyPI
 //!    `rainflow` package on the same record in the same run (`bench/rainflow_baseline.py`,
 //!    skipped with a note when python3 or the package is missing).
@@ -42,39 +43,53 @@ fn main() {
         return;
     }
     let only_analytic = std::env::args().any(|a| a == "analytic");
-    // 1. Analytic lifetime, one core.
-    let inputs = lifetime("analytic");
-    let mut times = Vec::new();
-    let mut last = Value::Null;
-    one.install(|| {
-        for _ in 0..15 {
-            let t0 = Instant::now();
-            last = run_to_completion("lifetime", &inputs, &Silent).expect("lifetime");
-            times.push(t0.elapsed().as_secs_f64());
+    // 1. Analytic lifetime, one core: the default (the rotor on the NREL 5-MW tower: the solved
+    // mode's sections), then the thesis' model (3 modes superposed).
+    for (label, aerodynamics) in [
+        ("default: the rotor", None),
+        ("aerodynamics thesis", Some("thesis")),
+    ] {
+        let mut inputs = lifetime("analytic");
+        if let Some(a) = aerodynamics {
+            inputs["aerodynamics"] = json!(a);
         }
-    });
-    let sections = last["sections"].as_array().map_or(0, Vec::len);
-    let cases = last["load_cases"]
-        .as_array()
-        .map_or(0, |c| c.iter().filter(|c| c["operating"] == true).count());
-    let base = &last["sections"][0];
-    println!("lifetime, analytic route (defaults, operating range [2, 30] m/s), one core:");
-    println!(
-        "  {cases} load cases × 3 modes × {sections} sections × 3 spectral methods: median {:.1} ms of {} runs (min {:.1} ms)",
-        1e3 * median(times.clone()),
-        times.len(),
-        1e3 * times.iter().copied().fold(f64::INFINITY, f64::min)
-    );
-    println!(
-        "  base: lifetime damage Dirlik {:.3}, DEL(m 4, 10⁷) {:.2} MPa, 50-year stress {:.1} MPa",
-        base["lifetime_damage"]["dirlik"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        base["lifetime_del_mpa"]["dirlik"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        base["extreme_stress_mpa"].as_f64().unwrap_or(f64::NAN)
-    );
+        let mut times = Vec::new();
+        let mut last = Value::Null;
+        one.install(|| {
+            for _ in 0..15 {
+                let t0 = Instant::now();
+                last = run_to_completion("lifetime", &inputs, &Silent).expect("lifetime");
+                times.push(t0.elapsed().as_secs_f64());
+            }
+        });
+        let sections = last["sections"].as_array().map_or(0, Vec::len);
+        let modes = last["settings"]["sections"]["modes"]
+            .as_array()
+            .map_or(0, Vec::len);
+        let cases = last["load_cases"]
+            .as_array()
+            .map_or(0, |c| c.iter().filter(|c| c["operating"] == true).count());
+        let base = &last["sections"][0];
+        println!(
+            "lifetime, analytic route ({label}; defaults, operating range [2, 30] m/s), one core:"
+        );
+        println!(
+            "  {cases} load cases × {modes} mode(s) × {sections} sections × 3 spectral methods: median {:.1} ms of {} runs (min {:.1} ms)",
+            1e3 * median(times.clone()),
+            times.len(),
+            1e3 * times.iter().copied().fold(f64::INFINITY, f64::min)
+        );
+        println!(
+            "  base: lifetime damage Dirlik {:.3}, DEL(m 4, 10⁷) {:.2} MPa, 50-year stress {:.1} MPa",
+            base["lifetime_damage"]["dirlik"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+            base["lifetime_del_mpa"]["dirlik"]
+                .as_f64()
+                .unwrap_or(f64::NAN),
+            base["extreme_stress_mpa"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
 
     if only_analytic {
         return;
