@@ -11,6 +11,7 @@ use super::input::{
 };
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
+use crate::processes::input::RotorSupport;
 use crate::rotor::nrel5mw;
 use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings, RotorAerodynamics};
 use crate::study::load::Forcing;
@@ -85,7 +86,7 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let basis = raw.basis(&GAUSSIAN_LOADS, &mut checks);
     let grid = resolve_grid(&raw.options, &mut checks);
     let mut sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
-    let choice = raw.rotor(true, &mut checks);
+    let choice = raw.rotor(RotorSupport::Yes, &mut checks);
     if choice.rotor {
         // The rotor's sections are the solved mode's (superposed modes under it: not yet).
         if let Some(plan) = sections.as_mut() {

@@ -11,6 +11,7 @@ use super::input::{discretisation, resolve_plan, route_inputs, Checks, LoadRoute
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::model::structure::Structure;
 use crate::observe::Observer;
+use crate::processes::input::RotorSupport;
 use crate::study::load::{Forcing, Load};
 use crate::study::monte_carlo::{Estimators, MonteCarloOutcome, MonteCarloProblem};
 pub use crate::study::monte_carlo::{Integration, MAX_TOTAL_STEPS};
@@ -218,7 +219,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
-    raw.rotor(false, &mut checks);
+    raw.rotor(RotorSupport::No, &mut checks);
     let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);

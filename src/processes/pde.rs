@@ -13,8 +13,12 @@ use super::input::{
 };
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
+use crate::processes::analytic::BLADE_HARMONICS;
+use crate::processes::input::RotorSupport;
+use crate::rotor::nrel5mw;
 use crate::study::load::Forcing;
 use crate::study::pde::{PdeOutcome, PdeProblem, PdeStudy};
+use crate::study::turbine::TurbineOnTower;
 
 route_inputs! {
     /// Inputs of `pde` (its sections are the solved mode's linear image, with level-crossing
@@ -71,7 +75,7 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SAMPLED_LOADS, &mut checks);
-    raw.rotor(false, &mut checks);
+    let choice = raw.rotor(RotorSupport::ExplicitWithoutSections, &mut checks);
     let grid_in = d.grid.clone().unwrap_or_default();
     let grid = resolve_grid(&grid_in, &mut checks);
     let options = resolve_options(&raw.options, &mut checks);
@@ -102,6 +106,11 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
         options,
         transient,
         sections,
+        rotor: choice.rotor.then(|| TurbineOnTower {
+            turbine: nrel5mw::turbine().clone(),
+            blade_harmonics: BLADE_HARMONICS,
+            body: nrel5mw::rna_body(),
+        }),
     })
 }
 

@@ -14,6 +14,7 @@ use super::sections::pde::pde_sections;
 use super::sections::{
     ExtremesDocument, SectionDocument, SectionPlan, SectionsOutcome, SectionsSettings,
 };
+use super::turbine::{PdeRotorSettings, TurbineOnTower};
 use super::Needs;
 use crate::model::structure::{Structure, StructureSettings, TowerModel};
 use crate::observe::Observer;
@@ -45,6 +46,9 @@ pub struct PdeProblem {
     pub transient: Option<TransientSpec>,
     /// Sections of the solved mode (a tower).
     pub sections: Option<SectionPlan>,
+    /// The turbine on the tower (`aerodynamics: rotor`): the solved RNA mode with the rotor's
+    /// damping under its thrust's fitted AR(1) (no sections yet).
+    pub rotor: Option<TurbineOnTower>,
 }
 
 /// A PDE problem with its load on the grid, sized: ready to solve.
@@ -54,6 +58,7 @@ pub struct PdeStudy {
     warnings: Vec<String>,
     structure: StructureSettings,
     force: ForceSettings,
+    rotor: Option<PdeRotorSettings>,
 }
 
 /// Convergence of the stationary solve.
@@ -196,6 +201,10 @@ pub struct PdeSettings {
     pub oscillator_in_output_coordinate: OutputOscillator,
     pub solver: SolverSettings,
     pub warm_start: WarmStart,
+    /// `rotor` or `thesis`.
+    pub aerodynamics: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<PdeRotorSettings>,
 }
 
 /// The outcome of a PDE problem.
@@ -252,6 +261,13 @@ fn density_document(axis: &Axis, probabilities: &[f64]) -> Vec<f64> {
     probabilities.iter().map(|p| p.max(0.0) / h).collect()
 }
 
+/// The force axis's default cells under the rotor's AR(1) of coefficient `phi`: ±5σ_F in
+/// cells of about five innovations (σ_Z = σ_F √(1 − φ²)), odd, 41 to 161.
+pub fn rotor_force_cells(phi: f64) -> usize {
+    let cells = (2.0 / (1.0 - phi * phi).max(1e-12).sqrt()).ceil() as usize;
+    (cells | 1).clamp(41, 161)
+}
+
 impl PdeProblem {
     /// Memory of the grid from its cell counts alone (before anything is analysed).
     pub fn rough_needs(&self) -> Needs {
@@ -266,7 +282,44 @@ impl PdeProblem {
     /// Sizes the problem against `memory_budget_bytes` from its cell counts first, then puts
     /// the load's law on its axis (a grid that leaves out too much of it is refused here) and
     /// sizes the plan: nothing is queued that would not fit.
-    pub fn prepare(self, memory_budget_bytes: u64) -> Result<PdeStudy, StudyError> {
+    pub fn prepare(mut self, memory_budget_bytes: u64) -> Result<PdeStudy, StudyError> {
+        // The turbine: its case becomes the PDE's oscillator and AR(1) force.
+        let mut rotor = None;
+        if let Some(t) = self.rotor.take() {
+            let (Structure::Tower { model, mode }, Some(wind)) =
+                (&self.structure, self.load.wind())
+            else {
+                return Err(StudyError::invalid(
+                    Part::Load,
+                    "the rotor needs a tower and a wind load",
+                ));
+            };
+            let point = self.structure.modal()?;
+            let point_hz =
+                point.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI);
+            let tower = t.tower(model, *mode)?;
+            let case = t.case(&tower, wind)?;
+            let eq = case.pde_equivalent(&tower, self.time_step_s)?;
+            let settings = StructureSettings::Tower {
+                tower: model.clone(),
+                mode: *mode,
+                frequency_hz: tower.solved().frequency_hz,
+            };
+            rotor = Some((settings, case.pde_settings(&tower, &t, point_hz)));
+            // The rotor's thrust is slower than the hub point's (the disk keeps the low
+            // frequencies: φ ≈ 0.999 at Δt 0.05 s against the thesis' 0.997): the force axis's
+            // default cells from φ, a cell about five innovations wide, where the AR(1)
+            // default's 41 cells let 6–10 m/s reach the frame.
+            if self.grid.force.cells.is_none() {
+                self.grid.force.cells = Some(rotor_force_cells(eq.ar1.phi));
+            }
+            self.structure = Structure::Sdof(eq.oscillator);
+            self.load = Load::Ar1 {
+                mean_n: eq.mean_force_n,
+                phi: eq.ar1.phi,
+                noise_std_n: eq.ar1.noise_std,
+            };
+        }
         let rough = self.rough_needs();
         if rough.memory_bytes > u128::from(memory_budget_bytes) {
             return Err(over_budget(
@@ -341,12 +394,17 @@ impl PdeProblem {
             (Some(p), Structure::Tower { model, mode }) => Some((p, model.clone(), *mode)),
             _ => None,
         };
+        let (structure, rotor) = match rotor {
+            Some((s, r)) => (s, Some(r)),
+            None => (system.settings, None),
+        };
         Ok(PdeStudy {
             plan,
             sections,
             warnings: system.warnings,
-            structure: system.settings,
+            structure,
             force: force_settings,
+            rotor,
         })
     }
 }
@@ -641,6 +699,12 @@ impl PdeStudy {
         PdeSettings {
             sections: self.sections.as_ref().map(|s| s.0.settings()),
             structure: self.structure.clone(),
+            aerodynamics: if self.rotor.is_some() {
+                "rotor"
+            } else {
+                "thesis"
+            },
+            rotor: self.rotor.clone(),
             scheme: problem.scheme,
             time_step_s: problem.time_step_s,
             force: self.force.clone(),

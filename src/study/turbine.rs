@@ -14,6 +14,10 @@ use super::sections::{
 use crate::fatigue::assess::SectionFatigue;
 use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::spectral::Moments;
+use std::f64::consts::PI;
+
+use crate::model::ar1::{fit_to_spectrum, Ar1, SpectralFitConfig};
+use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
 use crate::model::rna::{tower_with_rna, RnaBody, RnaMode, RnaTowerModes};
 use crate::model::sections::Section;
@@ -287,6 +291,106 @@ impl TurbineCase {
         grid.sort_by(f64::total_cmp);
         grid.dedup();
         grid
+    }
+}
+
+/// A turbine case as the PDE solves it: the solved mode in the top's coordinate with the
+/// rotor's aerodynamic damping at its frequency, forced by the thrust on a still tower as an
+/// AR(1) fitted to that thrust's spectrum (|T_u|² times the disk-averaged and rotationally
+/// sampled wind): its σ is the fit's, its contribution the density's shape.
+#[derive(Debug, Clone)]
+pub struct PdeEquivalent {
+    pub oscillator: Oscillator,
+    /// The top-coordinate force's mean: the steady thrust's and the overhung weight's, N.
+    pub mean_force_n: f64,
+    pub ar1: Ar1,
+    /// The aerodynamic damping added to the mode, kg/s (modal).
+    pub aerodynamic_damping_kg_per_s: f64,
+    /// The top-coordinate force's standard deviation, N.
+    pub force_std_n: f64,
+}
+
+/// What the PDE states of its turbine.
+#[derive(Debug, Clone, Serialize)]
+pub struct PdeRotorSettings {
+    pub rotor: &'static str,
+    pub wind_m_per_s: f64,
+    pub rotor_speed_rpm: f64,
+    pub pitch_deg: f64,
+    pub region: &'static str,
+    pub thrust_n: f64,
+    pub aerodynamic_damping_ratio: f64,
+    pub blade_harmonics: usize,
+    pub structure: RnaStructureSettings,
+    pub model: &'static str,
+}
+
+impl TurbineCase {
+    /// The PDE's equivalent of this case at the sampling step `time_step_s`.
+    pub fn pde_equivalent(
+        &self,
+        tower: &TowerWithRna,
+        time_step_s: f64,
+    ) -> Result<PdeEquivalent, StudyError> {
+        let m = tower.solved();
+        let top = m.top();
+        let scale = top * top;
+        let wn = self.mode.natural_frequency_rad_per_s();
+        let aero = self.linear.aerodynamic_damping_n_s_per_m(wn).max(0.0)
+            * m.thrust_participation
+            * m.thrust_participation;
+        let oscillator = Oscillator {
+            mass_kg: m.modal_mass_kg / scale,
+            stiffness_n_per_m: m.modal_stiffness_n_per_m / scale,
+            damping_kg_per_s: (m.modal_damping_kg_per_s + aero) / scale,
+        };
+        let gain = m.thrust_participation / top;
+        let mean_force_n =
+            (m.thrust_participation * self.steady().loads.thrust_n + m.weight_modal_force_n) / top;
+        let k = self.kaimal;
+        let force_std_n = gain.abs() * self.response.thrust_std_n;
+        let fit = fit_to_spectrum(
+            |w| {
+                gain * gain
+                    * self.linear.thrust_per_wind(w).norm_sqr()
+                    * self
+                        .wind
+                        .spectrum_per_hz(|f| k.psd_per_hz(f), w / (2.0 * PI))
+                    / (2.0 * PI)
+            },
+            force_std_n * force_std_n,
+            time_step_s,
+            SpectralFitConfig::default(),
+        )?;
+        Ok(PdeEquivalent {
+            oscillator,
+            mean_force_n,
+            ar1: fit.process,
+            aerodynamic_damping_kg_per_s: aero,
+            force_std_n,
+        })
+    }
+
+    /// The PDE's settings of this case.
+    pub fn pde_settings(
+        &self,
+        tower: &TowerWithRna,
+        turbine: &TurbineOnTower,
+        point_mass_frequency_hz: f64,
+    ) -> PdeRotorSettings {
+        let s = self.steady();
+        PdeRotorSettings {
+            rotor: "nrel5mw",
+            wind_m_per_s: s.wind_m_per_s,
+            rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / PI,
+            pitch_deg: s.pitch_rad.to_degrees(),
+            region: s.region.name(),
+            thrust_n: s.loads.thrust_n,
+            aerodynamic_damping_ratio: self.response.aerodynamic_damping_ratio,
+            blade_harmonics: turbine.blade_harmonics,
+            structure: RnaStructureSettings::of(tower, &turbine.body, point_mass_frequency_hz),
+            model: "the RNA mode in the top's coordinate with the rotor's aerodynamic damping Re T_u(iω_n) at its frequency, forced by the thrust on a still tower as an AR(1) least-squares fitted to |T_u|² S_eff (disk-averaged, rotationally sampled Kaimal wind): the PDE's σ is the AR(1)'s, its contribution the density's shape",
+        }
     }
 }
 

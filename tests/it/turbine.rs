@@ -524,7 +524,7 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
         ),
         (
             "pde",
-            json!({"structure": tower, "load": wind, "aerodynamics": "rotor"}),
+            json!({"structure": tower, "load": wind, "aerodynamics": "rotor", "sections": {"heights_m": [0]}}),
             "/inputs/aerodynamics",
         ),
         (
@@ -917,4 +917,49 @@ fn lifetime_runs_the_rotor_by_default() {
         Err(other) => panic!("{other:?}"),
         Ok(_) => panic!("accepted"),
     }
+}
+
+/// `pde` with `"aerodynamics": "rotor"` (by name; its default stays the thesis' model): the RNA
+/// mode in the top's coordinate with the rotor's damping, under an AR(1) fitted to the thrust
+/// on a still tower. Its mean is analytic's (the same steady thrust, weight and mode), its σ its
+/// own exact discrete-time reference's (the AR(1) fit's, above analytic's: the fit keeps the
+/// variance but not the disk's roll-off at the tower's frequency), its density Gaussian.
+#[test]
+fn pde_runs_the_rotor_by_name() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "rotor",
+        "load": {"wind": {"v_ref_m_per_s": 18}},
+        "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}}});
+    let pde = run_to_completion("pde", &inputs, &Silent).unwrap();
+    let analytic = run_to_completion(
+        "analytic",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 18}}}),
+        &Silent,
+    )
+    .unwrap();
+    let g = |d: &serde_json::Value, p: &str| d.pointer(p).unwrap().as_f64().unwrap();
+    assert_eq!(pde["settings"]["aerodynamics"], "rotor");
+    assert_eq!(pde["settings"]["force"]["kind"], "ar1");
+    assert!((g(&pde, "/displacement/mean_m") - g(&analytic, "/displacement/mean_m")).abs() < 1e-6);
+    let (std, exact) = (g(&pde, "/displacement/std_m"), g(&pde, "/analytic/std_m"));
+    assert!((std / exact - 1.0).abs() < 0.01, "{std} against {exact}");
+    let a = g(&analytic, "/displacement/std_m");
+    assert!(std > a && std < 2.0 * a, "{std} against analytic's {a}");
+    let r = &pde["settings"]["rotor"];
+    assert!(
+        (g(r, "/aerodynamic_damping_ratio")
+            - g(&analytic, "/settings/rotor/aerodynamic_damping_ratio"))
+        .abs()
+            < 1e-12
+    );
+    assert!((g(&pde, "/settings/structure/frequency_hz") - 0.3160).abs() < 5e-5);
+    // The default stays the thesis' model on this route.
+    let mut default = inputs.clone();
+    default.as_object_mut().unwrap().remove("aerodynamics");
+    let thesis = stochtower::processes::find("pde").unwrap();
+    assert!(thesis.prepare(&default, &Default::default()).is_ok());
+    let d = run_to_completion("pde", &default, &Silent).unwrap();
+    assert_eq!(d["settings"]["aerodynamics"], "thesis");
 }

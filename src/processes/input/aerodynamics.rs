@@ -32,6 +32,18 @@ pub enum AerodynamicsInput {
     Thesis,
 }
 
+/// Where a route stands with the rotor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RotorSupport {
+    /// Not yet: `rotor` refused, the thesis' model the default.
+    No,
+    /// The rotor and its sections (of the solved mode).
+    Yes,
+    /// The rotor without sections yet, when asked for by name (the thesis' model stays the
+    /// default: `pde`, whose rotor cases at low wind take tens of seconds).
+    ExplicitWithoutSections,
+}
+
 /// What runs: the rotor, or the thesis' model with, where the rotor was the default but could
 /// not run, the reason (the results' warnings say it).
 #[derive(Debug, Clone, PartialEq)]
@@ -51,14 +63,14 @@ fn rotor_obstacles(
     stiffness: Option<StiffnessRoute>,
     load: &LoadInput,
     sections_asked: bool,
-    route_has_rotor: bool,
+    support: RotorSupport,
 ) -> Vec<(&'static str, String)> {
     let p = "/inputs/aerodynamics";
     let mut out = Vec::new();
-    if !route_has_rotor {
+    if support == RotorSupport::No {
         out.push((
             p,
-            "`rotor` runs on `analytic` so far (Rotor II reaches the other routes next): use `thesis`"
+            "`rotor` runs on `analytic` and `pde` so far (Rotor II reaches the other routes next): use `thesis`"
                 .to_string(),
         ));
         return out;
@@ -109,6 +121,12 @@ fn rotor_obstacles(
             ),
         )),
     }
+    if sections_asked && support == RotorSupport::ExplicitWithoutSections {
+        out.push((
+            p,
+            "sections, fatigue and extremes under the rotor run on `analytic` so far: use `thesis` here for them".to_string(),
+        ));
+    }
     if sections_asked {
         let mode = structure.mode.unwrap_or(1);
         if structure
@@ -125,7 +143,7 @@ fn rotor_obstacles(
     out
 }
 
-/// Whether the rotor runs. `"rotor"` given: it must be able to (`route_has_rotor`, the NREL
+/// Whether the rotor runs. `"rotor"` given: it must be able to (the route's `support`, the NREL
 /// 5-MW tower preset on the beam-fe stiffness, a `wind` load with Kaimal turbulence and without
 /// the thesis model's `thrust` coefficients, sections of the solved mode alone), each
 /// refusal at its field. Nothing given: the rotor is the default where the structure has one
@@ -137,7 +155,7 @@ pub fn resolve_aerodynamics(
     stiffness: Option<StiffnessRoute>,
     load: &LoadInput,
     sections_asked: bool,
-    route_has_rotor: bool,
+    support: RotorSupport,
     checks: &mut Checks,
 ) -> AerodynamicsChoice {
     let thesis = AerodynamicsChoice {
@@ -147,8 +165,7 @@ pub fn resolve_aerodynamics(
     match given {
         Some(AerodynamicsInput::Thesis) => thesis,
         Some(AerodynamicsInput::Rotor) => {
-            let obstacles =
-                rotor_obstacles(structure, stiffness, load, sections_asked, route_has_rotor);
+            let obstacles = rotor_obstacles(structure, stiffness, load, sections_asked, support);
             let rotor = obstacles.is_empty();
             for (pointer, message) in obstacles {
                 checks.error(pointer, message);
@@ -165,11 +182,13 @@ pub fn resolve_aerodynamics(
             let thesis_wind = matches!(load, LoadInput::Wind(w)
                 if w.thrust.is_none()
                     && w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal));
-            if !structure_has_rotor(structure) || !thesis_wind {
+            if !structure_has_rotor(structure)
+                || !thesis_wind
+                || support == RotorSupport::ExplicitWithoutSections
+            {
                 return thesis;
             }
-            let obstacles =
-                rotor_obstacles(structure, stiffness, load, sections_asked, route_has_rotor);
+            let obstacles = rotor_obstacles(structure, stiffness, load, sections_asked, support);
             if obstacles.is_empty() {
                 return AerodynamicsChoice {
                     rotor: true,

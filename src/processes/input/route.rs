@@ -42,13 +42,12 @@ macro_rules! route_inputs {
                 )
             }
 
-            /// Whether the rotor runs (see [`resolve_aerodynamics`]); `route_has_rotor` is
-            /// false where the route has no rotor yet.
+            /// Whether the rotor runs (see [`resolve_aerodynamics`]) with the route's `support`.
             ///
             /// [`resolve_aerodynamics`]: $crate::processes::input::aerodynamics::resolve_aerodynamics
             pub fn rotor(
                 &self,
-                route_has_rotor: bool,
+                support: $crate::processes::input::aerodynamics::RotorSupport,
                 checks: &mut $crate::processes::input::validate::Checks,
             ) -> $crate::processes::input::aerodynamics::AerodynamicsChoice {
                 $crate::processes::input::aerodynamics::resolve_aerodynamics(
@@ -57,7 +56,7 @@ macro_rules! route_inputs {
                     self.discretisation.structural().stiffness,
                     &self.load,
                     self.sections.is_some() || self.fatigue.is_some() || self.extremes.is_some(),
-                    route_has_rotor,
+                    support,
                     checks,
                 )
             }

@@ -247,6 +247,7 @@ fn case_route(
                 options,
                 transient: None,
                 sections: Some(plan.clone()),
+                rotor: None,
             };
             let study = problem.prepare(limits.memory_budget_bytes).map_err(study)?;
             CaseRoute::Pde(Box::new(study))
