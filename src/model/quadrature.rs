@@ -219,3 +219,140 @@ pub fn integrate(
         evaluations += 30;
     }
 }
+
+/// One rule on [a, b] for N integrands at once: the values and error estimates of each.
+fn gauss_kronrod_many<const N: usize>(
+    f: &impl Fn(f64) -> [f64; N],
+    a: f64,
+    b: f64,
+) -> ([f64; N], [f64; N]) {
+    let centre = 0.5 * (a + b);
+    let half = 0.5 * (b - a);
+    let fc = f(centre);
+    let mut kronrod = fc.map(|v| WGK[7] * v);
+    let mut gauss = fc.map(|v| WG[3] * v);
+    for j in 0..7 {
+        let dx = half * XGK[j];
+        let (lo, hi) = (f(centre - dx), f(centre + dx));
+        for i in 0..N {
+            let sum = lo[i] + hi[i];
+            kronrod[i] += WGK[j] * sum;
+            if j % 2 == 1 {
+                gauss[i] += WG[j / 2] * sum;
+            }
+        }
+    }
+    let mut error = [0.0; N];
+    for i in 0..N {
+        error[i] = ((kronrod[i] - gauss[i]) * half).abs();
+        kronrod[i] *= half;
+    }
+    (kronrod, error)
+}
+
+/// [`integrate`] for N integrands that share their nodes (an expensive common factor, e.g. a
+/// spectrum): one subdivision serves all, bisecting the interval whose error is the largest
+/// share of its integrand's tolerance, until every integral meets its own. Each integral is
+/// as accurate as `integrate` would make it alone; the integrand is evaluated once per node.
+pub fn integrate_many<const N: usize>(
+    f: impl Fn(f64) -> [f64; N],
+    breakpoints: &[f64],
+    upper: Upper,
+    config: QuadratureConfig,
+) -> Result<[Integral; N], ModelError> {
+    let last = *breakpoints
+        .last()
+        .ok_or_else(|| ModelError::InvalidParameter("no integration range".into()))?;
+    let tail_f = |t: f64| {
+        let s = 1.0 - t;
+        f(last + t / s).map(|v| v / (s * s))
+    };
+    struct Many<const N: usize> {
+        a: f64,
+        b: f64,
+        value: [f64; N],
+        error: [f64; N],
+        tail: bool,
+    }
+    let eval = |a: f64, b: f64, tail: bool| {
+        let (value, error) = if tail {
+            gauss_kronrod_many(&tail_f, a, b)
+        } else {
+            gauss_kronrod_many(&f, a, b)
+        };
+        Many {
+            a,
+            b,
+            value,
+            error,
+            tail,
+        }
+    };
+    let mut pieces = Vec::new();
+    for w in breakpoints.windows(2) {
+        if w[1] > w[0] {
+            pieces.push(eval(w[0], w[1], false));
+        }
+    }
+    if upper == Upper::Infinity {
+        pieces.push(eval(0.0, 1.0, true));
+    }
+    let mut evaluations = 15 * pieces.len();
+    loop {
+        let mut value = [0.0; N];
+        let mut error = [0.0; N];
+        for p in &pieces {
+            for i in 0..N {
+                value[i] += p.value[i];
+                error[i] += p.error[i];
+            }
+        }
+        let target: [f64; N] = std::array::from_fn(|i| {
+            config
+                .absolute_tolerance
+                .max(config.relative_tolerance * value[i].abs())
+        });
+        let done = (0..N).all(|i| error[i] <= target[i] || !error[i].is_finite());
+        if done {
+            if value.iter().any(|v| !v.is_finite()) {
+                return Err(ModelError::NoConvergence {
+                    iterations: pieces.len(),
+                    residual: error.iter().fold(0.0, |m: f64, e| m.max(*e)),
+                });
+            }
+            return Ok(std::array::from_fn(|i| Integral {
+                value: value[i],
+                error_estimate: error[i],
+                evaluations,
+            }));
+        }
+        if pieces.len() >= config.max_intervals {
+            return Err(ModelError::NoConvergence {
+                iterations: pieces.len(),
+                residual: error.iter().fold(0.0, |m: f64, e| m.max(*e)),
+            });
+        }
+        // The piece with the largest error relative to its integrand's tolerance, among the
+        // integrals not yet converged.
+        let share = |p: &Many<N>| {
+            (0..N)
+                .filter(|i| error[*i] > target[*i])
+                .map(|i| {
+                    if target[i] > 0.0 {
+                        p.error[i] / target[i]
+                    } else {
+                        p.error[i]
+                    }
+                })
+                .fold(0.0, f64::max)
+        };
+        let worst = (0..pieces.len())
+            .max_by(|&x, &y| share(&pieces[x]).total_cmp(&share(&pieces[y])))
+            .expect("non-empty");
+        let p = pieces.swap_remove(worst);
+        let mid = 0.5 * (p.a + p.b);
+        pieces.push(eval(p.a, mid, p.tail));
+        pieces.push(eval(mid, p.b, p.tail));
+        evaluations += 30;
+    }
+}

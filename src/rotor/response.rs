@@ -11,15 +11,13 @@
 //! with the steady thrust along the shaft and F_g the other steady modal force (the RNA's
 //! overhung weight).
 
-use std::cell::RefCell;
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use realfft::num_complex::Complex64;
 
 use super::linear::LinearTurbine;
 use super::turbulence::RotorWind;
-use crate::model::quadrature::{integrate, QuadratureConfig, Upper};
+use crate::model::quadrature::{integrate_many, QuadratureConfig, Upper};
 use crate::model::ModelError;
 
 /// A tower mode as the rotor sees it.
@@ -59,7 +57,7 @@ pub struct HubResponse {
     /// The same with speed and pitch held (∂T/∂V alone).
     pub frozen_aerodynamic_damping_ratio: f64,
     pub relative_error_estimate: f64,
-    /// Integrand evaluations of the four integrals together.
+    /// Integrand evaluations (the five integrals share them).
     pub evaluations: usize,
 }
 
@@ -113,31 +111,25 @@ pub fn hub_response(
     points.retain(|p| p.is_finite() && *p >= 0.0);
     points.sort_by(f64::total_cmp);
     points.dedup();
-    // Per rad/s: S(ω) = S_hz(ω/2π)/2π. The four integrals share most of their nodes (the same
-    // breakpoints, the same rule): each ω's spectrum and transfers are computed once.
-    let memo = RefCell::new(HashMap::<u64, (f64, f64)>::new());
-    let at = |w: f64| {
-        if let Some(v) = memo.borrow().get(&w.to_bits()) {
-            return *v;
-        }
-        let spectrum = wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI)) / (2.0 * PI);
-        let v = (
-            hub_transfer_squared(lin, mode, w) * spectrum,
-            lin.thrust_per_wind(w).norm_sqr() * spectrum,
-        );
-        memo.borrow_mut().insert(w.to_bits(), v);
-        v
-    };
-    let moment = |power: i32| {
-        integrate(
-            |w| w.powi(power) * at(w).0,
-            &points,
-            Upper::Infinity,
-            config,
-        )
-    };
-    let (m0, m1, m2, m4) = (moment(0)?, moment(1)?, moment(2)?, moment(4)?);
-    let thrust = integrate(|w| at(w).1, &points, Upper::Infinity, config)?;
+    // Per rad/s: S(ω) = S_hz(ω/2π)/2π. The five integrals share their nodes: each ω's
+    // spectrum and transfers are computed once, one subdivision serves all.
+    let [m0, m1, m2, m4, thrust] = integrate_many(
+        |w| {
+            let spectrum = wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI)) / (2.0 * PI);
+            let x = hub_transfer_squared(lin, mode, w) * spectrum;
+            let w2 = w * w;
+            [
+                x,
+                w * x,
+                w2 * x,
+                w2 * w2 * x,
+                lin.thrust_per_wind(w).norm_sqr() * spectrum,
+            ]
+        },
+        &points,
+        Upper::Infinity,
+        config,
+    )?;
     let rel = |i: &crate::model::quadrature::Integral| {
         if i.value > 0.0 {
             i.error_estimate / i.value
@@ -161,10 +153,6 @@ pub fn hub_response(
             .max(rel(&m2))
             .max(rel(&m4))
             .max(rel(&thrust)),
-        evaluations: m0.evaluations
-            + m1.evaluations
-            + m2.evaluations
-            + m4.evaluations
-            + thrust.evaluations,
+        evaluations: m0.evaluations,
     })
 }

@@ -561,3 +561,51 @@ fn tower_drag_golden_mode_1_load_case_2() {
     assert!((dens.iter().sum::<f64>() * width - mass).abs() < 1e-12);
     assert!(mass > 0.999_999);
 }
+
+/// `integrate_many` meets each integral's tolerance on closed forms, on finite breakpoints and
+/// the mapped tail: ∫₀^∞ e^{−x} = 1, ∫₀^∞ x³ e^{−x} = 6, ∫₀^∞ dx/(1 + x²) = π/2 and a resonance
+/// ∫₀^∞ dx/((1 − x²)² + (0.02x)²) = π/(2·0.02) (as a ζ = 1 % mode's), and with one evaluation
+/// per node serves them with fewer evaluations than four separate integrations.
+#[test]
+fn integrate_many_meets_every_integrals_tolerance() {
+    use stochtower::model::quadrature::{integrate, integrate_many, QuadratureConfig, Upper};
+    let config = QuadratureConfig {
+        relative_tolerance: 1e-9,
+        ..QuadratureConfig::default()
+    };
+    let points = [0.0, 0.97, 0.99, 1.0, 1.01, 1.03, 2.0];
+    let fs = |x: f64| {
+        [
+            (-x).exp(),
+            x.powi(3) * (-x).exp(),
+            1.0 / (1.0 + x * x),
+            1.0 / ((1.0 - x * x).powi(2) + (0.02 * x).powi(2)),
+        ]
+    };
+    let exact = [
+        1.0,
+        6.0,
+        std::f64::consts::FRAC_PI_2,
+        std::f64::consts::PI / 0.04,
+    ];
+    let many = integrate_many(fs, &points, Upper::Infinity, config).unwrap();
+    let mut separate = 0;
+    for i in 0..4 {
+        let rel = (many[i].value / exact[i] - 1.0).abs();
+        assert!(
+            rel < 1e-8,
+            "integral {i}: {} against {}",
+            many[i].value,
+            exact[i]
+        );
+        assert!(many[i].error_estimate <= 1e-9 * many[i].value.abs());
+        let one = integrate(|x| fs(x)[i], &points, Upper::Infinity, config).unwrap();
+        assert!((one.value / exact[i] - 1.0).abs() < 1e-8);
+        separate += one.evaluations;
+    }
+    assert!(
+        many[0].evaluations < separate,
+        "{} against {separate}",
+        many[0].evaluations
+    );
+}
