@@ -69,6 +69,13 @@ fn main() {
         let cases = last["load_cases"]
             .as_array()
             .map_or(0, |c| c.iter().filter(|c| c["operating"] == true).count());
+        // What a service user gets: the cases on the pool's threads (both cores here).
+        let mut both = Vec::new();
+        for _ in 0..15 {
+            let t0 = Instant::now();
+            black_box(run_to_completion("lifetime", &inputs, &Silent).expect("lifetime"));
+            both.push(t0.elapsed().as_secs_f64());
+        }
         let base = &last["sections"][0];
         println!(
             "lifetime, analytic route ({label}; defaults, operating range [2, 30] m/s), one core:"
@@ -88,6 +95,11 @@ fn main() {
                 .as_f64()
                 .unwrap_or(f64::NAN),
             base["extreme_stress_mpa"].as_f64().unwrap_or(f64::NAN)
+        );
+        println!(
+            "  the same on {} threads: median {:.1} ms",
+            rayon::current_num_threads(),
+            1e3 * median(both)
         );
     }
 
