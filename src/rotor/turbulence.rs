@@ -180,6 +180,10 @@ struct CoherenceTable {
     /// `g[m][i]`: C_m(β_i)·(1 + β_i)², smooth and of order one across the range (C_k falls as
     /// 2/β² at large β).
     g: Vec<Vec<f64>>,
+    /// The β range whose four Catmull–Rom neighbours lie in the table (computed once: two
+    /// `powf` a lookup were a fifth of its cost).
+    lo: f64,
+    hi: f64,
 }
 
 const TABLE_BETA_MIN: f64 = 1e-3;
@@ -201,7 +205,11 @@ fn coherence_table() -> &'static CoherenceTable {
                     .collect()
             })
             .collect();
-        CoherenceTable { g }
+        CoherenceTable {
+            g,
+            lo: TABLE_BETA_MIN * 10f64.powf(1.0 / TABLE_PER_DECADE as f64),
+            hi: TABLE_BETA_MAX / 10f64.powf(2.0 / TABLE_PER_DECADE as f64),
+        }
     })
 }
 
@@ -217,12 +225,11 @@ pub fn disk_coherence_interpolated(harmonic: usize, decay_per_m: f64, radius_m: 
     if harmonic > MAX_HARMONIC {
         return 0.0;
     }
-    if !(beta > TABLE_BETA_MIN * 10f64.powf(1.0 / TABLE_PER_DECADE as f64)
-        && beta < TABLE_BETA_MAX / 10f64.powf(2.0 / TABLE_PER_DECADE as f64))
-    {
+    let table = coherence_table();
+    if !(beta > table.lo && beta < table.hi) {
         return disk_coherence(harmonic, decay_per_m, radius_m);
     }
-    let g = &coherence_table().g[harmonic];
+    let g = &table.g[harmonic];
     let x = (beta / TABLE_BETA_MIN).log10() * TABLE_PER_DECADE as f64;
     let i = x.floor() as usize;
     let t = x - i as f64;
