@@ -15,7 +15,7 @@ use super::monte_carlo::MonteCarloProblem;
 use super::pde::PdeStudy;
 use super::sections::analytic::analytic_sections;
 use super::sections::{SectionPlan, SectionsOutcome, SectionsSettings};
-use super::turbine::{TowerWithRna, TurbineOnTower};
+use super::turbine::{TowerWithRna, TurbineOnTower, LIFETIME_RELATIVE_TOLERANCE};
 use crate::fatigue::assess::{MethodValues, HOURS_PER_YEAR};
 use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::lifetime::{lifetime_damage, lifetime_del, mixture_pdf, return_level};
@@ -226,7 +226,7 @@ impl LifetimeProblem {
                     unreachable!("a tower with the RNA comes with the turbine")
                 };
                 let mut o = turbine
-                    .case(tower, &case.wind)?
+                    .case_to(tower, &case.wind, LIFETIME_RELATIVE_TOLERANCE)?
                     .sections(tower, &self.plan, false);
                 let v_ref = case.wind.v_ref_m_per_s;
                 o.warnings = o

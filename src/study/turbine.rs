@@ -33,6 +33,10 @@ use crate::study::documents::linspace;
 /// from a table good to ~1e-5, the model to far less.
 pub const ROTOR_RELATIVE_TOLERANCE: f64 = 1e-7;
 
+/// The relative tolerance of a lifetime case's integrals: its damage (σ⁴ for m = 4) then moves
+/// by about 4e-6, far inside what a climate's bins decide.
+pub const LIFETIME_RELATIVE_TOLERANCE: f64 = 1e-6;
+
 /// The turbine a tower carries: its rotor and controller, the blade harmonics kept, its RNA.
 #[derive(Debug, Clone)]
 pub struct TurbineOnTower {
@@ -101,8 +105,18 @@ impl TurbineOnTower {
     }
 
     /// The load case `wind` on `tower`: the turbine linearised at its mean speed, the top's
-    /// response in the solved mode.
+    /// response in the solved mode, its integrals to [`ROTOR_RELATIVE_TOLERANCE`].
     pub fn case(&self, tower: &TowerWithRna, wind: &WindLoad) -> Result<TurbineCase, StudyError> {
+        self.case_to(tower, wind, ROTOR_RELATIVE_TOLERANCE)
+    }
+
+    /// [`Self::case`] with its integrals to `relative_tolerance`.
+    pub fn case_to(
+        &self,
+        tower: &TowerWithRna,
+        wind: &WindLoad,
+        relative_tolerance: f64,
+    ) -> Result<TurbineCase, StudyError> {
         let v = wind.v_ref_m_per_s;
         let linear = LinearTurbine::at(&self.turbine, v, 0.0)
             .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
@@ -125,7 +139,7 @@ impl TurbineOnTower {
         };
         let kaimal = wind.kaimal;
         let config = QuadratureConfig {
-            relative_tolerance: ROTOR_RELATIVE_TOLERANCE,
+            relative_tolerance,
             ..QuadratureConfig::default()
         };
         let response = hub_response(&linear, &effective, |f| kaimal.psd_per_hz(f), &mode, config)?;

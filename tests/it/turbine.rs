@@ -857,7 +857,8 @@ fn the_default_falls_back_to_the_thesis_by_name() {
 }
 
 /// `lifetime` runs the rotor by default on the analytic method: each case is `analytic`'s with
-/// the same sections (the base's σ at 12 m/s to 1e-12), the 20-year life at the base is decades
+/// the same sections (the base's σ at 12 m/s to 1e-5: its integrals run to 1e-6, analytic's to
+/// 1e-7), the 20-year life at the base is decades
 /// where the thesis' model gives under one year (0.83), and an explicit `rotor` with the Monte
 /// Carlo method is refused by pointer (the default there stays the thesis', with a warning).
 #[test]
@@ -900,7 +901,7 @@ fn lifetime_runs_the_rotor_by_default() {
     .unwrap();
     let a = one["sections"][0]["stress"]["std_mpa"].as_f64().unwrap();
     let b = case["sections"][0]["std_mpa"].as_f64().unwrap();
-    assert!((a - b).abs() <= 1e-12 * a, "{a} against {b}");
+    assert!((a - b).abs() <= 1e-5 * a, "{a} against {b}");
     let mut mc = base.clone();
     mc["method"] = json!("monte-carlo");
     mc["aerodynamics"] = json!("rotor");
