@@ -5,7 +5,11 @@
 //! - the Cp/Ct surface on ROSCO's 60 × 80 grid (tip-speed ratio 0.1–22, pitch −5–40°), target
 //!   < 50 ms;
 //! - the whole `rotor` process with its defaults (51 speeds 0–50 m/s, no surfaces) and with the
-//!   default surfaces, results document included.
+//!   default surfaces, results document included;
+//! - Rotor II's turbine in the loop (`monte-carlo` with `aerodynamics: rotor`): the quasi-steady
+//!   table (89 × 85 BEM solves, once per process), one realisation of 600 s at Δt = 0.05 s
+//!   (12 000 steps: effective-wind synthesis, RK4 with the controller) on one core, target
+//!   < 50 ms; the `monte-carlo` process at 18 m/s with 8 realisations on the pool's threads.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -14,6 +18,9 @@ use serde_json::json;
 use stochtower::observe::Silent;
 use stochtower::processes::run_to_completion;
 use stochtower::rotor::bem::{Fidelity, WarmStart};
+use stochtower::rotor::simulate::{
+    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine,
+};
 use stochtower::rotor::{nrel5mw, OperatingPoint};
 
 fn median_ms(runs: usize, mut f: impl FnMut()) -> f64 {
@@ -80,6 +87,12 @@ fn main() {
             .unwrap(),
         );
     });
+    let table = median_ms(3, || {
+        black_box(
+            quasi_steady_table(rotor, &table_tip_speed_ratios(), &table_pitches_rad()).unwrap(),
+        );
+    });
+    let (realisation, mc_process) = turbine_in_the_loop();
     println!("| case | median ms | target |");
     println!("| --- | --- | --- |");
     println!("| steady state + derivatives, 30 speeds 3–25 m/s | {curve:.1} | < 20 |");
@@ -89,4 +102,85 @@ fn main() {
         "| `rotor` process with the default surfaces (60 × 80, rows on {} threads) | {with_surfaces:.1} | |",
         rayon::current_num_threads()
     );
+    println!("| quasi-steady table 89 × 85 (once per process), one core | {table:.1} | |");
+    println!(
+        "| turbine in the loop: one realisation, 600 s at Δt 0.05 s (synthesis + RK4 + controller), one core | {realisation:.2} | < 50 |"
+    );
+    println!(
+        "| `monte-carlo` default at 18 m/s, 8 realisations of 600 s, {} threads (table cached) | {mc_process:.1} | |",
+        rayon::current_num_threads()
+    );
+}
+
+/// One realisation of the turbine on the RNA tower's mode 1 at 18 m/s on one core, and the
+/// `monte-carlo` process with 8, median ms.
+fn turbine_in_the_loop() -> (f64, f64) {
+    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
+    use stochtower::montecarlo::{stream, synthesis::SpectralSeries};
+    use stochtower::rotor::response::TowerMode;
+    use stochtower::rotor::turbulence::RotorWind;
+    use stochtower::rotor::LinearTurbine;
+    let turbine = nrel5mw::turbine();
+    let table =
+        quasi_steady_table(&turbine.rotor, &table_tip_speed_ratios(), &table_pitches_rad()).unwrap();
+    let lin = LinearTurbine::at(turbine, 18.0, 0.0).unwrap();
+    let lc = kaimal_length_scale_m(90.55);
+    let kaimal = Kaimal {
+        mean_speed_m_per_s: 18.0,
+        sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(18.0),
+        length_scale_m: lc,
+    };
+    let wind = RotorWind {
+        radius_m: turbine.rotor.tip_radius_m,
+        blades: 3,
+        rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+        mean_wind_m_per_s: 18.0,
+        coherence_length_m: lc,
+        harmonics: 4,
+    };
+    let mass = 4.4e5;
+    let wn = 2.0 * std::f64::consts::PI * 0.316;
+    let sim = TimeDomainTurbine {
+        turbine,
+        table: &table,
+        mode: TowerMode {
+            modal_mass_kg: mass,
+            modal_stiffness_n_per_m: mass * wn * wn,
+            modal_damping_kg_per_s: 2.0 * 0.01 * mass * wn,
+            participation: 1.0,
+            output: 1.0,
+            steady_modal_force_n: 0.0,
+        },
+        time_step_s: 0.05,
+    };
+    let n = 12_000;
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut seed = 0;
+    let realisation = one.install(|| {
+        median_ms(21, || {
+            // The amplitudes once per job, the phases per realisation: both timed here.
+            let series = SpectralSeries::new(
+                |w| {
+                    wind.spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / (2.0 * std::f64::consts::PI))
+                        / (2.0 * std::f64::consts::PI)
+                },
+                0.05,
+                n,
+            );
+            seed += 1;
+            let v = series.sample(&mut stream(seed, 0));
+            black_box(sim.simulate(&lin.steady, &v, 0, &|| false).unwrap());
+        })
+    });
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
+        "load": {"wind": {"v_ref_m_per_s": 18, "turbulence_class": "B"}},
+        "discretisation": {"time_step_s": 0.05, "duration_s": 600, "transient_s": 60, "realisations": 8}});
+    black_box(run_to_completion("monte-carlo", &inputs, &Silent).unwrap());
+    let process = median_ms(5, || {
+        black_box(run_to_completion("monte-carlo", &inputs, &Silent).unwrap());
+    });
+    (realisation, process)
 }

@@ -11,7 +11,11 @@ use super::input::{discretisation, resolve_plan, route_inputs, Checks, LoadRoute
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::model::structure::Structure;
 use crate::observe::Observer;
+use crate::processes::analytic::BLADE_HARMONICS;
+use crate::processes::input::aerodynamics::{AerodynamicsChoice, AerodynamicsInput};
 use crate::processes::input::RotorSupport;
+use crate::rotor::nrel5mw;
+use crate::study::analytic::RotorAerodynamics;
 use crate::study::load::{Forcing, Load};
 use crate::study::monte_carlo::{Estimators, MonteCarloOutcome, MonteCarloProblem};
 pub use crate::study::monte_carlo::{Integration, MAX_TOTAL_STEPS};
@@ -219,7 +223,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
-    raw.rotor(RotorSupport::No, &mut checks);
+    let mut choice = raw.rotor(RotorSupport::Yes, &mut checks);
     let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);
@@ -232,7 +236,26 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         true => raw.plan().single_mode_superposed(),
         false => raw.plan(),
     };
-    let plan = resolve_plan(&plan, basis.structure.as_ref(), &mut checks);
+    let mut plan = resolve_plan(&plan, basis.structure.as_ref(), &mut checks);
+    if choice.rotor && integration == Integration::MdofNewmark {
+        if raw.aerodynamics == Some(AerodynamicsInput::Rotor) {
+            checks.error(
+                "/inputs/discretisation/integration",
+                "the turbine runs in the loop on its solved RNA mode: `modal-zoh`",
+            );
+        } else {
+            choice = AerodynamicsChoice {
+                rotor: false,
+                default_declined: Some("the default aerodynamics is the rotor, which runs on the solved RNA mode (`modal-zoh`), not the full tower's Newmark integration: this is the thesis' model, as `aerodynamics: thesis` gives it".into()),
+            };
+        }
+    }
+    if choice.rotor {
+        // The rotor's sections are the solved mode's (superposed modes under it: not yet).
+        if let Some(plan) = plan.as_mut() {
+            plan.modes = vec![raw.structure.mode.unwrap_or(1) as usize];
+        }
+    }
     let structure = basis.structure.as_ref();
     check_integration(
         integration,
@@ -262,6 +285,12 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         realisations: realisations as usize,
         integration,
         estimators: estimators.at(dt, steps, skip),
+        aerodynamics_note: choice.default_declined,
+        rotor: choice.rotor.then(|| RotorAerodynamics {
+            turbine: nrel5mw::turbine().clone(),
+            blade_harmonics: BLADE_HARMONICS,
+            body: nrel5mw::rna_body(),
+        }),
     })
 }
 

@@ -13,6 +13,7 @@ pub mod linear;
 pub mod nrel5mw;
 pub mod polar;
 pub mod response;
+pub mod simulate;
 pub mod table;
 pub mod turbulence;
 

@@ -236,6 +236,36 @@ pub fn gaussian_documents(
     )
 }
 
+/// What a run of `case` on `tower` states of its turbine: the operating point, the derivatives,
+/// the aerodynamic damping, the wind and controller models, the RNA tower beside the point-mass
+/// one's frequency.
+pub fn rotor_settings(
+    r: &RotorAerodynamics,
+    case: &super::turbine::TurbineCase,
+    tower: &super::turbine::TowerWithRna,
+    point_mass_frequency_hz: f64,
+) -> RotorSettings {
+    let s = case.steady();
+    let lin = &case.linear;
+    let hub = &case.response;
+    RotorSettings {
+        rotor: "nrel5mw",
+        wind_m_per_s: s.wind_m_per_s,
+        rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+        pitch_deg: s.pitch_rad.to_degrees(),
+        region: s.region.name(),
+        thrust_n: s.loads.thrust_n,
+        thrust_per_wind_n_s_per_m: lin.frozen_damping_n_s_per_m(),
+        steady_thrust_slope_n_s_per_m: lin.thrust_per_wind(0.0).re,
+        aerodynamic_damping_ratio: hub.aerodynamic_damping_ratio,
+        frozen_aerodynamic_damping_ratio: hub.frozen_aerodynamic_damping_ratio,
+        turbulence: "IEC 61400-1 exponential coherence averaged uniformly over the rotor disk, with the blade-passing harmonics of rotational sampling",
+        blade_harmonics: r.blade_harmonics,
+        controller: "baseline (DISCON) linearised: rotor and generator inertia, torque law on the filtered speed, gain-scheduled PI pitch (schedule linearised in the pitch)",
+        structure: RnaStructureSettings::of(tower, &r.body, point_mass_frequency_hz),
+    }
+}
+
 impl AnalyticProblem {
     /// The RNA mode under the linearised turbine at the wind load's mean speed, and its
     /// sections when asked for.
@@ -276,7 +306,6 @@ impl AnalyticProblem {
             evaluations: hub.evaluations,
         };
         let s = case.steady();
-        let lin = &case.linear;
         let force = ForceSummary {
             mean_n: s.loads.thrust_n,
             std_n: hub.thrust_std_n,
@@ -284,26 +313,12 @@ impl AnalyticProblem {
             ar1_phi: None,
             ar1_noise_std_n: None,
         };
-        let settings = RotorSettings {
-            rotor: "nrel5mw",
-            wind_m_per_s: wind.v_ref_m_per_s,
-            rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
-            pitch_deg: s.pitch_rad.to_degrees(),
-            region: s.region.name(),
-            thrust_n: s.loads.thrust_n,
-            thrust_per_wind_n_s_per_m: lin.frozen_damping_n_s_per_m(),
-            steady_thrust_slope_n_s_per_m: lin.thrust_per_wind(0.0).re,
-            aerodynamic_damping_ratio: hub.aerodynamic_damping_ratio,
-            frozen_aerodynamic_damping_ratio: hub.frozen_aerodynamic_damping_ratio,
-            turbulence: "IEC 61400-1 exponential coherence averaged uniformly over the rotor disk, with the blade-passing harmonics of rotational sampling",
-            blade_harmonics: r.blade_harmonics,
-            controller: "baseline (DISCON) linearised: rotor and generator inertia, torque law on the filtered speed, gain-scheduled PI pitch (schedule linearised in the pitch)",
-            structure: RnaStructureSettings::of(
-                &tower,
-                &r.body,
-                system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI),
-            ),
-        };
+        let settings = rotor_settings(
+            r,
+            &case,
+            &tower,
+            system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI),
+        );
         let sections = self
             .sections
             .as_ref()

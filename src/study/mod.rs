@@ -12,7 +12,8 @@
 //! - [`modal`], [`ar1_fit`], [`tower_drag`]: the modes, an AR(1) description, drag's modal force;
 //! - [`rotor`]: a rotor and its controller alone: the operating curve, Cp/Ct surfaces, spanwise loads;
 //! - [`turbine`]: the turbine on the tower (the RNA mode under the linearised rotor, its sections),
-//!   shared by `analytic` and `lifetime`.
+//!   shared by `analytic` and `lifetime`; [`turbine_records`] the same turbine nonlinear in the
+//!   time domain, for `monte-carlo`.
 
 pub mod analytic;
 pub mod ar1_fit;
@@ -29,6 +30,7 @@ pub mod rotor;
 pub mod sections;
 pub mod tower_drag;
 pub mod turbine;
+pub mod turbine_records;
 
 pub use error::StudyError;
 

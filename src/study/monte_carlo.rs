@@ -70,6 +70,12 @@ pub struct MonteCarloProblem {
     pub estimators: Estimators,
     /// Sections of the superposed modes (a tower, `modal-zoh`).
     pub sections: Option<SectionPlan>,
+    /// The turbine in the loop instead of the thesis' thrust model (`aerodynamics: rotor`): the
+    /// solved RNA mode, the rotor's quasi-steady loads at the relative wind, its speed and pitch
+    /// integrated with the controller.
+    pub rotor: Option<super::turbine::TurbineOnTower>,
+    /// Why the thesis' model ran where the rotor was the default (a warning of the outcome).
+    pub aerodynamics_note: Option<String>,
 }
 
 /// Sample statistics beyond mean and σ.
@@ -141,6 +147,12 @@ pub enum McAnalytic {
     Drag { gaussian_equivalent: DragEquivalent },
     /// The full tower.
     FullTower { note: String },
+    /// The turbine: the linearised, closed-loop frequency-domain answer of the `analytic` route
+    /// to the same wind.
+    Rotor {
+        linearised: ReferenceMoments,
+        note: String,
+    },
 }
 
 /// The drag load's static mean response.
@@ -153,6 +165,10 @@ pub struct DragEquivalent {
 /// What produced a Monte Carlo outcome.
 #[derive(Debug, Clone, Serialize)]
 pub struct MonteCarloSettings {
+    /// `thesis` or `rotor`.
+    pub aerodynamics: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<super::analytic::RotorSettings>,
     pub sections: Option<SectionsSettings>,
     pub structure: StructureSettings,
     pub time_step_s: f64,
@@ -190,6 +206,10 @@ pub struct MonteCarloOutcome {
     /// Block maxima of the top displacement of the superposed modes (with `sections`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub extremes: Option<ExtremesDocument>,
+    /// With the rotor: its speed, pitch, power and thrust over the records, the top's σ per
+    /// realisation and its standard error, the model's limits hit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turbine: Option<super::turbine_records::TurbineRecordSummary>,
     pub warnings: Vec<String>,
     /// The records, integration and random streams that produced these numbers.
     #[schema(value_type = Object)]
@@ -215,7 +235,10 @@ impl MonteCarloProblem {
     /// and the steps.
     pub fn needs(&self) -> Needs {
         let kept = ((self.steps - self.skip) * self.realisations) as u128;
-        let per_step = 3 + self.sections.as_ref().map_or(0, |p| 3 * p.modes.len() + 4) as u128;
+        // The rotor's records add η, η̇, η̈, thrust, speed, pitch and power.
+        let rotor = if self.rotor.is_some() { 7 } else { 0 };
+        let per_step =
+            3 + rotor + self.sections.as_ref().map_or(0, |p| 3 * p.modes.len() + 4) as u128;
         Needs {
             memory_bytes: 8 * kept * per_step,
             work: (self.steps * self.realisations) as u128,
@@ -247,7 +270,10 @@ impl MonteCarloProblem {
 
     /// Whether it finishes within a fraction of a second.
     pub fn is_quick(&self) -> bool {
-        (self.steps * self.realisations) < 500_000 && self.integration == Integration::ModalZoh
+        // The rotor's first run tabulates its BEM (seconds): never inline.
+        (self.steps * self.realisations) < 500_000
+            && self.integration == Integration::ModalZoh
+            && self.rotor.is_none()
     }
 
     fn integrator(
@@ -364,7 +390,11 @@ impl MonteCarloProblem {
     ) -> Result<(MonteCarloOutcome, Option<SectionsOutcome>), StudyError> {
         observer.report(0.0, "structure");
         let system = self.structure.modal()?;
+        if let Some(r) = &self.rotor {
+            return self.solve_rotor(r, &system, observer);
+        }
         let mut warnings = system.warnings.clone();
+        warnings.extend(self.aerodynamics_note.iter().cloned());
         let at_top = self.load.acts_at_top();
         let eq = match system.in_output_coordinate(at_top) {
             Some(eq) => eq,
@@ -419,6 +449,116 @@ impl MonteCarloProblem {
             warnings,
             system.settings,
         );
+        observer.report(1.0, "done");
+        Ok((outcome, sections))
+    }
+
+    /// The turbine in the loop on the solved RNA mode: the linearised case for its steady state
+    /// and the analytic reference, the records, their estimators and sections.
+    fn solve_rotor(
+        &self,
+        r: &super::turbine::TurbineOnTower,
+        system: &ModalSystem,
+        observer: &dyn Observer,
+    ) -> Result<(MonteCarloOutcome, Option<SectionsOutcome>), StudyError> {
+        use super::turbine_records::{record_sections, rotor_table, simulate_case, summarise};
+        let wind = self
+            .load
+            .wind()
+            .ok_or_else(|| StudyError::invalid(Part::Load, "the rotor needs a wind load"))?;
+        let Structure::Tower { model, mode } = &self.structure else {
+            return Err(StudyError::invalid(
+                Part::Structure,
+                "the rotor stands on a tower",
+            ));
+        };
+        if self.integration != Integration::ModalZoh {
+            return Err(StudyError::invalid(
+                Part::Structure,
+                "the turbine runs on its solved mode: modal-zoh",
+            ));
+        }
+        observer.report(0.01, "the turbine's steady state and quasi-steady table");
+        let tower = r.tower(model, *mode)?;
+        let case = r.case(&tower, wind)?;
+        let table = rotor_table(&r.turbine)?;
+        let dt = self.time_step_s;
+        let mut warnings = system.warnings.clone();
+        let f = tower.solved().frequency_hz;
+        if f * dt > 0.25 {
+            warnings.push(format!(
+                "the mode ({f:.2} Hz) is sampled {:.1} times per period at Δt = {dt} s: rainflow and block maxima miss part of its peaks; use time_step_s ≤ {:.3} s",
+                1.0 / (f * dt),
+                0.25 / f
+            ));
+        }
+        let records = simulate_case(
+            &case,
+            r,
+            &table,
+            dt,
+            self.steps,
+            self.skip,
+            self.seed,
+            self.realisations,
+            observer,
+        )?;
+        observer.report(0.92, "estimating");
+        let top = tower.solved().top();
+        let summary = summarise(&records, top, r.turbine.controller.pitch_min_rad);
+        let total_steps = (self.steps * self.realisations) as f64;
+        if summary.off_table_steps > 0 {
+            warnings.push(format!(
+                "{:.2} % of the steps left the rotor's quasi-steady table (tip-speed ratio or pitch), where its edge values held",
+                100.0 * summary.off_table_steps as f64 / total_steps
+            ));
+        }
+        if summary.calm_steps > 0 {
+            warnings.push(format!(
+                "{:.2} % of the steps saw a relative wind under 0.1 m/s, where the rotor was taken as unloaded",
+                100.0 * summary.calm_steps as f64 / total_steps
+            ));
+        }
+        let sections = self.sections.as_ref().map(|plan| {
+            observer.report(0.95, "sections");
+            record_sections(&tower, &case, plan, &records, dt, self.estimators.segment)
+        });
+        if let Some(o) = &sections {
+            warnings.extend(o.warnings.iter().cloned());
+        }
+        let runs: Vec<(Vec<f64>, crate::montecarlo::integrate::Response)> = records
+            .into_iter()
+            .map(|rec| {
+                let response = crate::montecarlo::integrate::Response {
+                    displacement_m: rec.eta.iter().map(|e| top * e).collect(),
+                    velocity_m_per_s: rec.eta_dot.iter().map(|e| top * e).collect(),
+                };
+                (rec.thrust_n, response)
+            })
+            .collect();
+        let hub = &case.response;
+        let analytic = McAnalytic::Rotor {
+            linearised: ReferenceMoments {
+                mean_m: hub.mean_m,
+                std_m: hub.std_m,
+                std_m_per_s: hub.std_m_per_s,
+            },
+            note: "the analytic route's turbine linearised at the steady state with its controller; the records' nonlinearity (the thrust's curvature, the torque law's and pitch loop's regions, the rate and pitch limits) is what separates them, most near rated".into(),
+        };
+        let point_mass_hz =
+            system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI);
+        let mut rotor = super::analytic::rotor_settings(r, &case, &tower, point_mass_hz);
+        rotor.controller = "baseline (DISCON) in the loop, nonlinear: the generator-speed filter, the torque law's five regions on the filtered speed, gain-scheduled PI pitch with anti-windup, pitch limits and rate limit, once a step; the rotor's quasi-steady C_t and C_q (its BEM tabulated over tip-speed ratio and pitch) at the relative wind V + v − φẋ; RK4 over each step";
+        let mut outcome = self.estimate(
+            &runs,
+            analytic,
+            sections.as_ref(),
+            warnings,
+            system.settings.clone(),
+        );
+        outcome.settings.aerodynamics = "rotor";
+        outcome.settings.rotor = Some(rotor);
+        outcome.turbine = Some(summary);
         observer.report(1.0, "done");
         Ok((outcome, sections))
     }
@@ -560,7 +700,10 @@ impl MonteCarloProblem {
             extremes: sections.map(|o| o.top.extremes.clone()),
             sections: sections.map(|o| o.sections.iter().map(|s| s.document.clone()).collect()),
             warnings,
+            turbine: None,
             settings: MonteCarloSettings {
+                aerodynamics: "thesis",
+                rotor: None,
                 sections: self.sections.as_ref().map(SectionPlan::settings),
                 structure,
                 time_step_s: dt,

@@ -529,8 +529,8 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
         ),
         (
             "monte-carlo",
-            json!({"structure": tower, "load": wind, "aerodynamics": "rotor"}),
-            "/inputs/aerodynamics",
+            json!({"structure": tower, "load": wind, "aerodynamics": "rotor", "discretisation": {"integration": "mdof-newmark"}}),
+            "/inputs/discretisation/integration",
         ),
         (
             "analytic",

@@ -2,9 +2,10 @@
 //! whole model (point-mass RNA, table-7 thrust at the hub point, hub-point Kaimal, no
 //! aerodynamic damping), or `"rotor"`, the NREL 5-MW rotor linearised with its baseline
 //! controller at the load case's steady state (aerodynamic damping, disk-averaged and
-//! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` runs on
-//! `analytic` so far, one tower mode and its sections, and is its default there for the NREL 5-MW
-//! tower under a wind load; the other routes keep `"thesis"` as their default and refuse
+//! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` is the
+//! default of `analytic` (one tower mode and its sections), `monte-carlo` (the turbine nonlinear
+//! in the loop on the solved mode, its sections) and the analytic `lifetime` for the NREL 5-MW
+//! tower under a wind load; `pde` runs it by name; the other routes keep `"thesis"` and refuse
 //! `"rotor"` by pointer until Rotor II reaches them.
 
 use serde::Deserialize;
@@ -23,9 +24,10 @@ pub const MAX_ROTOR_WIND_M_PER_S: f64 = 50.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AerodynamicsInput {
-    /// The NREL 5-MW rotor and its controller, linearised at the load case's steady state,
-    /// on the tower with its rigid RNA (`analytic` so far, where it is the default for the
-    /// NREL 5-MW tower preset under a `wind` load).
+    /// The NREL 5-MW rotor and its controller on the tower with its rigid RNA: linearised at
+    /// the load case's steady state (`analytic`, the analytic `lifetime`, `pde` by name) or
+    /// nonlinear in the loop (`monte-carlo`); the default for the NREL 5-MW tower preset under
+    /// a `wind` load on `analytic`, `monte-carlo` and `lifetime`.
     Rotor,
     /// The thesis' model: point-mass RNA, table-7 thrust at the hub point, hub-point Kaimal
     /// turbulence, no aerodynamic damping (the other routes' default so far).
@@ -70,7 +72,7 @@ fn rotor_obstacles(
     if support == RotorSupport::No {
         out.push((
             p,
-            "`rotor` runs on `analytic` and `pde` so far (Rotor II reaches the other routes next): use `thesis`"
+            "`rotor` runs on `analytic`, `monte-carlo`, `pde` and the analytic `lifetime` so far (Rotor II reaches the other routes next): use `thesis`"
                 .to_string(),
         ));
         return out;

@@ -224,6 +224,8 @@ fn case_route(
                 integration: Integration::ModalZoh,
                 estimators: estimators.at(time_step_s, steps, skip),
                 sections: Some(plan.clone()),
+                rotor: None,
+                aerodynamics_note: None,
             };
             problem
                 .check_size(limits.memory_budget_bytes)

@@ -165,21 +165,73 @@ pub fn monte_carlo_sections(
         .iter()
         .map(|m| static_top_force_n.unwrap_or(0.0) * m.top() / m.modal_stiffness_n_per_m)
         .collect();
+    let sections = plan
+        .heights_m
+        .iter()
+        .map(|z| {
+            let section = Section::of(&model.params, *z);
+            let coefficients = modal_stress(analysis, &modes, &section);
+            let offset = static_top_force_n.map_or(0.0, |f| {
+                section.stress_mpa(f * (top - z).max(0.0))
+                    - coefficients
+                        .iter()
+                        .zip(&static_eta)
+                        .map(|(a, b)| a * b)
+                        .sum::<f64>()
+            });
+            RecordSection {
+                section,
+                coefficients,
+                offset,
+            }
+        })
+        .collect();
+    let phi: Vec<f64> = modes.iter().map(|m| m.top()).collect();
+    let offset = static_top_force_n.map_or(0.0, |f| {
+        f * analysis.top_flexibility_m_per_n
+            - phi.iter().zip(&static_eta).map(|(a, b)| a * b).sum::<f64>()
+    });
+    Ok(sections_of_records(
+        plan,
+        sections,
+        (&phi, offset),
+        records,
+        dt,
+        psd_segment,
+    ))
+}
+
+/// A section's stress in terms of the records' modal coordinates: σ(t) = offset + Σ_j c_j η_j(t).
+#[derive(Debug, Clone)]
+pub struct RecordSection {
+    pub section: Section,
+    /// Stress per unit modal coordinate of each record's mode, MPa.
+    pub coefficients: Vec<f64>,
+    pub offset: f64,
+}
+
+/// The sections of `sections` and the top (its displacement `top.1 + Σ_j top.0[j] η_j`) from
+/// modal records: moments, counted rates and densities, rainflow per realisation, block maxima
+/// over the extremes' period (or the counted rates' Poisson maxima on shorter records), the
+/// irregularity factor from the sample variances of σ, σ̇ and σ̈.
+pub fn sections_of_records(
+    plan: &SectionPlan,
+    sections: Vec<RecordSection>,
+    top: (&[f64], f64),
+    records: &[ModalRecord],
+    dt: f64,
+    psd_segment: usize,
+) -> SectionsOutcome {
     let duration = records
         .iter()
         .map(|r| r.eta.first().map_or(0, Vec::len) as f64 * dt)
         .sum::<f64>();
     let mut warnings = Vec::new();
-    let mut sections = Vec::with_capacity(plan.heights_m.len());
+    let mut out = Vec::with_capacity(sections.len());
     let e = &plan.extremes;
-    for (k, z) in plan.heights_m.iter().enumerate() {
-        let section = Section::of(&model.params, *z);
-        let c = modal_stress(analysis, &modes, &section);
-        let offset = static_top_force_n.map_or(0.0, |f| {
-            section.stress_mpa(f * (top - z).max(0.0))
-                - c.iter().zip(&static_eta).map(|(a, b)| a * b).sum::<f64>()
-        });
-        let [x, xd, xdd] = superposed(records, &c, offset);
+    for (k, s) in sections.into_iter().enumerate() {
+        let section = s.section;
+        let [x, xd, xdd] = superposed(records, &s.coefficients, s.offset);
         let mut own = Vec::new();
         let counted = count_records(&x, &xd, &xdd, dt, plan, &mut own, "stress");
         if k == 0 {
@@ -219,17 +271,12 @@ pub fn monte_carlo_sections(
                 stress_max_mpa: counted.maxima,
             },
         );
-        sections.push(SectionResult {
+        out.push(SectionResult {
             document,
             crossing: counted.crossing,
         });
     }
-    let phi: Vec<f64> = modes.iter().map(|m| m.top()).collect();
-    let offset = static_top_force_n.map_or(0.0, |f| {
-        f * analysis.top_flexibility_m_per_n
-            - phi.iter().zip(&static_eta).map(|(a, b)| a * b).sum::<f64>()
-    });
-    let [x, xd, xdd] = superposed(records, &phi, offset);
+    let [x, xd, xdd] = superposed(records, top.0, top.1);
     let mut own = Vec::new();
     let counted = count_records(&x, &xd, &xdd, dt, plan, &mut own, "top displacement");
     let top = TopResult {
@@ -241,9 +288,9 @@ pub fn monte_carlo_sections(
         },
         crossing: counted.crossing,
     };
-    Ok(SectionsOutcome {
-        sections,
+    SectionsOutcome {
+        sections: out,
         top,
         warnings,
-    })
+    }
 }

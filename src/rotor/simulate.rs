@@ -1,0 +1,278 @@
+//! The turbine on one tower mode in the time domain, nonlinear: the rotor's quasi-steady thrust
+//! and torque at the wind it sees relative to the moving hub, the rotor's speed integrated with
+//! the drivetrain's inertia, and the baseline controller (DISCON's logic) stepping with the
+//! record — the generator-speed low-pass filter, the torque law on the filtered speed, the
+//! gain-scheduled PI pitch loop with its anti-windup and the pitch-rate limit.
+//!
+//! The rotor is the BEM's own, tabulated once over tip-speed ratio and pitch
+//! ([`quasi_steady_table`]: C_t and C_q of the uniform inflow, the tilt's azimuth average
+//! included), so a step costs table lookups instead of BEM solves. With the mode's modal mass
+//! M̃, stiffness K̃, damping C̃, the hub's participation φ and the relative wind u = V + v − φη̇:
+//!
+//! M̃ η̈ + C̃ η̇ + K̃ η = φ T(u, Ω, θ) + F_g,   J Ω̇ = Q(u, Ω, θ) − N T_g / η_gb,
+//!
+//! integrated by classical Runge–Kutta over each step with the controller's torque and pitch
+//! held (the controller runs once a step, as DISCON does once a call), v linear between its
+//! samples. Linearised, this is exactly [`super::linear`]'s model with the filter and the PI
+//! loop in continuous time; the tests check the two against each other at small amplitude.
+
+use super::bem::{OperatingPoint, AIR_DENSITY_KG_PER_M3};
+use super::controller::{SteadyState, Turbine};
+use super::error::RotorError;
+use super::geometry::Rotor;
+use super::response::TowerMode;
+use super::table::PerformanceTable;
+use crate::observe::Cancelled;
+
+/// The tip-speed ratios of the quasi-steady table: 0.5 to 20 in steps of 0.25 (the NREL 5-MW
+/// runs at 7.5 below rated, 2.5–4 near cut-out; a gust or a lull moves it a few units), then
+/// to 40 in steps of 2 (an idling rotor in a lull).
+pub fn table_tip_speed_ratios() -> Vec<f64> {
+    let fine = (0..=78).map(|i| 0.5 + 0.25 * i as f64);
+    let coarse = (1..=10).map(|i| 20.0 + 2.0 * i as f64);
+    fine.chain(coarse).collect()
+}
+
+/// The pitch angles of the quasi-steady table: −2° to 40° in steps of 0.5° (the NREL 5-MW's
+/// steady pitch reaches 23.5° at 25 m/s).
+pub fn table_pitches_rad() -> Vec<f64> {
+    (0..=84)
+        .map(|i| (-2.0 + 0.5 * i as f64).to_radians())
+        .collect()
+}
+
+/// The rotor's C_t and C_q of uniform inflow (no shear) on the grid of `tip_speed_ratio` ×
+/// `pitch_rad` by its BEM, each row in λ solved from the one before it; C_p = λ C_q. A point
+/// where a station does not converge is the error, with its λ and pitch.
+pub fn quasi_steady_table(
+    rotor: &Rotor,
+    tip_speed_ratio: &[f64],
+    pitch_rad: &[f64],
+) -> Result<PerformanceTable, RotorError> {
+    const WIND: f64 = 10.0;
+    let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
+    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * rotor.swept_area_m2() * WIND * WIND;
+    let (nl, np) = (tip_speed_ratio.len(), pitch_rad.len());
+    let mut ct = vec![vec![0.0; np]; nl];
+    let mut cq = vec![vec![0.0; np]; nl];
+    let mut cp = vec![vec![0.0; np]; nl];
+    for (j, pitch) in pitch_rad.iter().enumerate() {
+        let mut warm = super::bem::WarmStart::along_a_line();
+        for (i, lambda) in tip_speed_ratio.iter().enumerate() {
+            let op = OperatingPoint {
+                wind_m_per_s: WIND,
+                rotor_speed_rad_per_s: lambda * WIND / arm,
+                pitch_rad: *pitch,
+                shear_exponent: 0.0,
+            };
+            let loads = rotor
+                .loads_from(&op, super::bem::Fidelity::Full, &mut warm)
+                .map_err(|e| {
+                    RotorError::Invalid(format!(
+                        "the quasi-steady table at λ = {lambda}, pitch {:.1}°: {e}",
+                        pitch.to_degrees()
+                    ))
+                })?;
+            ct[i][j] = loads.thrust_n / q;
+            cq[i][j] = loads.torque_n_m / (q * arm);
+            cp[i][j] = lambda * cq[i][j];
+        }
+    }
+    Ok(PerformanceTable {
+        tip_speed_ratio: tip_speed_ratio.to_vec(),
+        pitch_rad: pitch_rad.to_vec(),
+        power_coefficient: cp,
+        thrust_coefficient: ct,
+        torque_coefficient: cq,
+    })
+}
+
+/// The turbine's nonlinear time-domain model on one tower mode.
+#[derive(Debug, Clone)]
+pub struct TimeDomainTurbine<'a> {
+    pub turbine: &'a Turbine,
+    /// The rotor's quasi-steady C_t and C_q ([`quasi_steady_table`]).
+    pub table: &'a PerformanceTable,
+    pub mode: TowerMode,
+    pub time_step_s: f64,
+}
+
+/// One simulated record, the samples after the transient.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TurbineRecord {
+    /// The mode's coordinate η, its rate and its acceleration.
+    pub eta: Vec<f64>,
+    pub eta_dot: Vec<f64>,
+    pub eta_ddot: Vec<f64>,
+    /// The aerodynamic thrust, N.
+    pub thrust_n: Vec<f64>,
+    pub rotor_speed_rad_per_s: Vec<f64>,
+    pub pitch_rad: Vec<f64>,
+    /// Electrical power, W.
+    pub power_w: Vec<f64>,
+    /// Steps (all, the transient's included) whose (λ, θ) left the table (its edge values
+    /// held), whose relative wind fell under [`MIN_RELATIVE_WIND_M_PER_S`], and whose pitch
+    /// command the rate limit cut.
+    pub off_table_steps: usize,
+    pub calm_steps: usize,
+    pub rate_limited_steps: usize,
+}
+
+/// The relative wind below which the rotor is taken as unloaded, m/s.
+pub const MIN_RELATIVE_WIND_M_PER_S: f64 = 0.1;
+
+/// The controller's state between steps (DISCON's saved variables).
+#[derive(Debug, Clone, Copy)]
+struct ControllerState {
+    filtered_speed_rad_per_s: f64,
+    integral_rad_s_per_rad: f64,
+    pitch_rad: f64,
+    torque_n_m: f64,
+}
+
+/// The state's rates at one stage and what the rotor did there.
+struct Rates {
+    d: [f64; 3],
+    thrust: f64,
+    on_table: bool,
+    calm: bool,
+}
+
+/// How many steps between two looks at the cancel flag.
+const CHECK_EVERY: usize = 2048;
+
+impl TimeDomainTurbine<'_> {
+    /// Thrust and aerodynamic torque at relative wind `u`, rotor speed `omega`, pitch `pitch`,
+    /// and whether (λ, θ) lay on the table.
+    fn aero(&self, u: f64, omega: f64, pitch: f64) -> (f64, f64, bool) {
+        let rotor = &self.turbine.rotor;
+        let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
+        if u < MIN_RELATIVE_WIND_M_PER_S {
+            return (0.0, 0.0, true);
+        }
+        let lambda = omega * arm / u;
+        let q = 0.5 * AIR_DENSITY_KG_PER_M3 * rotor.swept_area_m2() * u * u;
+        let t = self.table.thrust(lambda, pitch).value;
+        let c = self.table.torque(lambda, pitch).value;
+        (q * t, q * arm * c, self.table.covers(lambda, pitch))
+    }
+
+    /// The derivatives of (η, η̇, Ω) at wind fluctuation `v`, the controls held.
+    fn rates(&self, state: [f64; 3], v: f64, mean: f64, c: &ControllerState) -> Rates {
+        let m = &self.mode;
+        let d = &self.turbine.drivetrain;
+        let [eta, eta_dot, omega] = state;
+        let u = mean + v - m.participation * eta_dot;
+        let (thrust, torque, on_table) = self.aero(u, omega, c.pitch_rad);
+        let eta_ddot = (m.participation * thrust + m.steady_modal_force_n
+            - m.modal_damping_kg_per_s * eta_dot
+            - m.modal_stiffness_n_per_m * eta)
+            / m.modal_mass_kg;
+        let inertia = d.rotor_inertia_kg_m2 + d.gearbox_ratio.powi(2) * d.generator_inertia_kg_m2;
+        let shaft = c.torque_n_m * d.gearbox_ratio / d.gearbox_efficiency;
+        Rates {
+            d: [eta_dot, eta_ddot, (torque - shaft) / inertia],
+            thrust,
+            on_table,
+            calm: u < MIN_RELATIVE_WIND_M_PER_S,
+        }
+    }
+
+    /// One controller call at generator speed `gen_speed`: the filter, the torque law on the
+    /// filtered speed, the PI pitch loop (anti-windup on the integral, the pitch limits and the
+    /// rate limit); whether the rate limit cut the command.
+    fn control(&self, c: &mut ControllerState, gen_speed: f64) -> bool {
+        let k = &self.turbine.controller;
+        let dt = self.time_step_s;
+        let alpha = (-dt * k.corner_frequency_rad_per_s).exp();
+        c.filtered_speed_rad_per_s = (1.0 - alpha) * gen_speed + alpha * c.filtered_speed_rad_per_s;
+        let w = c.filtered_speed_rad_per_s;
+        // The torque law at the pitch last commanded (its region 3 by pitch), as DISCON.
+        c.torque_n_m = k.generator_torque(w, c.pitch_rad).0;
+        let gk = k.gain_schedule(c.pitch_rad);
+        let error = w - k.pitch_reference_speed_rad_per_s;
+        c.integral_rad_s_per_rad = (c.integral_rad_s_per_rad + error * dt).clamp(
+            k.pitch_min_rad / (gk * k.pitch_ki),
+            k.pitch_max_rad / (gk * k.pitch_ki),
+        );
+        let command = (gk * (k.pitch_kp_s * error + k.pitch_ki * c.integral_rad_s_per_rad))
+            .clamp(k.pitch_min_rad, k.pitch_max_rad);
+        let step = k.pitch_max_rate_rad_per_s * dt;
+        let limited = (command - c.pitch_rad).abs() > step;
+        c.pitch_rad += (command - c.pitch_rad).clamp(-step, step);
+        limited
+    }
+
+    /// The record of `wind` (the rotor-effective wind's fluctuation about the steady state's
+    /// mean, one sample a step), started at `steady` (the mode at its static deflection, the
+    /// rotor at its speed and pitch, the integrator where it holds that pitch), the first
+    /// `skip` steps dropped; `cancelled` is asked every few thousand steps.
+    pub fn simulate(
+        &self,
+        steady: &SteadyState,
+        wind: &[f64],
+        skip: usize,
+        cancelled: &dyn Fn() -> bool,
+    ) -> Result<TurbineRecord, Cancelled> {
+        let m = &self.mode;
+        let k = &self.turbine.controller;
+        let n_gb = self.turbine.drivetrain.gearbox_ratio;
+        let dt = self.time_step_s;
+        let mean = steady.wind_m_per_s;
+        let gk = k.gain_schedule(steady.pitch_rad);
+        let mut c = ControllerState {
+            filtered_speed_rad_per_s: steady.generator_speed_rad_per_s,
+            integral_rad_s_per_rad: steady.pitch_rad.max(k.pitch_min_rad) / (gk * k.pitch_ki),
+            pitch_rad: steady.pitch_rad,
+            torque_n_m: steady.generator_torque_n_m,
+        };
+        let eta0 = (m.participation * steady.loads.thrust_n + m.steady_modal_force_n)
+            / m.modal_stiffness_n_per_m;
+        let mut y = [eta0, 0.0, steady.rotor_speed_rad_per_s];
+        let kept = wind.len().saturating_sub(skip);
+        let mut out = TurbineRecord {
+            eta: Vec::with_capacity(kept),
+            eta_dot: Vec::with_capacity(kept),
+            eta_ddot: Vec::with_capacity(kept),
+            thrust_n: Vec::with_capacity(kept),
+            rotor_speed_rad_per_s: Vec::with_capacity(kept),
+            pitch_rad: Vec::with_capacity(kept),
+            power_w: Vec::with_capacity(kept),
+            ..TurbineRecord::default()
+        };
+        let eff = self.turbine.drivetrain.generator_efficiency;
+        for (i, v0) in wind.iter().enumerate() {
+            if i % CHECK_EVERY == 0 && cancelled() {
+                return Err(Cancelled);
+            }
+            if self.control(&mut c, y[2] * n_gb) {
+                out.rate_limited_steps += 1;
+            }
+            let v1 = wind.get(i + 1).copied().unwrap_or(*v0);
+            let vm = 0.5 * (v0 + v1);
+            let add = |y: [f64; 3], d: [f64; 3], h: f64| {
+                [y[0] + h * d[0], y[1] + h * d[1], y[2] + h * d[2]]
+            };
+            let first = self.rates(y, *v0, mean, &c);
+            let (k1, thrust) = (first.d, first.thrust);
+            out.off_table_steps += usize::from(!first.on_table);
+            out.calm_steps += usize::from(first.calm);
+            if i >= skip {
+                out.eta.push(y[0]);
+                out.eta_dot.push(y[1]);
+                out.eta_ddot.push(k1[1]);
+                out.thrust_n.push(thrust);
+                out.rotor_speed_rad_per_s.push(y[2]);
+                out.pitch_rad.push(c.pitch_rad);
+                out.power_w.push(c.torque_n_m * y[2] * n_gb * eff);
+            }
+            let k2 = self.rates(add(y, k1, 0.5 * dt), vm, mean, &c).d;
+            let k3 = self.rates(add(y, k2, 0.5 * dt), vm, mean, &c).d;
+            let k4 = self.rates(add(y, k3, dt), v1, mean, &c).d;
+            for j in 0..3 {
+                y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,228 @@
+//! The turbine on the tower in the time domain (`monte-carlo` with `aerodynamics: rotor`, issue
+//! 23): the rotor-effective wind synthesised from its spectrum (disk-averaged, rotationally
+//! sampled), the nonlinear turbine of [`crate::rotor::simulate`] on the solved RNA mode, the
+//! realisations in parallel on their own random streams; the sections of the records.
+
+use std::sync::OnceLock;
+
+use rayon::prelude::*;
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use super::error::{Part, StudyError};
+use super::sections::monte_carlo::{sections_of_records, ModalRecord, RecordSection};
+use super::sections::{SectionPlan, SectionsOutcome};
+use super::turbine::{TowerWithRna, TurbineCase, TurbineOnTower};
+use crate::model::sections::Section;
+use crate::montecarlo::estimators;
+use crate::montecarlo::stream;
+use crate::montecarlo::synthesis::SpectralSeries;
+use crate::observe::{Observer, Shares};
+use crate::rotor::simulate::{
+    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine,
+    TurbineRecord,
+};
+use crate::rotor::table::PerformanceTable;
+use crate::rotor::{nrel5mw, Turbine};
+
+/// The rotor's quasi-steady table: the built-in NREL 5-MW's tabulated once per process, any
+/// other rotor's on each call.
+pub fn rotor_table(turbine: &Turbine) -> Result<std::borrow::Cow<'static, PerformanceTable>, StudyError> {
+    let build = |t: &Turbine| {
+        quasi_steady_table(&t.rotor, &table_tip_speed_ratios(), &table_pitches_rad())
+            .map_err(|e| e.to_string())
+    };
+    let fail = |e: &String| StudyError::invalid(Part::Load, format!("the rotor's table: {e}"));
+    if turbine == nrel5mw::turbine() {
+        static NREL5MW: OnceLock<Result<PerformanceTable, String>> = OnceLock::new();
+        match NREL5MW.get_or_init(|| build(nrel5mw::turbine())) {
+            Ok(t) => Ok(std::borrow::Cow::Borrowed(t)),
+            Err(e) => Err(fail(e)),
+        }
+    } else {
+        build(turbine).map(std::borrow::Cow::Owned).map_err(|e| fail(&e))
+    }
+}
+
+/// What the records say of the turbine: the operating point's spread and the model's limits hit.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct TurbineRecordSummary {
+    pub rotor_speed_mean_rpm: f64,
+    pub rotor_speed_std_rpm: f64,
+    pub pitch_mean_deg: f64,
+    pub pitch_std_deg: f64,
+    pub pitch_max_deg: f64,
+    /// The share of the samples with the pitch off its minimum (the pitch loop acting: above
+    /// rated).
+    pub pitch_active_fraction: f64,
+    pub power_mean_kw: f64,
+    pub power_std_kw: f64,
+    pub thrust_mean_n: f64,
+    pub thrust_std_n: f64,
+    /// The top's σ realisation by realisation: its spread over √(realisations) is the standard
+    /// error of the pooled σ.
+    pub top_std_per_realisation_m: Vec<f64>,
+    pub top_std_standard_error_m: f64,
+    /// Steps (all records, transients included) where (λ, θ) left the table, the relative wind
+    /// fell under 0.1 m/s, or the pitch rate limit cut the command.
+    pub off_table_steps: usize,
+    pub calm_steps: usize,
+    pub rate_limited_steps: usize,
+}
+
+/// The records of `realisations` runs of `steps` steps (the first `skip` dropped) of `case`'s
+/// turbine on its solved mode, realisation r on random stream (seed, r).
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_case(
+    case: &TurbineCase,
+    turbine: &TurbineOnTower,
+    table: &PerformanceTable,
+    time_step_s: f64,
+    steps: usize,
+    skip: usize,
+    seed: u64,
+    realisations: usize,
+    observer: &dyn Observer,
+) -> Result<Vec<TurbineRecord>, StudyError> {
+    let kaimal = case.kaimal;
+    let wind = case.wind;
+    let series = SpectralSeries::new(
+        |w| {
+            wind.spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / (2.0 * std::f64::consts::PI))
+                / (2.0 * std::f64::consts::PI)
+        },
+        time_step_s,
+        steps,
+    );
+    let sim = TimeDomainTurbine {
+        turbine: &turbine.turbine,
+        table,
+        mode: case.mode,
+        time_step_s,
+    };
+    let shares = Shares::new(observer, 0.9, realisations);
+    let cancelled = || observer.is_cancelled();
+    let one = |r: usize| -> Option<TurbineRecord> {
+        if observer.is_cancelled() {
+            return None;
+        }
+        let mut rng = stream(seed, r as u64);
+        let v = series.sample(&mut rng);
+        let record = sim.simulate(case.steady(), &v, skip, &cancelled).ok()?;
+        shares.finish(|_| format!("realisation {} of {realisations} done", r + 1));
+        Some(record)
+    };
+    let runs: Vec<Option<TurbineRecord>> = (0..realisations).into_par_iter().map(one).collect();
+    if observer.is_cancelled() || runs.iter().any(Option::is_none) {
+        return Err(StudyError::Cancelled);
+    }
+    Ok(runs.into_iter().flatten().collect())
+}
+
+/// The records' summary; `top` the solved mode's top displacement per unit η.
+pub fn summarise(
+    records: &[TurbineRecord],
+    top: f64,
+    pitch_min_rad: f64,
+) -> TurbineRecordSummary {
+    let pooled = |f: &dyn Fn(&TurbineRecord) -> &Vec<f64>| {
+        let all: Vec<f64> = records.iter().flat_map(|r| f(r).iter().copied()).collect();
+        estimators::moments(&all)
+    };
+    let rpm = 30.0 / std::f64::consts::PI;
+    let speed = pooled(&|r| &r.rotor_speed_rad_per_s);
+    let pitch = pooled(&|r| &r.pitch_rad);
+    let power = pooled(&|r| &r.power_w);
+    let thrust = pooled(&|r| &r.thrust_n);
+    let per: Vec<f64> = records
+        .iter()
+        .map(|r| top.abs() * estimators::moments(&r.eta).std)
+        .collect();
+    let n = per.len() as f64;
+    let mean_std = per.iter().sum::<f64>() / n.max(1.0);
+    let spread = if per.len() > 1 {
+        (per.iter().map(|s| (s - mean_std).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    } else {
+        f64::NAN
+    };
+    TurbineRecordSummary {
+        rotor_speed_mean_rpm: speed.mean * rpm,
+        rotor_speed_std_rpm: speed.std * rpm,
+        pitch_mean_deg: pitch.mean.to_degrees(),
+        pitch_std_deg: pitch.std.to_degrees(),
+        pitch_max_deg: records
+            .iter()
+            .flat_map(|r| r.pitch_rad.iter().copied())
+            .fold(f64::NEG_INFINITY, f64::max)
+            .to_degrees(),
+        pitch_active_fraction: {
+            let all = records.iter().map(|r| r.pitch_rad.len()).sum::<usize>();
+            let active = records
+                .iter()
+                .flat_map(|r| r.pitch_rad.iter())
+                .filter(|p| **p > pitch_min_rad + 1e-4)
+                .count();
+            active as f64 / all.max(1) as f64
+        },
+        power_mean_kw: power.mean / 1e3,
+        power_std_kw: power.std / 1e3,
+        thrust_mean_n: thrust.mean,
+        thrust_std_n: thrust.std,
+        top_std_standard_error_m: spread / n.sqrt(),
+        top_std_per_realisation_m: per,
+        off_table_steps: records.iter().map(|r| r.off_table_steps).sum(),
+        calm_steps: records.iter().map(|r| r.calm_steps).sum(),
+        rate_limited_steps: records.iter().map(|r| r.rate_limited_steps).sum(),
+    }
+}
+
+/// The sections of the records on the RNA tower: σ(z, t) = σ_static(z) + c(z)(η(t) − η̄), the
+/// static stress of the full static response (thrust at the hub, overhung weight, P-Δ), the
+/// fluctuation the solved mode's moment times its coordinate about its static value η̄;
+/// rainflow, block maxima and the rest as the thesis' Monte Carlo sections.
+pub fn record_sections(
+    tower: &TowerWithRna,
+    case: &TurbineCase,
+    plan: &SectionPlan,
+    records: &[TurbineRecord],
+    time_step_s: f64,
+    psd_segment: usize,
+) -> SectionsOutcome {
+    let m = tower.solved();
+    let eta_static = (m.thrust_participation * case.steady().loads.thrust_n
+        + m.weight_modal_force_n)
+        / m.modal_stiffness_n_per_m;
+    let sections = plan
+        .heights_m
+        .iter()
+        .map(|z| {
+            let section = Section::of(&tower.params, *z);
+            let c = section.stress_mpa(tower.modes.modal_moment_n_m(tower.mode, *z));
+            let mean = section.stress_mpa(tower.modes.moment_n_m(&case.static_response, *z));
+            RecordSection {
+                section,
+                coefficients: vec![c],
+                offset: mean - c * eta_static,
+            }
+        })
+        .collect();
+    let n = tower.modes.heights_m.len();
+    let top = m.top();
+    let top_offset = case.static_response[n - 1] - top * eta_static;
+    let modal: Vec<ModalRecord> = records
+        .iter()
+        .map(|r| ModalRecord {
+            eta: vec![r.eta.clone()],
+            eta_dot: vec![r.eta_dot.clone()],
+            eta_ddot: vec![r.eta_ddot.clone()],
+        })
+        .collect();
+    sections_of_records(
+        plan,
+        sections,
+        (&[top], top_offset),
+        &modal,
+        time_step_s,
+        psd_segment,
+    )
+}

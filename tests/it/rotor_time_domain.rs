@@ -1,0 +1,142 @@
+//! The turbine in the time domain (Rotor II, `monte-carlo`): the quasi-steady table against the
+//! BEM it tabulates, and the nonlinear simulation at small amplitude against the linearised,
+//! controlled turbine of the frequency domain — two independent derivations of the same
+//! dynamics (one integrates the BEM's table and DISCON's discrete logic, the other uses the
+//! BEM's implicit derivatives and the loops' transfer functions).
+
+use std::sync::OnceLock;
+
+use realfft::num_complex::Complex64;
+use stochtower::rotor::bem::OperatingPoint;
+use stochtower::rotor::response::TowerMode;
+use stochtower::rotor::simulate::{
+    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine,
+};
+use stochtower::rotor::table::PerformanceTable;
+use stochtower::rotor::{nrel5mw, LinearTurbine};
+
+fn table() -> &'static PerformanceTable {
+    static TABLE: OnceLock<PerformanceTable> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        quasi_steady_table(
+            &nrel5mw::turbine().rotor,
+            &table_tip_speed_ratios(),
+            &table_pitches_rad(),
+        )
+        .expect("the NREL 5-MW's table")
+    })
+}
+
+/// A tower mode of the onshore tower's size: 0.32 Hz, 1 % damping, the hub's participation 1.
+fn mode() -> TowerMode {
+    let mass = 4.4e5;
+    let wn = 2.0 * std::f64::consts::PI * 0.32;
+    TowerMode {
+        modal_mass_kg: mass,
+        modal_stiffness_n_per_m: mass * wn * wn,
+        modal_damping_kg_per_s: 2.0 * 0.01 * mass * wn,
+        participation: 1.0,
+        output: 1.0,
+        steady_modal_force_n: 0.0,
+    }
+}
+
+/// The table's thrust and torque at the steady states of 5, 8, 11, 14, 18 and 24 m/s within
+/// 0.2 % of the BEM's there (bilinear interpolation on steps of 0.25 in λ and 0.5° in pitch:
+/// its error is h²/8 of the curvature, a few 1e-4 of C_t).
+#[test]
+fn the_quasi_steady_table_holds_the_bems_loads() {
+    let turbine = nrel5mw::turbine();
+    let rotor = &turbine.rotor;
+    let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
+    for v in [5.0, 8.0, 11.0, 14.0, 18.0, 24.0] {
+        let s = turbine.steady_state(v, 0.0).unwrap();
+        let bem = rotor
+            .loads(&OperatingPoint {
+                wind_m_per_s: v,
+                rotor_speed_rad_per_s: s.rotor_speed_rad_per_s,
+                pitch_rad: s.pitch_rad,
+                shear_exponent: 0.0,
+            })
+            .unwrap();
+        let lambda = s.rotor_speed_rad_per_s * arm / v;
+        let q = 0.5 * 1.225 * rotor.swept_area_m2() * v * v;
+        let thrust = q * table().thrust(lambda, s.pitch_rad).value;
+        let torque = q * arm * table().torque(lambda, s.pitch_rad).value;
+        assert!(
+            (thrust - bem.thrust_n).abs() < 2e-3 * bem.thrust_n,
+            "{v} m/s: thrust {thrust} against the BEM's {}",
+            bem.thrust_n
+        );
+        assert!(
+            (torque - bem.torque_n_m).abs() < 2e-3 * bem.torque_n_m,
+            "{v} m/s: torque {torque} against the BEM's {}",
+            bem.torque_n_m
+        );
+    }
+}
+
+/// The fundamental of `x` at ω over whole periods: its complex amplitude (x ≈ Re(A e^{iωt})).
+fn fundamental(x: &[f64], dt: f64, omega: f64) -> Complex64 {
+    let period = (2.0 * std::f64::consts::PI / (omega * dt)).round() as usize;
+    let n = (x.len() / period) * period;
+    let mean = x[..n].iter().sum::<f64>() / n as f64;
+    let mut a = Complex64::new(0.0, 0.0);
+    for (k, xk) in x[..n].iter().enumerate() {
+        let t = k as f64 * dt;
+        a += (xk - mean) * Complex64::new((omega * t).cos(), -(omega * t).sin());
+    }
+    a * 2.0 / n as f64
+}
+
+/// A wind of 0.02 m/s amplitude at ω on the mode: the simulated η's amplitude and phase against
+/// the linear η/v = φ T_u / (K̃ − M̃ω² + iωC̃ + iωφ² T_u) at 6 and 10 m/s (the torque law, no
+/// pitch action; not 8 m/s, whose steady state sits on the corner of regions 1½ and 2, where no
+/// linearisation holds both sides) and 18 m/s (the PI pitch loop), from the loops' band (0.05 rad/s) through the tower's
+/// resonance (2.01 rad/s) to 3P (3.8 rad/s at 18 m/s). At Δt = 0.01 s the discrete controller's
+/// half-step lag and filter are within 0.5 % of the continuous ones; the table's piecewise-linear
+/// slopes and the BEM's implicit derivatives agree to about 1 %: 3 % in magnitude, 0.05 rad.
+#[test]
+fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
+    let turbine = nrel5mw::turbine();
+    let dt = 0.01;
+    for v in [6.0, 10.0, 18.0] {
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        let m = mode();
+        let sim = TimeDomainTurbine {
+            turbine,
+            table: table(),
+            mode: m,
+            time_step_s: dt,
+        };
+        for omega in [0.05, 0.5, 2.0, 3.8] {
+            let a = 0.02;
+            let period_s = 2.0 * std::f64::consts::PI / omega;
+            let transient_s = 200.0_f64.max(2.0 * period_s);
+            let duration_s = transient_s + (4.0 * period_s).max(60.0);
+            let steps = (duration_s / dt) as usize;
+            let skip = (transient_s / dt) as usize;
+            let wind: Vec<f64> = (0..steps)
+                .map(|k| a * (omega * k as f64 * dt).cos())
+                .collect();
+            let rec = sim.simulate(&lin.steady, &wind, skip, &|| false).unwrap();
+            // The kept record starts at step `skip`: its phase reference is t = skip·Δt.
+            let got = fundamental(&rec.eta, dt, omega)
+                * Complex64::from_polar(1.0, -omega * skip as f64 * dt)
+                / a;
+            let t = lin.thrust_per_wind(omega);
+            let s = Complex64::new(0.0, omega);
+            let want = t * m.participation
+                / (m.modal_stiffness_n_per_m - m.modal_mass_kg * omega * omega
+                    + s * m.modal_damping_kg_per_s
+                    + s * t * m.participation * m.participation);
+            let phase = (got / want).arg();
+            assert!(
+                (got.norm() / want.norm() - 1.0).abs() < 0.03 && phase.abs() < 0.05,
+                "{v} m/s, ω {omega}: η/v {got} against the linear {want} (ratio {}, phase {phase})",
+                got.norm() / want.norm()
+            );
+            assert_eq!(rec.off_table_steps, 0, "{v} m/s, ω {omega}");
+        }
+    }
+}
