@@ -59,6 +59,16 @@ process! {
 /// tower's transfer and the disk's coherence leave nothing the quadrature sees).
 pub const BLADE_HARMONICS: usize = 4;
 
+/// The NREL 5-MW on its tower as every route's default turbine: its rotor and controller, the
+/// blade harmonics [`BLADE_HARMONICS`], its RNA body.
+pub fn nrel5mw_on_tower() -> RotorAerodynamics {
+    RotorAerodynamics {
+        turbine: nrel5mw::turbine().clone(),
+        blade_harmonics: BLADE_HARMONICS,
+        body: nrel5mw::rna_body(),
+    }
+}
+
 /// The Gaussian loads.
 pub const GAUSSIAN_LOADS: LoadRoute = LoadRoute::new(
     &["wind", "white_noise", "ar1"],

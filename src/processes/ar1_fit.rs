@@ -29,6 +29,11 @@ pub struct Ar1FitInputs {
     pub discretisation: Ar1FitDiscretisation,
     #[serde(default)]
     pub options: Ar1FitOptions,
+    /// `rotor`: fit the NREL 5-MW rotor's thrust on a still tower (linearised with its
+    /// controller at the wind's mean speed, disk-averaged and rotationally sampled turbulence);
+    /// `thesis` (the default: the route has no structure to carry a rotor): fit the hub-point
+    /// Kaimal wind, the thrust by the thesis' gain.
+    pub aerodynamics: Option<super::input::aerodynamics::AerodynamicsInput>,
 }
 
 /// `discretisation` of `ar1-fit`: the sampling step (no structure is analysed).
@@ -103,6 +108,8 @@ fn prepare(raw: &Ar1FitInputs, _: &Value, _: &Limits) -> Preparation {
         ..DiscretisationInput::default()
     };
     let mut time_step_s = resolve_time_step(&structural, &mut checks);
+    let rotor = raw.aerodynamics == Some(super::input::aerodynamics::AerodynamicsInput::Rotor)
+        && super::input::aerodynamics::check_rotor_load(&raw.load, &mut checks);
     let target = match &raw.load {
         LoadInput::Series(s) => {
             if let Some(dt) = s.time_step_s {
@@ -111,6 +118,10 @@ fn prepare(raw: &Ar1FitInputs, _: &Value, _: &Limits) -> Preparation {
             check_series(s, &mut checks).then(|| Ar1Target::Series(s.values.clone()))
         }
         other => match resolve_load(other, None, &FIT_LOADS, &mut checks) {
+            Some(Load::Wind(w)) if rotor => Some(Ar1Target::Rotor {
+                wind: w,
+                turbine: super::analytic::nrel5mw_on_tower(),
+            }),
             Some(Load::Wind(w)) => Some(Ar1Target::Wind(w)),
             _ => None,
         },

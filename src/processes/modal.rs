@@ -5,6 +5,7 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::declare::process;
+use super::input::aerodynamics::{resolve_structure_aerodynamics, AerodynamicsInput};
 use super::input::Checks;
 use super::input::{resolve_elastodyn, resolve_monopile};
 use super::input::{resolve_structure, DiscretisationInput, Structure, StructureInput};
@@ -23,6 +24,10 @@ pub struct ModalInputs {
     pub discretisation: DiscretisationInput,
     #[serde(default)]
     pub options: ModalOptions,
+    /// `rotor`: the turbine's RNA a rigid body on the top's rotation with the weights' P-Δ (the
+    /// default for the NREL 5-MW tower on the beam-fe stiffness), each mode beside its
+    /// point-mass frequency; `thesis`: the thesis' point-mass tower.
+    pub aerodynamics: Option<AerodynamicsInput>,
 }
 
 /// Options of `modal`.
@@ -49,6 +54,12 @@ fn prepare(raw: &ModalInputs, _: &Value, _: &Limits) -> Preparation {
     }
     let mut checks = Checks::new();
     let structure = resolve_structure(&raw.structure, &raw.discretisation, &mut checks);
+    let choice = resolve_structure_aerodynamics(
+        raw.aerodynamics,
+        &raw.structure,
+        raw.discretisation.stiffness,
+        &mut checks,
+    );
     if let Some(t) = raw.discretisation.time_step_s {
         checks.finite_value("/inputs/discretisation/time_step_s", t);
     }
@@ -60,6 +71,8 @@ fn prepare(raw: &ModalInputs, _: &Value, _: &Limits) -> Preparation {
         Structure::Tower { model, .. } => Ok(Box::new(ModalProblem::Tower {
             tower: model,
             max_modes: raw.options.modes.map(|m| m as usize),
+            rna: choice.rotor.then(crate::rotor::nrel5mw::rna_body),
+            aerodynamics_note: choice.default_declined,
         })),
         Structure::Sdof(_) => Err(ProcessError::field(
             "/inputs/structure/sdof",
@@ -79,6 +92,12 @@ fn prepare_beam(raw: &ModalInputs) -> Result<Box<dyn Prepared>, ProcessError> {
     let p = "/inputs/structure";
     let s = &raw.structure;
     let mut checks = Checks::new();
+    if raw.aerodynamics == Some(AerodynamicsInput::Rotor) {
+        checks.error(
+            "/inputs/aerodynamics",
+            "the RNA as a rigid body stands on the NREL 5-MW tower preset so far; a monopile's or an ElastoDyn tower's modes carry their top mass as a point: use `thesis`",
+        );
+    }
     let given = [
         ("tower", s.tower.is_some()),
         ("sdof", s.sdof.is_some()),

@@ -11,11 +11,8 @@ use super::input::{discretisation, resolve_plan, route_inputs, Checks, LoadRoute
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::model::structure::Structure;
 use crate::observe::Observer;
-use crate::processes::analytic::BLADE_HARMONICS;
 use crate::processes::input::aerodynamics::{AerodynamicsChoice, AerodynamicsInput};
 use crate::processes::input::RotorSupport;
-use crate::rotor::nrel5mw;
-use crate::study::analytic::RotorAerodynamics;
 use crate::study::load::{Forcing, Load};
 use crate::study::monte_carlo::{Estimators, MonteCarloOutcome, MonteCarloProblem};
 pub use crate::study::monte_carlo::{Integration, MAX_TOTAL_STEPS};
@@ -286,11 +283,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         integration,
         estimators: estimators.at(dt, steps, skip),
         aerodynamics_note: choice.default_declined,
-        rotor: choice.rotor.then(|| RotorAerodynamics {
-            turbine: nrel5mw::turbine().clone(),
-            blade_harmonics: BLADE_HARMONICS,
-            body: nrel5mw::rna_body(),
-        }),
+        rotor: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
     })
 }
 

@@ -13,12 +13,9 @@ use super::input::{
 };
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
-use crate::processes::analytic::BLADE_HARMONICS;
 use crate::processes::input::RotorSupport;
-use crate::rotor::nrel5mw;
 use crate::study::load::Forcing;
 use crate::study::pde::{PdeOutcome, PdeProblem, PdeStudy};
-use crate::study::turbine::TurbineOnTower;
 
 route_inputs! {
     /// Inputs of `pde` (its sections are the solved mode's linear image, with level-crossing
@@ -106,11 +103,7 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
         options,
         transient,
         sections,
-        rotor: choice.rotor.then(|| TurbineOnTower {
-            turbine: nrel5mw::turbine().clone(),
-            blade_harmonics: BLADE_HARMONICS,
-            body: nrel5mw::rna_body(),
-        }),
+        rotor: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
     })
 }
 

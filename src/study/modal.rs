@@ -1,11 +1,14 @@
 //! Modal analysis (MODEL.md §2): natural frequencies, max-normalised shapes and modal mass,
 //! stiffness and damping of a lumped tower (beam elements or the thesis' flexibility matrix)
-//! or of a beam structure (a tower on a monopile, an ElastoDyn tower).
+//! or of a beam structure (a tower on a monopile, an ElastoDyn tower). With the turbine
+//! (`aerodynamics: rotor`, issue 23) the tower's RNA is a rigid body on the top's rotation with
+//! the weights' P-Δ ([`crate::model::rna`]), each mode beside its point-mass frequency.
 
 use serde::Serialize;
 use utoipa::ToSchema;
 
 use super::error::StudyError;
+use crate::model::rna::RnaBody;
 use crate::model::structure::{BeamStructure, TowerModel};
 use crate::observe::Observer;
 
@@ -13,10 +16,13 @@ use crate::observe::Observer;
 #[derive(Debug, Clone)]
 pub enum ModalProblem {
     /// A lumped tower and how many of its lowest modes to report (all physical ones when
-    /// `None`).
+    /// `None`); `rna` the turbine's rigid body on its top in place of the point mass (with
+    /// P-Δ), `aerodynamics_note` why the point mass stands where the RNA was the default.
     Tower {
         tower: TowerModel,
         max_modes: Option<usize>,
+        rna: Option<RnaBody>,
+        aerodynamics_note: Option<String>,
     },
     /// A beam on `elements` elements and its `max_modes` lowest modes.
     Beam {
@@ -39,6 +45,16 @@ pub struct ModeDocument {
     pub damping_ratio: f64,
     /// One value per DOF, bottom to top; max |φ| = 1 with that entry positive.
     pub shape: Vec<f64>,
+    /// With the RNA: the top's rotation in the mode (per the shape's unit), rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub top_rotation_rad: Option<f64>,
+    /// With the RNA: the hub's motion along the shaft in the mode (the thrust's participation).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub thrust_participation: Option<f64>,
+    /// With the RNA: the same mode with the RNA a point mass on the top DOF and no P-Δ (the
+    /// thesis' model), Hz.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub point_mass_frequency_hz: Option<f64>,
 }
 
 /// What produced a modal outcome.
@@ -46,7 +62,11 @@ pub struct ModeDocument {
 #[serde(untagged)]
 pub enum ModalSettings {
     Tower {
+        /// `rotor` (the turbine's RNA a rigid body, P-Δ) or `thesis` (a point mass).
+        aerodynamics: &'static str,
         tower: TowerModel,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        rna: Option<RnaSettings>,
     },
     Beam {
         structure: BeamStructure,
@@ -54,6 +74,16 @@ pub enum ModalSettings {
         elements: usize,
         model: &'static str,
     },
+}
+
+/// The tower's RNA with the rotor.
+#[derive(Debug, Clone, Serialize)]
+pub struct RnaSettings {
+    pub model: &'static str,
+    pub body: RnaBody,
+    pub geometric_stiffness: &'static str,
+    /// The beam elements of the flexibility with the top's rotation.
+    pub elements: usize,
 }
 
 /// The outcome of a modal analysis.
@@ -81,9 +111,19 @@ impl ModalProblem {
     /// Solves the eigenproblem.
     pub fn solve(&self, observer: &dyn Observer) -> Result<ModalOutcome, StudyError> {
         let outcome = match self {
-            Self::Tower { tower, max_modes } => {
+            Self::Tower {
+                tower,
+                max_modes,
+                rna,
+                aerodynamics_note,
+            } => {
                 observer.report(0.0, "modal analysis");
-                tower_modes(tower, *max_modes)?
+                let mut outcome = match rna {
+                    Some(body) => rna_tower_modes(tower, body, *max_modes)?,
+                    None => tower_modes(tower, *max_modes)?,
+                };
+                outcome.warnings.extend(aerodynamics_note.iter().cloned());
+                outcome
             }
             Self::Beam {
                 structure,
@@ -117,6 +157,9 @@ fn tower_modes(tower: &TowerModel, max_modes: Option<usize>) -> Result<ModalOutc
             modal_damping_kg_per_s: m.modal_damping_kg_per_s,
             damping_ratio: zeta,
             shape: m.shape.clone(),
+            top_rotation_rad: None,
+            thrust_participation: None,
+            point_mass_frequency_hz: None,
         })
         .collect();
     Ok(ModalOutcome {
@@ -129,7 +172,69 @@ fn tower_modes(tower: &TowerModel, max_modes: Option<usize>) -> Result<ModalOutc
         discarded_eigenvalues_rad2_per_s2: analysis.modal.discarded_eigenvalues.clone(),
         warnings: analysis.warnings.clone(),
         settings: ModalSettings::Tower {
+            aerodynamics: "thesis",
             tower: tower.clone(),
+            rna: None,
+        },
+    })
+}
+
+/// The modes of `tower` with `body` on its top (P-Δ included), each beside the point-mass
+/// model's mode of the same number.
+fn rna_tower_modes(
+    tower: &TowerModel,
+    body: &RnaBody,
+    max_modes: Option<usize>,
+) -> Result<ModalOutcome, StudyError> {
+    let point_mass = tower.analyse()?;
+    let elements = super::turbine::rna_elements(tower);
+    let rna = super::turbine::rna_tower_modes(tower, body)?;
+    let zeta = tower.params.damping_ratio;
+    let modes = rna
+        .modes
+        .iter()
+        .take(max_modes.unwrap_or(usize::MAX))
+        .map(|m| ModeDocument {
+            mode: m.mode,
+            frequency_hz: m.frequency_hz,
+            angular_frequency_rad_per_s: m.angular_frequency_rad_per_s,
+            period_s: 1.0 / m.frequency_hz,
+            modal_mass_kg: m.modal_mass_kg,
+            modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
+            modal_damping_kg_per_s: m.modal_damping_kg_per_s,
+            damping_ratio: zeta,
+            shape: m.shape.clone(),
+            top_rotation_rad: Some(m.top_rotation_rad),
+            thrust_participation: Some(m.thrust_participation),
+            point_mass_frequency_hz: point_mass
+                .modal
+                .modes
+                .get(m.mode - 1)
+                .map(|p| p.frequency_hz),
+        })
+        .collect();
+    let mut masses = point_mass.lumped.lumped_masses_kg.clone();
+    if let Some(top) = masses.last_mut() {
+        *top += body.mass_kg - tower.params.top_mass_kg();
+    }
+    Ok(ModalOutcome {
+        modes,
+        heights_m: rna.heights_m.clone(),
+        elevations_m: None,
+        total_mass_kg: masses.iter().sum(),
+        lumped_masses_kg: masses,
+        top_flexibility_m_per_n: rna.top_flexibility_m_per_n,
+        discarded_eigenvalues_rad2_per_s2: rna.discarded_eigenvalues.clone(),
+        warnings: Vec::new(),
+        settings: ModalSettings::Tower {
+            aerodynamics: "rotor",
+            tower: tower.clone(),
+            rna: Some(RnaSettings {
+                model: "the tower's lumped DOFs and the top's rotation (beam-element flexibility); the RNA a rigid body (mass, offset centre of mass, nodding inertia) in place of the point mass, the top DOF's lumped mass carrying the RNA's mass; lumped_masses_kg the translational masses. The blades are rigid: ElastoDyn's ~0.324 Hz for the first mode includes their flexibility",
+                body: *body,
+                geometric_stiffness: "P-Δ of the weights: each segment under the tower and RNA above it, the RNA's weight above the top (top_flexibility_m_per_n includes it)",
+                elements,
+            }),
         },
     })
 }
@@ -157,6 +262,9 @@ fn beam_modes(
                 modal_damping_kg_per_s: 2.0 * zeta * omega * m.modal_mass_kg,
                 damping_ratio: zeta,
                 shape: m.shape.clone(),
+                top_rotation_rad: None,
+                thrust_participation: None,
+                point_mass_frequency_hz: None,
             }
         })
         .collect();

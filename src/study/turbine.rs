@@ -47,6 +47,23 @@ pub struct TurbineOnTower {
     pub body: RnaBody,
 }
 
+/// The beam elements of `model`'s flexibility with the top's rotation: its own, or two per DOF.
+pub fn rna_elements(model: &TowerModel) -> usize {
+    model.elements.unwrap_or(2 * model.dofs)
+}
+
+/// The modes of `model` with `body` in place of its top mass, P-Δ included (the beam-fe
+/// stiffness's elements, [`rna_elements`]).
+pub fn rna_tower_modes(model: &TowerModel, body: &RnaBody) -> Result<RnaTowerModes, StudyError> {
+    Ok(tower_with_rna(
+        &model.params,
+        model.dofs,
+        rna_elements(model),
+        body,
+        true,
+    )?)
+}
+
 /// A tower with the turbine's RNA: its modes and the solved one.
 #[derive(Debug, Clone)]
 pub struct TowerWithRna {
@@ -83,13 +100,7 @@ impl TurbineOnTower {
                 "the RNA's rigid body needs the top's rotation: the beam-fe stiffness",
             ));
         }
-        let modes = tower_with_rna(
-            &model.params,
-            model.dofs,
-            model.elements.unwrap_or(2 * model.dofs),
-            &self.body,
-            true,
-        )?;
+        let modes = rna_tower_modes(model, &self.body)?;
         if mode == 0 || mode > modes.modes.len() {
             return Err(ModelError::ModeOutOfRange {
                 requested: mode,
@@ -101,6 +112,33 @@ impl TurbineOnTower {
             params: model.params.clone(),
             modes,
             mode: mode - 1,
+        })
+    }
+
+    /// The turbine linearised at `wind`'s mean speed and the wind its rotor sees.
+    pub fn linearised(&self, wind: &WindLoad) -> Result<(LinearTurbine, RotorWind), StudyError> {
+        let v = wind.v_ref_m_per_s;
+        let linear = LinearTurbine::at(&self.turbine, v, 0.0)
+            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
+        let effective = RotorWind {
+            radius_m: self.turbine.rotor.tip_radius_m,
+            blades: self.turbine.rotor.blades,
+            rotor_speed_rad_per_s: linear.steady.rotor_speed_rad_per_s,
+            mean_wind_m_per_s: v,
+            coherence_length_m: wind.kaimal.length_scale_m,
+            harmonics: self.blade_harmonics,
+        };
+        Ok((linear, effective))
+    }
+
+    /// The thrust under `wind` on a still tower (`ar1-fit`): the closed-loop rotor's thrust
+    /// per unit effective wind times the effective wind's spectrum.
+    pub fn still_tower_thrust(&self, wind: &WindLoad) -> Result<StillTowerThrust, StudyError> {
+        let (linear, effective) = self.linearised(wind)?;
+        Ok(StillTowerThrust {
+            linear,
+            wind: effective,
+            kaimal: wind.kaimal,
         })
     }
 
@@ -117,17 +155,7 @@ impl TurbineOnTower {
         wind: &WindLoad,
         relative_tolerance: f64,
     ) -> Result<TurbineCase, StudyError> {
-        let v = wind.v_ref_m_per_s;
-        let linear = LinearTurbine::at(&self.turbine, v, 0.0)
-            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
-        let effective = RotorWind {
-            radius_m: self.turbine.rotor.tip_radius_m,
-            blades: self.turbine.rotor.blades,
-            rotor_speed_rad_per_s: linear.steady.rotor_speed_rad_per_s,
-            mean_wind_m_per_s: v,
-            coherence_length_m: wind.kaimal.length_scale_m,
-            harmonics: self.blade_harmonics,
-        };
+        let (linear, effective) = self.linearised(wind)?;
         let m = tower.solved();
         let mode = TowerMode {
             modal_mass_kg: m.modal_mass_kg,
@@ -152,6 +180,45 @@ impl TurbineOnTower {
             response,
             static_response,
         })
+    }
+}
+
+/// The turbine's thrust on a still tower: the linearised, controlled rotor under the wind its
+/// disk and blades see.
+#[derive(Debug, Clone)]
+pub struct StillTowerThrust {
+    pub linear: LinearTurbine,
+    pub wind: RotorWind,
+    pub kaimal: Kaimal,
+}
+
+impl StillTowerThrust {
+    /// The thrust's one-sided PSD per rad/s at ω, N²·s/rad: |T_u(iω)|² S_eff(ω).
+    pub fn psd_per_rad(&self, omega: f64) -> f64 {
+        let k = self.kaimal;
+        self.linear.thrust_per_wind(omega).norm_sqr()
+            * self
+                .wind
+                .spectrum_per_hz(|f| k.psd_per_hz(f), omega / (2.0 * PI))
+            / (2.0 * PI)
+    }
+
+    /// The thrust's variance, N², to [`ROTOR_RELATIVE_TOLERANCE`]: the spectrum's integral
+    /// with the blade harmonics' kinks as breakpoints.
+    pub fn variance_n2(&self) -> Result<crate::model::quadrature::Integral, StudyError> {
+        let bp = self.wind.rotor_speed_rad_per_s * self.wind.blades as f64;
+        let mut points = vec![0.0];
+        points.extend((1..=self.wind.harmonics).map(|m| m as f64 * bp));
+        let config = QuadratureConfig {
+            relative_tolerance: ROTOR_RELATIVE_TOLERANCE,
+            ..QuadratureConfig::default()
+        };
+        Ok(crate::model::quadrature::integrate(
+            |w| self.psd_per_rad(w),
+            &points,
+            crate::model::quadrature::Upper::Infinity,
+            config,
+        )?)
     }
 }
 

@@ -25,5 +25,6 @@ mod sections;
 mod service;
 mod turbine;
 mod turbine_monte_carlo;
+mod turbine_routes;
 mod waves;
 mod wind_climate;

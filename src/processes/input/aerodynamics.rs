@@ -5,8 +5,9 @@
 //! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` is the
 //! default of `analytic` (one tower mode and its sections), `monte-carlo` (the turbine nonlinear
 //! in the loop on the solved mode, its sections) and the analytic `lifetime` for the NREL 5-MW
-//! tower under a wind load; `pde` runs it by name; the other routes keep `"thesis"` and refuse
-//! `"rotor"` by pointer until Rotor II reaches them.
+//! tower under a wind load, and of `modal` (the rigid RNA with P-Δ) for that tower; `pde` runs
+//! it by name; the other routes keep `"thesis"` and refuse `"rotor"` by pointer until Rotor II
+//! reaches them.
 
 use serde::Deserialize;
 use utoipa::ToSchema;
@@ -89,6 +90,33 @@ fn rotor_obstacles(
             "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".to_string(),
         ));
     }
+    out.extend(wind_obstacles(load));
+    if sections_asked && support == RotorSupport::ExplicitWithoutSections {
+        out.push((
+            p,
+            "sections, fatigue and extremes under the rotor run on `analytic` so far: use `thesis` here for them".to_string(),
+        ));
+    }
+    if sections_asked {
+        let mode = structure.mode.unwrap_or(1);
+        if structure
+            .modes
+            .as_ref()
+            .is_some_and(|m| m.as_slice() != [mode])
+        {
+            out.push((
+                "/inputs/structure/modes",
+                format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
+            ));
+        }
+    }
+    out
+}
+
+/// Why the rotor cannot run on `load`: a `wind` load of Kaimal turbulence, without the thesis
+/// model's `thrust` coefficients, within the steady states' wind range.
+fn wind_obstacles(load: &LoadInput) -> Vec<(&'static str, String)> {
+    let mut out = Vec::new();
     match load {
         LoadInput::Wind(w) => {
             if !(w.v_ref_m_per_s > 0.0 && w.v_ref_m_per_s <= MAX_ROTOR_WIND_M_PER_S) {
@@ -123,26 +151,18 @@ fn rotor_obstacles(
             ),
         )),
     }
-    if sections_asked && support == RotorSupport::ExplicitWithoutSections {
-        out.push((
-            p,
-            "sections, fatigue and extremes under the rotor run on `analytic` so far: use `thesis` here for them".to_string(),
-        ));
-    }
-    if sections_asked {
-        let mode = structure.mode.unwrap_or(1);
-        if structure
-            .modes
-            .as_ref()
-            .is_some_and(|m| m.as_slice() != [mode])
-        {
-            out.push((
-                "/inputs/structure/modes",
-                format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
-            ));
-        }
-    }
     out
+}
+
+/// Checks that the rotor can take `load` (`ar1-fit`, which has no structure), each refusal at
+/// its field; whether it can.
+pub fn check_rotor_load(load: &LoadInput, checks: &mut Checks) -> bool {
+    let obstacles = wind_obstacles(load);
+    let ok = obstacles.is_empty();
+    for (pointer, message) in obstacles {
+        checks.error(pointer, message);
+    }
+    ok
 }
 
 /// Whether the rotor runs. `"rotor"` given: it must be able to (the route's `support`, the NREL
@@ -183,7 +203,7 @@ pub fn resolve_aerodynamics(
             // coefficients or sampled forcing keep their meaning.
             let thesis_wind = matches!(load, LoadInput::Wind(w)
                 if w.thrust.is_none()
-                    && w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal));
+                    && (w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal)));
             if !structure_has_rotor(structure)
                 || !thesis_wind
                 || support == RotorSupport::ExplicitWithoutSections
@@ -209,6 +229,67 @@ pub fn resolve_aerodynamics(
                 )),
             }
         }
+    }
+}
+
+/// Whether a route without a load (`modal`) carries the turbine's RNA: `"rotor"` needs a
+/// structure with a rotor on the beam-fe stiffness, each refusal at its field; by default the
+/// RNA stands where the structure has a rotor, and where the stiffness is the thesis'
+/// flexibility matrix the point mass does with the reason in the choice.
+pub fn resolve_structure_aerodynamics(
+    given: Option<AerodynamicsInput>,
+    structure: &StructureInput,
+    stiffness: Option<StiffnessRoute>,
+    checks: &mut Checks,
+) -> AerodynamicsChoice {
+    let thesis = AerodynamicsChoice {
+        rotor: false,
+        default_declined: None,
+    };
+    if given == Some(AerodynamicsInput::Thesis)
+        || (given.is_none() && !structure_has_rotor(structure))
+    {
+        return thesis;
+    }
+    let mut out: Vec<(&str, String)> = Vec::new();
+    if !structure_has_rotor(structure) {
+        out.push((
+            "/inputs/aerodynamics",
+            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW)"),
+        ));
+    }
+    if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {
+        out.push((
+            "/inputs/discretisation/stiffness",
+            "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".into(),
+        ));
+    }
+    if given == Some(AerodynamicsInput::Rotor) {
+        let rotor = out.is_empty();
+        for (pointer, message) in out {
+            checks.error(pointer, message);
+        }
+        return AerodynamicsChoice {
+            rotor,
+            default_declined: None,
+        };
+    }
+    if out.is_empty() {
+        return AerodynamicsChoice {
+            rotor: true,
+            default_declined: None,
+        };
+    }
+    let why = out
+        .iter()
+        .map(|(p, m)| format!("{p}: {m}"))
+        .collect::<Vec<_>>()
+        .join("; ");
+    AerodynamicsChoice {
+        rotor: false,
+        default_declined: Some(format!(
+            "the default is the turbine's RNA, which cannot stand on these inputs ({why}): this is the thesis' point-mass tower, as `aerodynamics: thesis` gives it"
+        )),
     }
 }
 

@@ -11,7 +11,6 @@ use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
 use crate::pde::engine::GridSpec;
-use crate::processes::analytic::BLADE_HARMONICS;
 use crate::processes::input::resolve_lifetime_aerodynamics;
 use crate::processes::input::{
     check_forcing, resolve_grid, resolve_life, resolve_operating_range, resolve_options,
@@ -24,7 +23,6 @@ use crate::processes::monte_carlo::{
 use crate::processes::process::{
     document, onshore_pointer, Limits, Preparation, Prepared, ProcessError,
 };
-use crate::rotor::nrel5mw;
 use crate::study::climate::{Weights, WindClimate};
 use crate::study::lifetime::{
     CaseRoute, LifetimeCase, LifetimeMethod, LifetimeOutcome, LifetimeProblem, LifetimeSettings,
@@ -33,7 +31,6 @@ use crate::study::load::{Forcing, Load, WindLoad};
 use crate::study::monte_carlo::{Integration, MonteCarloProblem};
 use crate::study::pde::PdeProblem;
 use crate::study::sections::SectionPlan;
-use crate::study::turbine::TurbineOnTower;
 
 /// The settings of a lifetime's results: the study's and the discretisation as given.
 #[derive(Debug, Clone, Serialize)]
@@ -383,11 +380,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating_range_m_per_s: range,
             time_step_s,
             memory_budget_bytes: limits.memory_budget_bytes,
-            turbine: choice.rotor.then(|| TurbineOnTower {
-                turbine: nrel5mw::turbine().clone(),
-                blade_harmonics: BLADE_HARMONICS,
-                body: nrel5mw::rna_body(),
-            }),
+            turbine: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
             aerodynamics_note: choice.default_declined,
         },
         discretisation: raw.discretisation.clone(),

@@ -1,0 +1,171 @@
+//! The selector on the routes without a load case's dynamics (Rotor II): `modal` carries the
+//! NREL 5-MW's RNA as a rigid body with P-Δ by default, each mode beside its point-mass
+//! frequency; `ar1-fit` fits the rotor's thrust on a still tower when asked for by name.
+
+use serde_json::{json, Value};
+use stochtower::model::presets::nrel5mw_thesis_tower;
+use stochtower::model::rna::tower_with_rna;
+use stochtower::model::structure::{StiffnessRoute, TowerModel};
+use stochtower::observe::Silent;
+use stochtower::processes::{find, run_to_completion, ProcessError};
+use stochtower::rotor::nrel5mw;
+
+fn g(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
+}
+
+/// The pointers `process` refuses `inputs` at.
+fn refused(process: &str, inputs: &Value) -> Vec<String> {
+    match find(process).unwrap().prepare(inputs, &Default::default()) {
+        Err(ProcessError::InvalidInputs(errors)) => {
+            errors.into_iter().map(|e| e.pointer).collect()
+        }
+        Err(e) => panic!("{process} {inputs}: {e:?}"),
+        Ok(_) => panic!("{process} {inputs} was not refused"),
+    }
+}
+
+/// `modal` on the NREL 5-MW tower: by default the modes of the tower with the rigid RNA and
+/// P-Δ, the same eigenproblem the engine solves on its own (20 DOFs, 40 elements: the preset's
+/// discretisation), f₁ 0.316 Hz against FAST's 0.3240 (rigid blades: 2.5 % low, see
+/// `rna::the_rna_and_p_delta_lower_the_first_mode_towards_elastodyns`); each mode's
+/// point-mass frequency is `thesis`' frequency of that mode, and `thesis` by name is the
+/// point-mass tower unchanged.
+#[test]
+fn modal_carries_the_rna_by_default_beside_the_point_mass_modes() {
+    let rotor = run_to_completion(
+        "modal",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}}),
+        &Silent,
+    )
+    .unwrap();
+    let thesis = run_to_completion(
+        "modal",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "thesis"}),
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(rotor["settings"]["aerodynamics"], "rotor");
+    assert_eq!(thesis["settings"]["aerodynamics"], "thesis");
+    assert!(thesis["modes"][0].get("point_mass_frequency_hz").is_none());
+    let params = nrel5mw_thesis_tower();
+    let body = nrel5mw::rna_body();
+    let direct = tower_with_rna(&params, 20, 40, &body, true).unwrap();
+    let point = TowerModel {
+        name: "t".into(),
+        params: params.clone(),
+        dofs: 20,
+        stiffness: StiffnessRoute::BeamFe,
+        elements: None,
+    }
+    .analyse()
+    .unwrap();
+    let modes = rotor["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), direct.modes.len());
+    for (doc, m) in modes.iter().zip(&direct.modes) {
+        let k = m.mode - 1;
+        assert!((g(&doc["frequency_hz"]) - m.frequency_hz).abs() <= 1e-12 * m.frequency_hz);
+        assert_eq!(g(&doc["top_rotation_rad"]), m.top_rotation_rad);
+        assert_eq!(
+            g(&doc["point_mass_frequency_hz"]),
+            g(&thesis["modes"][k]["frequency_hz"])
+        );
+        assert_eq!(
+            g(&thesis["modes"][k]["frequency_hz"]),
+            point.modal.modes[k].frequency_hz
+        );
+    }
+    let f1 = g(&modes[0]["frequency_hz"]);
+    assert!(f1 < 0.3240 && f1 > 0.97 * 0.3240, "{f1}");
+    assert!(g(&modes[0]["point_mass_frequency_hz"]) > f1);
+    // The RNA's mass replaces the point mass on the top DOF: the totals differ by their
+    // difference alone.
+    let dm = body.mass_kg - params.top_mass_kg();
+    let totals = g(&rotor["total_mass_kg"]) - g(&thesis["total_mass_kg"]);
+    assert!((totals - dm).abs() < 1e-6 * g(&thesis["total_mass_kg"]), "{totals} {dm}");
+    // P-Δ softens the top: its flexibility grows.
+    assert!(g(&rotor["top_flexibility_m_per_n"]) > g(&thesis["top_flexibility_m_per_n"]));
+    assert_eq!(rotor["settings"]["rna"]["elements"], 40);
+}
+
+/// The rotor's RNA needs the NREL 5-MW preset on the beam-fe stiffness: named, it is refused at
+/// the field that stops it; by default the thesis' flexibility matrix keeps the point mass and
+/// says so, and a user's tower or a beam structure keeps it silently.
+#[test]
+fn modal_refuses_the_rna_where_it_cannot_stand() {
+    let flex = json!({"structure": {"tower": "nrel5mw-thesis"},
+                      "discretisation": {"stiffness": "flexibility-matrix"}});
+    let out = run_to_completion("modal", &flex, &Silent).unwrap();
+    assert_eq!(out["settings"]["aerodynamics"], "thesis");
+    assert!(
+        out["warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("beam-fe")),
+        "{}",
+        out["warnings"]
+    );
+    let mut named = flex.clone();
+    named["aerodynamics"] = json!("rotor");
+    assert_eq!(
+        refused("modal", &named),
+        ["/inputs/discretisation/stiffness"]
+    );
+    let monopile = json!({"structure": {"monopile": {"preset": "oc3"}}, "aerodynamics": "rotor"});
+    assert!(refused("modal", &monopile).contains(&"/inputs/aerodynamics".to_string()));
+}
+
+/// `ar1-fit` with `rotor`: the thrust's variance (quadrature of |T_u|² S_eff over the blade
+/// harmonics' kinks) is the `analytic` route's thrust σ of the same case (its five integrals
+/// on the resonance's breakpoints) within their tolerances; the AR(1) holds it; below rated
+/// the thrust per wind is the steady slope's sign, above rated the two differ in sign (the
+/// pitch loop sheds thrust). `thesis` stays the default: the route has no structure.
+#[test]
+fn ar1_fit_fits_the_rotors_thrust_when_asked() {
+    for (v, above) in [(8.0, false), (18.0, true)] {
+        let wind = json!({"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}});
+        let fit = run_to_completion(
+            "ar1-fit",
+            &json!({"load": wind, "aerodynamics": "rotor"}),
+            &Silent,
+        )
+        .unwrap();
+        let analytic = run_to_completion(
+            "analytic",
+            &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": wind}),
+            &Silent,
+        )
+        .unwrap();
+        let s = &fit["settings"];
+        assert_eq!(s["aerodynamics"], "rotor", "{v}");
+        assert_eq!(fit["unit"], "N");
+        let sigma = g(&s["rotor"]["thrust_std_n"]);
+        let sigma_analytic = g(&analytic["force"]["std_n"]);
+        println!("{v} m/s: thrust σ {sigma:.1} N against analytic's {sigma_analytic:.1}; φ {}", fit["phi"]);
+        assert!((sigma / sigma_analytic - 1.0).abs() < 1e-5, "{v}: {sigma} {sigma_analytic}");
+        assert!((g(&fit["variance"]) / (sigma * sigma) - 1.0).abs() < 1e-6, "{v}");
+        let phi = g(&fit["phi"]);
+        assert!(phi > 0.0 && phi < 1.0, "{v}: {phi}");
+        let slope = g(&s["rotor"]["steady_thrust_slope_n_s_per_m"]);
+        let frozen = g(&s["rotor"]["thrust_per_wind_n_s_per_m"]);
+        assert!(frozen > 0.0, "{v}");
+        assert_eq!(slope < 0.0, above, "{v}: slope {slope}");
+        assert_eq!(g(&fit["thrust"]["mean_n"]), g(&analytic["force"]["mean_n"]));
+        let thesis = run_to_completion("ar1-fit", &json!({"load": wind}), &Silent).unwrap();
+        assert_eq!(thesis["settings"]["aerodynamics"], "thesis");
+        assert_eq!(thesis["unit"], "m/s");
+    }
+    let refusals = [
+        (json!({"series": {"values": [1.0, 2.0, 1.5, 0.5]}}), "/inputs/load"),
+        (
+            json!({"wind": {"v_ref_m_per_s": 12, "thrust": {"c_mean": 1.0}}}),
+            "/inputs/load/wind/thrust",
+        ),
+        (json!({"wind": {"v_ref_m_per_s": 60}}), "/inputs/load/wind/v_ref_m_per_s"),
+    ];
+    for (load, pointer) in refusals {
+        let at = refused("ar1-fit", &json!({"load": load, "aerodynamics": "rotor"}));
+        assert!(at.contains(&pointer.to_string()), "{load}: {at:?}");
+    }
+}
