@@ -6,7 +6,8 @@
 //!
 //! The rotor is the BEM's own, tabulated once over tip-speed ratio and pitch
 //! ([`quasi_steady_table`]: C_t and C_q of the uniform inflow, the tilt's azimuth average
-//! included), so a step costs table lookups instead of BEM solves. With the mode's modal mass
+//! included; cubic in λ and θ, [`PerformanceTable::coefficients_cubic`]), so a step costs table
+//! lookups instead of BEM solves. With the mode's modal mass
 //! M̃, stiffness K̃, damping C̃, the hub's participation φ and the relative wind u = V + v − φη̇:
 //!
 //! M̃ η̈ + C̃ η̇ + K̃ η = φ T(u, Ω, θ) + F_g,   J Ω̇ = Q(u, Ω, θ) − N T_g / η_gb,
@@ -42,16 +43,29 @@ pub fn table_pitches_rad() -> Vec<f64> {
 }
 
 /// The rotor's C_t and C_q of uniform inflow (no shear) on the grid of `tip_speed_ratio` ×
-/// `pitch_rad` by its BEM, each row in λ solved from the one before it; C_p = λ C_q. A point
-/// where a station does not converge is the error, with its λ and pitch.
+/// `pitch_rad` by its BEM at the wind `wind_m_per_s`, each row in λ solved from the one before
+/// it; C_p = λ C_q. A point where a station does not converge is the error, with its λ and
+/// pitch.
+///
+/// The coefficients are not quite functions of (λ, θ) alone: the airfoils' Beddoes–Leishman
+/// coefficients depend on the Mach number of the blade's relative speed, which at a fixed λ
+/// scales with the wind (the NREL 5-MW's C_t at its 5 m/s operating point is 0.3 % higher
+/// tabulated at 10 m/s, 1.7 % at 20 m/s). Tabulate at the record's mean wind: a fluctuation of
+/// a fifth of it then moves C_t by under 0.1 %.
 pub fn quasi_steady_table(
     rotor: &Rotor,
     tip_speed_ratio: &[f64],
     pitch_rad: &[f64],
+    wind_m_per_s: f64,
 ) -> Result<PerformanceTable, RotorError> {
-    const WIND: f64 = 10.0;
+    if !(wind_m_per_s.is_finite() && wind_m_per_s > 0.0) {
+        return Err(RotorError::Invalid(format!(
+            "the quasi-steady table's wind must be positive and finite, not {wind_m_per_s} m/s"
+        )));
+    }
+    let wind = wind_m_per_s;
     let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
-    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * rotor.swept_area_m2() * WIND * WIND;
+    let q = 0.5 * AIR_DENSITY_KG_PER_M3 * rotor.swept_area_m2() * wind * wind;
     let (nl, np) = (tip_speed_ratio.len(), pitch_rad.len());
     let mut ct = vec![vec![0.0; np]; nl];
     let mut cq = vec![vec![0.0; np]; nl];
@@ -60,8 +74,8 @@ pub fn quasi_steady_table(
         let mut warm = super::bem::WarmStart::along_a_line();
         for (i, lambda) in tip_speed_ratio.iter().enumerate() {
             let op = OperatingPoint {
-                wind_m_per_s: WIND,
-                rotor_speed_rad_per_s: lambda * WIND / arm,
+                wind_m_per_s: wind,
+                rotor_speed_rad_per_s: lambda * wind / arm,
                 pitch_rad: *pitch,
                 shear_exponent: 0.0,
             };
@@ -91,7 +105,7 @@ pub fn quasi_steady_table(
 #[derive(Debug, Clone)]
 pub struct TimeDomainTurbine<'a> {
     pub turbine: &'a Turbine,
-    /// The rotor's quasi-steady C_t and C_q ([`quasi_steady_table`]).
+    /// The rotor's quasi-steady C_t and C_q ([`quasi_steady_table`], at the record's mean wind).
     pub table: &'a PerformanceTable,
     pub mode: TowerMode,
     pub time_step_s: f64,
@@ -152,8 +166,7 @@ impl TimeDomainTurbine<'_> {
         }
         let lambda = omega * arm / u;
         let q = 0.5 * AIR_DENSITY_KG_PER_M3 * rotor.swept_area_m2() * u * u;
-        let t = self.table.thrust(lambda, pitch).value;
-        let c = self.table.torque(lambda, pitch).value;
+        let (t, c) = self.table.coefficients_cubic(lambda, pitch);
         (q * t, q * arm * c, self.table.covers(lambda, pitch))
     }
 

@@ -1,6 +1,7 @@
 //! A rotor by its performance table instead of its blade: ROSCO's `Cp_Ct_Cq` text (the pitch
 //! vector in degrees, the tip-speed-ratio vector, then the power, thrust and torque
-//! coefficients, one row per tip-speed ratio), interpolated bilinearly in (λ, θ). Thrust
+//! coefficients, one row per tip-speed ratio), interpolated bilinearly in (λ, θ) (cubically for
+//! the time domain's quasi-steady loads, [`PerformanceTable::coefficients_cubic`]). Thrust
 //! ½ρAV²C_t, torque ½ρAV²R C_q (C_p / λ where the file has no C_q); outside the table the edge
 //! values hold, and an operating point there is reported by the study.
 
@@ -37,7 +38,62 @@ fn cell(axis: &[f64], x: f64) -> (usize, f64, bool) {
     (j, t.clamp(0.0, 1.0), inside)
 }
 
+/// The four nodes of `axis` around `x` (clamped onto the axis) and their cubic Lagrange
+/// weights: the first node's index and the weights (two nodes, linear, on an axis of fewer
+/// than four; the rest zero).
+fn lagrange(axis: &[f64], x: f64) -> (usize, [f64; 4]) {
+    let n = axis.len();
+    let x = x.clamp(axis[0], axis[n - 1]);
+    if n < 4 {
+        let (j, t, _) = cell(axis, x);
+        return (j - 1, [1.0 - t, t, 0.0, 0.0]);
+    }
+    let j = axis.partition_point(|a| *a <= x).clamp(1, n - 1);
+    let start = j.saturating_sub(2).min(n - 4);
+    let nodes = &axis[start..start + 4];
+    let mut w = [1.0; 4];
+    for (k, wk) in w.iter_mut().enumerate() {
+        for (m, xm) in nodes.iter().enumerate() {
+            if m != k {
+                *wk *= (x - xm) / (nodes[k] - xm);
+            }
+        }
+    }
+    (start, w)
+}
+
 impl PerformanceTable {
+    /// C_t and C_q at (λ, θ) by cubic Lagrange interpolation on the 4 × 4 nodes around it (the
+    /// edge values held outside): its partials err by O(h³), where the bilinear ones of
+    /// [`PerformanceTable::thrust`] err by O(h) — the difference that matters where a small
+    /// slope is the difference of two large ones (the thrust along the steady states above
+    /// rated, −16.5 kN/(m/s) at 18 m/s from ∂T/∂V = 74 kN/(m/s) and the pitch's −91: the
+    /// bilinear table's is 6 % off on steps of 0.5°).
+    pub fn coefficients_cubic(&self, tip_speed_ratio: f64, pitch_rad: f64) -> (f64, f64) {
+        let (i0, wl) = lagrange(&self.tip_speed_ratio, tip_speed_ratio);
+        let (j0, wp) = lagrange(&self.pitch_rad, pitch_rad);
+        let (mut ct, mut cq) = (0.0, 0.0);
+        for (a, wa) in wl.iter().enumerate() {
+            if *wa == 0.0 {
+                continue;
+            }
+            let (rt, rq) = (
+                &self.thrust_coefficient[i0 + a],
+                &self.torque_coefficient[i0 + a],
+            );
+            let (mut st, mut sq) = (0.0, 0.0);
+            for (b, wb) in wp.iter().enumerate() {
+                if *wb != 0.0 {
+                    st += wb * rt[j0 + b];
+                    sq += wb * rq[j0 + b];
+                }
+            }
+            ct += wa * st;
+            cq += wa * sq;
+        }
+        (ct, cq)
+    }
+
     /// Whether (λ, θ) lies on the table.
     pub fn covers(&self, tip_speed_ratio: f64, pitch_rad: f64) -> bool {
         let (l, p) = (&self.tip_speed_ratio, &self.pitch_rad);

@@ -481,7 +481,7 @@ impl MonteCarloProblem {
         observer.report(0.01, "the turbine's steady state and quasi-steady table");
         let tower = r.tower(model, *mode)?;
         let case = r.case(&tower, wind)?;
-        let table = rotor_table(&r.turbine)?;
+        let table = rotor_table(&r.turbine, wind.v_ref_m_per_s)?;
         let dt = self.time_step_s;
         let mut warnings = system.warnings.clone();
         let f = tower.solved().frequency_hz;

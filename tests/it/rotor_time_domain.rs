@@ -4,8 +4,6 @@
 //! dynamics (one integrates the BEM's table and DISCON's discrete logic, the other uses the
 //! BEM's implicit derivatives and the loops' transfer functions).
 
-use std::sync::OnceLock;
-
 use realfft::num_complex::Complex64;
 use stochtower::rotor::bem::OperatingPoint;
 use stochtower::rotor::response::TowerMode;
@@ -15,16 +13,15 @@ use stochtower::rotor::simulate::{
 use stochtower::rotor::table::PerformanceTable;
 use stochtower::rotor::{nrel5mw, LinearTurbine};
 
-fn table() -> &'static PerformanceTable {
-    static TABLE: OnceLock<PerformanceTable> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        quasi_steady_table(
-            &nrel5mw::turbine().rotor,
-            &table_tip_speed_ratios(),
-            &table_pitches_rad(),
-        )
-        .expect("the NREL 5-MW's table")
-    })
+/// The NREL 5-MW's table at the mean wind `v` (its Mach number; see `quasi_steady_table`).
+fn table(v: f64) -> PerformanceTable {
+    quasi_steady_table(
+        &nrel5mw::turbine().rotor,
+        &table_tip_speed_ratios(),
+        &table_pitches_rad(),
+        v,
+    )
+    .expect("the NREL 5-MW's table")
 }
 
 /// A tower mode of the onshore tower's size: 0.32 Hz, 1 % damping, the hub's participation 1.
@@ -41,15 +38,18 @@ fn mode() -> TowerMode {
     }
 }
 
-/// The table's thrust and torque at the steady states of 5, 8, 11, 14, 18 and 24 m/s within
-/// 0.2 % of the BEM's there (bilinear interpolation on steps of 0.25 in λ and 0.5° in pitch:
-/// its error is h²/8 of the curvature, a few 1e-4 of C_t).
+/// The table at each wind's mean speed: its thrust and torque at the steady states of 5, 8, 11,
+/// 14 and 18 m/s within 0.2 % of the BEM's there (cubic interpolation on steps of 0.25 in λ
+/// and 0.5° in pitch; the bilinear table is 0.18 % off at 18 m/s, where C_t curves most in
+/// pitch), at 24 m/s within 0.5 %: there (λ 3.3, pitch 21.8°) the outboard stations run at
+/// negative angles of attack, where the polars' piecewise-linear tables put kinks into
+/// C_t(λ, θ) finer than the grid (interpolants on steps of 0.1 and 0.25 differ by 0.7 %).
 #[test]
 fn the_quasi_steady_table_holds_the_bems_loads() {
     let turbine = nrel5mw::turbine();
     let rotor = &turbine.rotor;
     let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
-    for v in [5.0, 8.0, 11.0, 14.0, 18.0, 24.0] {
+    for (v, tol) in [(5.0, 2e-3), (8.0, 2e-3), (11.0, 2e-3), (14.0, 2e-3), (18.0, 2e-3), (24.0, 5e-3)] {
         let s = turbine.steady_state(v, 0.0).unwrap();
         let bem = rotor
             .loads(&OperatingPoint {
@@ -61,15 +61,16 @@ fn the_quasi_steady_table_holds_the_bems_loads() {
             .unwrap();
         let lambda = s.rotor_speed_rad_per_s * arm / v;
         let q = 0.5 * 1.225 * rotor.swept_area_m2() * v * v;
-        let thrust = q * table().thrust(lambda, s.pitch_rad).value;
-        let torque = q * arm * table().torque(lambda, s.pitch_rad).value;
+        let table = table(v);
+        let (ct, cq) = table.coefficients_cubic(lambda, s.pitch_rad);
+        let (thrust, torque) = (q * ct, q * arm * cq);
         assert!(
-            (thrust - bem.thrust_n).abs() < 2e-3 * bem.thrust_n,
+            (thrust - bem.thrust_n).abs() < tol * bem.thrust_n,
             "{v} m/s: thrust {thrust} against the BEM's {}",
             bem.thrust_n
         );
         assert!(
-            (torque - bem.torque_n_m).abs() < 2e-3 * bem.torque_n_m,
+            (torque - bem.torque_n_m).abs() < tol * bem.torque_n_m,
             "{v} m/s: torque {torque} against the BEM's {}",
             bem.torque_n_m
         );
@@ -103,9 +104,10 @@ fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
     for v in [6.0, 10.0, 18.0] {
         let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
         let m = mode();
+        let table = table(v);
         let sim = TimeDomainTurbine {
             turbine,
-            table: table(),
+            table: &table,
             mode: m,
             time_step_s: dt,
         };
@@ -140,3 +142,5 @@ fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
         }
     }
 }
+
+

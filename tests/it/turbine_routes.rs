@@ -66,6 +66,11 @@ fn modal_carries_the_rna_by_default_beside_the_point_mass_modes() {
         let k = m.mode - 1;
         assert!((g(&doc["frequency_hz"]) - m.frequency_hz).abs() <= 1e-12 * m.frequency_hz);
         assert_eq!(g(&doc["top_rotation_rad"]), m.top_rotation_rad);
+        // The top's rotation adds a DOF: the RNA tower's highest mode has no point-mass twin.
+        if k >= point.modal.modes.len() {
+            assert!(doc.get("point_mass_frequency_hz").is_none(), "{doc}");
+            continue;
+        }
         assert_eq!(
             g(&doc["point_mass_frequency_hz"]),
             g(&thesis["modes"][k]["frequency_hz"])
