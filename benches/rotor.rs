@@ -89,7 +89,8 @@ fn main() {
     });
     let table = median_ms(3, || {
         black_box(
-            quasi_steady_table(rotor, &table_tip_speed_ratios(), &table_pitches_rad(), 10.0).unwrap(),
+            quasi_steady_table(rotor, &table_tip_speed_ratios(), &table_pitches_rad(), 10.0)
+                .unwrap(),
         );
     });
     let (realisation, mc_process) = turbine_in_the_loop();
@@ -121,8 +122,13 @@ fn turbine_in_the_loop() -> (f64, f64) {
     use stochtower::rotor::turbulence::RotorWind;
     use stochtower::rotor::LinearTurbine;
     let turbine = nrel5mw::turbine();
-    let table =
-        quasi_steady_table(&turbine.rotor, &table_tip_speed_ratios(), &table_pitches_rad(), 18.0).unwrap();
+    let table = quasi_steady_table(
+        &turbine.rotor,
+        &table_tip_speed_ratios(),
+        &table_pitches_rad(),
+        18.0,
+    )
+    .unwrap();
     let lin = LinearTurbine::at(turbine, 18.0, 0.0).unwrap();
     let lc = kaimal_length_scale_m(90.55);
     let kaimal = Kaimal {

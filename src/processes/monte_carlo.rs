@@ -283,7 +283,9 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         integration,
         estimators: estimators.at(dt, steps, skip),
         aerodynamics_note: choice.default_declined,
-        rotor: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
+        rotor: choice
+            .rotor
+            .then(crate::processes::analytic::nrel5mw_on_tower),
     })
 }
 

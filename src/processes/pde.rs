@@ -103,7 +103,9 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
         options,
         transient,
         sections,
-        rotor: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
+        rotor: choice
+            .rotor
+            .then(crate::processes::analytic::nrel5mw_on_tower),
     })
 }
 

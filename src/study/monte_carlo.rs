@@ -151,6 +151,10 @@ pub enum McAnalytic {
     /// to the same wind.
     Rotor {
         linearised: ReferenceMoments,
+        /// The same linearised turbine on the frequencies the records hold (k/(n Δt), k ≥ 1):
+        /// what the records' σ estimates when the turbine is linear; `linearised` adds the
+        /// effective wind's variance slower than the record, which no record holds.
+        on_the_records_frequencies: ReferenceMoments,
         note: String,
     },
 }
@@ -543,7 +547,17 @@ impl MonteCarloProblem {
                 std_m: hub.std_m,
                 std_m_per_s: hub.std_m_per_s,
             },
-            note: "the analytic route's turbine linearised at the steady state with its controller; the records' nonlinearity (the thrust's curvature, the torque law's and pitch loop's regions, the rate and pitch limits) is what separates them, most near rated".into(),
+            on_the_records_frequencies: {
+                let (std_m, std_m_per_s) = super::turbine_records::linear_on_the_records_frequencies(
+                    &case, dt, self.steps,
+                );
+                ReferenceMoments {
+                    mean_m: hub.mean_m,
+                    std_m,
+                    std_m_per_s,
+                }
+            },
+            note: "linearised: the analytic route's turbine linearised at the steady state with its controller, its stationary σ from 0 Hz; on_the_records_frequencies: the same on the synthesis's frequencies, without the wind slower than a record, which no record holds. The records' nonlinearity (the thrust's curvature, the torque law's and pitch loop's regions, the rate and pitch limits) is what separates them, most near rated".into(),
         };
         let point_mass_hz =
             system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI);

@@ -18,9 +18,9 @@ use crate::montecarlo::estimators;
 use crate::montecarlo::stream;
 use crate::montecarlo::synthesis::SpectralSeries;
 use crate::observe::{Observer, Shares};
+use crate::rotor::response::hub_transfer_squared;
 use crate::rotor::simulate::{
-    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine,
-    TurbineRecord,
+    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine, TurbineRecord,
 };
 use crate::rotor::table::PerformanceTable;
 use crate::rotor::{nrel5mw, Turbine};
@@ -32,7 +32,10 @@ const CACHED_TABLES: usize = 32;
 /// The rotor's quasi-steady table at the mean wind `wind_m_per_s` (see [`quasi_steady_table`]
 /// for why the wind): the built-in NREL 5-MW's tabulated once per wind and process (0.3 s on
 /// one core; the last [`CACHED_TABLES`] kept), any other rotor's on each call.
-pub fn rotor_table(turbine: &Turbine, wind_m_per_s: f64) -> Result<Arc<PerformanceTable>, StudyError> {
+pub fn rotor_table(
+    turbine: &Turbine,
+    wind_m_per_s: f64,
+) -> Result<Arc<PerformanceTable>, StudyError> {
     let build = |t: &Turbine| {
         quasi_steady_table(
             &t.rotor,
@@ -49,7 +52,10 @@ pub fn rotor_table(turbine: &Turbine, wind_m_per_s: f64) -> Result<Arc<Performan
     static NREL5MW: Mutex<Vec<(u64, Arc<PerformanceTable>)>> = Mutex::new(Vec::new());
     let key = wind_m_per_s.to_bits();
     let cached = |cache: &Vec<(u64, Arc<PerformanceTable>)>| {
-        cache.iter().find(|(k, _)| *k == key).map(|(_, t)| t.clone())
+        cache
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, t)| t.clone())
     };
     if let Some(t) = cached(&NREL5MW.lock().unwrap_or_else(|e| e.into_inner())) {
         return Ok(t);
@@ -142,12 +148,37 @@ pub fn simulate_case(
     Ok(runs.into_iter().flatten().collect())
 }
 
+/// The linearised turbine's top σ of displacement and velocity on the frequencies the records
+/// hold: the sums over the synthesis's bins ω_k = k·2π/(n Δt), k = 1 … n/2 − 1, of |x/v|² S_eff
+/// Δω, which is what `n` samples at `time_step_s` can show. The stationary σ of `analytic`
+/// integrates from 0: the effective wind's variance below the first bin (periods longer than
+/// the record, 16 % of a point Kaimal's at 10 m/s for 660 s) is in it and in no record, and the
+/// tower follows it quasi-statically — below rated, where the thrust's slope is steep, 5–10 %
+/// of the top's σ.
+pub fn linear_on_the_records_frequencies(
+    case: &TurbineCase,
+    time_step_s: f64,
+    n: usize,
+) -> (f64, f64) {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let d_omega = two_pi / (n as f64 * time_step_s);
+    let kaimal = case.kaimal;
+    let (mut x, mut v) = (0.0, 0.0);
+    for k in 1..n.div_ceil(2) {
+        let w = k as f64 * d_omega;
+        let s = case
+            .wind
+            .spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / two_pi)
+            / two_pi;
+        let h = hub_transfer_squared(&case.linear, &case.mode, w) * s * d_omega;
+        x += h;
+        v += w * w * h;
+    }
+    (x.sqrt(), v.sqrt())
+}
+
 /// The records' summary; `top` the solved mode's top displacement per unit η.
-pub fn summarise(
-    records: &[TurbineRecord],
-    top: f64,
-    pitch_min_rad: f64,
-) -> TurbineRecordSummary {
+pub fn summarise(records: &[TurbineRecord], top: f64, pitch_min_rad: f64) -> TurbineRecordSummary {
     let pooled = |f: &dyn Fn(&TurbineRecord) -> &Vec<f64>| {
         let all: Vec<f64> = records.iter().flat_map(|r| f(r).iter().copied()).collect();
         estimators::moments(&all)

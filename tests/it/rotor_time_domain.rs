@@ -49,7 +49,14 @@ fn the_quasi_steady_table_holds_the_bems_loads() {
     let turbine = nrel5mw::turbine();
     let rotor = &turbine.rotor;
     let arm = rotor.tip_radius_m * rotor.precone_rad.cos();
-    for (v, tol) in [(5.0, 2e-3), (8.0, 2e-3), (11.0, 2e-3), (14.0, 2e-3), (18.0, 2e-3), (24.0, 5e-3)] {
+    for (v, tol) in [
+        (5.0, 2e-3),
+        (8.0, 2e-3),
+        (11.0, 2e-3),
+        (14.0, 2e-3),
+        (18.0, 2e-3),
+        (24.0, 5e-3),
+    ] {
         let s = turbine.steady_state(v, 0.0).unwrap();
         let bem = rotor
             .loads(&OperatingPoint {
@@ -142,5 +149,3 @@ fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
         }
     }
 }
-
-

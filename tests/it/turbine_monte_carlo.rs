@@ -7,8 +7,7 @@ use stochtower::observe::Silent;
 use stochtower::processes::run_to_completion;
 
 fn g(v: &Value) -> f64 {
-    v.as_f64()
-        .unwrap_or_else(|| panic!("{v} is not a number"))
+    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
 }
 
 /// The NREL 5-MW tower under a class-B wind of `v` m/s: `realisations` records of 600 s at
@@ -21,15 +20,68 @@ fn inputs(v: f64, realisations: u64) -> Value {
            "sections": {"heights_m": [0]}, "fatigue": {"sn_curve": "dnv-d", "scf": 1}})
 }
 
-/// At 8 m/s (below rated: the torque law) and 18 m/s (above: the pitch loop) the default
-/// `monte-carlo` runs the turbine: its top σ is the linearised analytic σ within three standard
-/// errors of its own sampling (the spread of the 32 records' σ over √32; one 600 s record's σ
-/// scatters by ~15 %: the wind's slow part has a correlation time of tens of seconds), its
-/// mean within 5 % (the thrust's curvature in the wind, ½ T'' σ_v², moves it by about 2 %), and the
-/// base's rainflow DEL is the analytic route's Dirlik DEL of the same section within 10 % (the
-/// records' σ error and Dirlik's own, a few per cent on a bimodal spectrum, both in it).
+/// The records' σ against the linearised turbine's on the frequencies they hold
+/// (`on_the_records_frequencies`): the stationary σ of `analytic` adds the effective wind
+/// slower than a 660 s record (16 % of a point Kaimal's variance at 10 m/s), which the tower
+/// follows quasi-statically and no record holds — 11 % of the top's σ at 6 m/s, 2 % at 18.
+fn records_and_linear(mc: &Value) -> (f64, f64, f64, f64, f64) {
+    let rec = &mc["analytic"]["on_the_records_frequencies"];
+    (
+        g(&mc["displacement"]["std_m"]),
+        g(&rec["std_m"]),
+        g(&mc["turbine"]["top_std_standard_error_m"]),
+        g(&mc["velocity"]["std_m_per_s"]),
+        g(&rec["std_m_per_s"]),
+    )
+}
+
+/// At small turbulence (σ_v = 0.1 m/s, the class-B spectrum's shape) the turbine in the loop
+/// is the linearised one: at 6 m/s (the torque law's region 1½), 10 m/s (region 2) and 18 m/s
+/// (the pitch loop) the records' σ of displacement and velocity are the linear σ on their
+/// frequencies within three standard errors plus 1.5 % — the time domain's transfer sits
+/// 0.5–1.4 % under the linear one from 0.05 to 3 rad/s
+/// (`rotor_time_domain::the_simulation_at_small_amplitude_is_the_linearised_turbine`: the
+/// table's cubic partials and the controller's step). Not 8 m/s: its steady state sits
+/// 0.07 rpm (generator) under the corner of regions 1½ and 2, so any fluctuation meets both
+/// slopes of the torque law and the one-sided linearisation misses by 4.5 % (below).
 #[test]
-fn the_turbine_in_the_loop_is_the_linearised_turbine_within_its_sampling_error() {
+fn at_small_turbulence_the_turbine_in_the_loop_is_the_linearised_turbine() {
+    for v in [6.0, 10.0, 18.0] {
+        let mut i = inputs(v, 32);
+        i["load"]["wind"] = json!({"v_ref_m_per_s": v, "sigma_v_m_per_s": 0.1});
+        let mc = run_to_completion("monte-carlo", &i, &Silent).unwrap();
+        assert_eq!(mc["settings"]["aerodynamics"], "rotor", "{v} m/s");
+        let (std, std_lin, se, vel, vel_lin) = records_and_linear(&mc);
+        println!("{v} m/s, σ_v 0.1: σ {std:.6} against {std_lin:.6} (SE {se:.6}), velocity {vel:.6} against {vel_lin:.6}");
+        assert!(
+            (std - std_lin).abs() < 3.0 * se + 0.015 * std_lin,
+            "{v} m/s: σ {std} against {std_lin}, SE {se}"
+        );
+        assert!(
+            (vel / vel_lin - 1.0).abs() < 0.015 + 3.0 * se / std,
+            "{v} m/s: velocity σ {vel} against {vel_lin}"
+        );
+        // The stationary σ holds the slow wind besides: it is the larger.
+        assert!(
+            g(&mc["analytic"]["linearised"]["std_m"]) > std_lin,
+            "{v} m/s"
+        );
+    }
+}
+
+/// At class-B turbulence, 8 m/s (below rated: the torque law) and 18 m/s (above: the pitch
+/// loop), the default `monte-carlo` runs the turbine, nonlinear. The resonant part is linear:
+/// the velocity's σ is the linear one on the records' frequencies within 3 %. The
+/// displacement's σ is above it — the gap is reported (printed; README and the note):
+/// the quasi-static thrust of the slow wind is nonlinear at σ_v of 1.8–2.3 m/s (at 18 m/s the
+/// steady slope, −16.5 kN/(m/s), is the difference of ∂T/∂V's 74 and the pitch's −91, both of
+/// which move by tens of per cent over the pitch's swing; at 8 m/s the speed crosses between
+/// the torque law's region 1½ and 2, slopes 8.7 and 4.0 MN·m·s/rad): 1.0 to 1.15 times the
+/// linear σ. The mean is within 5 % (the thrust's curvature, ½ T'' σ_v², moves it by about
+/// 2–5 %), the base's rainflow DEL within 10 % of the analytic route's Dirlik DEL (the
+/// records' σ gap and Dirlik's own error on a bimodal spectrum both in it).
+#[test]
+fn the_turbine_in_the_loop_against_the_linearised_turbine_at_class_b() {
     for v in [8.0, 18.0] {
         let mc = run_to_completion("monte-carlo", &inputs(v, 32), &Silent).unwrap();
         let mut analytic_inputs = inputs(v, 1);
@@ -41,19 +93,24 @@ fn the_turbine_in_the_loop_is_the_linearised_turbine_within_its_sampling_error()
         assert_eq!(mc["settings"]["aerodynamics"], "rotor", "{v} m/s");
         let lin = &mc["analytic"]["linearised"];
         assert_eq!(lin["std_m"], analytic["displacement"]["std_m"], "{v} m/s");
-        let (std, std_lin) = (g(&mc["displacement"]["std_m"]), g(&lin["std_m"]));
-        let se = g(&mc["turbine"]["top_std_standard_error_m"]);
+        let (std, std_rec, se, vel, vel_rec) = records_and_linear(&mc);
         let (mean, mean_lin) = (g(&mc["displacement"]["mean_m"]), g(&lin["mean_m"]));
         let del = g(&mc["sections"][0]["fatigue"]["del_mpa"]["rainflow"]);
         let dirlik = g(&analytic["sections"][0]["fatigue"]["del_mpa"]["dirlik"]);
         println!(
-            "{v} m/s: σ {std:.4} m against {std_lin:.4} (SE {se:.4}), mean {mean:.4} against {mean_lin:.4}, DEL rainflow {del:.2} MPa against Dirlik {dirlik:.2}; turbine {}",
+            "{v} m/s: σ {std:.4} m against {std_rec:.4} on the records' frequencies (SE {se:.4}; stationary {:.4}), velocity {vel:.4} against {vel_rec:.4}, mean {mean:.4} against {mean_lin:.4}, DEL rainflow {del:.2} MPa against Dirlik {dirlik:.2}; turbine {}",
+            g(&lin["std_m"]),
             mc["turbine"]
         );
         assert!(se > 0.0 && se < 0.05 * std, "{v} m/s: SE {se}");
         assert!(
-            (std - std_lin).abs() < 3.0 * se,
-            "{v} m/s: σ {std} against {std_lin}, SE {se}"
+            (vel / vel_rec - 1.0).abs() < 0.03,
+            "{v} m/s: velocity σ {vel} against {vel_rec}"
+        );
+        let gap = std / std_rec;
+        assert!(
+            gap > 1.0 && gap < 1.15,
+            "{v} m/s: σ {std} against {std_rec}, SE {se}"
         );
         assert!(
             (mean - mean_lin).abs() < 0.05 * mean_lin.abs(),
@@ -87,7 +144,10 @@ fn near_rated_the_records_cross_between_the_torque_law_and_the_pitch_loop() {
     assert!(active > 0.1 && active < 0.9, "{t}");
     // The rotor's speed and power stay at their rated neighbourhood: 12.1 rpm, 5 MW.
     assert!((g(&t["rotor_speed_mean_rpm"]) - 12.1).abs() < 1.0, "{t}");
-    assert!(g(&t["power_mean_kw"]) > 4000.0 && g(&t["power_mean_kw"]) < 5300.0, "{t}");
+    assert!(
+        g(&t["power_mean_kw"]) > 4000.0 && g(&t["power_mean_kw"]) < 5300.0,
+        "{t}"
+    );
 }
 
 /// The same seed gives the same records whatever the thread count; `thesis` by name is the

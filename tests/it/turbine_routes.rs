@@ -17,9 +17,7 @@ fn g(v: &Value) -> f64 {
 /// The pointers `process` refuses `inputs` at.
 fn refused(process: &str, inputs: &Value) -> Vec<String> {
     match find(process).unwrap().prepare(inputs, &Default::default()) {
-        Err(ProcessError::InvalidInputs(errors)) => {
-            errors.into_iter().map(|e| e.pointer).collect()
-        }
+        Err(ProcessError::InvalidInputs(errors)) => errors.into_iter().map(|e| e.pointer).collect(),
         Err(e) => panic!("{process} {inputs}: {e:?}"),
         Ok(_) => panic!("{process} {inputs} was not refused"),
     }
@@ -87,7 +85,10 @@ fn modal_carries_the_rna_by_default_beside_the_point_mass_modes() {
     // difference alone.
     let dm = body.mass_kg - params.top_mass_kg();
     let totals = g(&rotor["total_mass_kg"]) - g(&thesis["total_mass_kg"]);
-    assert!((totals - dm).abs() < 1e-6 * g(&thesis["total_mass_kg"]), "{totals} {dm}");
+    assert!(
+        (totals - dm).abs() < 1e-6 * g(&thesis["total_mass_kg"]),
+        "{totals} {dm}"
+    );
     // P-Δ softens the top: its flexibility grows.
     assert!(g(&rotor["top_flexibility_m_per_n"]) > g(&thesis["top_flexibility_m_per_n"]));
     assert_eq!(rotor["settings"]["rna"]["elements"], 40);
@@ -147,9 +148,18 @@ fn ar1_fit_fits_the_rotors_thrust_when_asked() {
         assert_eq!(fit["unit"], "N");
         let sigma = g(&s["rotor"]["thrust_std_n"]);
         let sigma_analytic = g(&analytic["force"]["std_n"]);
-        println!("{v} m/s: thrust σ {sigma:.1} N against analytic's {sigma_analytic:.1}; φ {}", fit["phi"]);
-        assert!((sigma / sigma_analytic - 1.0).abs() < 1e-5, "{v}: {sigma} {sigma_analytic}");
-        assert!((g(&fit["variance"]) / (sigma * sigma) - 1.0).abs() < 1e-6, "{v}");
+        println!(
+            "{v} m/s: thrust σ {sigma:.1} N against analytic's {sigma_analytic:.1}; φ {}",
+            fit["phi"]
+        );
+        assert!(
+            (sigma / sigma_analytic - 1.0).abs() < 1e-5,
+            "{v}: {sigma} {sigma_analytic}"
+        );
+        assert!(
+            (g(&fit["variance"]) / (sigma * sigma) - 1.0).abs() < 1e-6,
+            "{v}"
+        );
         let phi = g(&fit["phi"]);
         assert!(phi > 0.0 && phi < 1.0, "{v}: {phi}");
         let slope = g(&s["rotor"]["steady_thrust_slope_n_s_per_m"]);
@@ -162,12 +172,18 @@ fn ar1_fit_fits_the_rotors_thrust_when_asked() {
         assert_eq!(thesis["unit"], "m/s");
     }
     let refusals = [
-        (json!({"series": {"values": [1.0, 2.0, 1.5, 0.5]}}), "/inputs/load"),
+        (
+            json!({"series": {"values": [1.0, 2.0, 1.5, 0.5]}}),
+            "/inputs/load",
+        ),
         (
             json!({"wind": {"v_ref_m_per_s": 12, "thrust": {"c_mean": 1.0}}}),
             "/inputs/load/wind/thrust",
         ),
-        (json!({"wind": {"v_ref_m_per_s": 60}}), "/inputs/load/wind/v_ref_m_per_s"),
+        (
+            json!({"wind": {"v_ref_m_per_s": 60}}),
+            "/inputs/load/wind/v_ref_m_per_s",
+        ),
     ];
     for (load, pointer) in refusals {
         let at = refused("ar1-fit", &json!({"load": load, "aerodynamics": "rotor"}));

@@ -380,7 +380,9 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating_range_m_per_s: range,
             time_step_s,
             memory_budget_bytes: limits.memory_budget_bytes,
-            turbine: choice.rotor.then(crate::processes::analytic::nrel5mw_on_tower),
+            turbine: choice
+                .rotor
+                .then(crate::processes::analytic::nrel5mw_on_tower),
             aerodynamics_note: choice.default_declined,
         },
         discretisation: raw.discretisation.clone(),
