@@ -89,9 +89,10 @@ pub struct TurbineRecordSummary {
     pub thrust_mean_n: f64,
     pub thrust_std_n: f64,
     /// The top's σ realisation by realisation: its spread over √(realisations) is the standard
-    /// error of the pooled σ.
+    /// error of the pooled σ (absent with one realisation, which has no spread).
     pub top_std_per_realisation_m: Vec<f64>,
-    pub top_std_standard_error_m: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub top_std_standard_error_m: Option<f64>,
     /// Steps (all records, transients included) where (λ, θ) left the table, the relative wind
     /// fell under 0.1 m/s, or the pitch rate limit cut the command.
     pub off_table_steps: usize,
@@ -194,11 +195,8 @@ pub fn summarise(records: &[TurbineRecord], top: f64, pitch_min_rad: f64) -> Tur
         .collect();
     let n = per.len() as f64;
     let mean_std = per.iter().sum::<f64>() / n.max(1.0);
-    let spread = if per.len() > 1 {
-        (per.iter().map(|s| (s - mean_std).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-    } else {
-        f64::NAN
-    };
+    let spread = (per.len() > 1)
+        .then(|| (per.iter().map(|s| (s - mean_std).powi(2)).sum::<f64>() / (n - 1.0)).sqrt());
     TurbineRecordSummary {
         rotor_speed_mean_rpm: speed.mean * rpm,
         rotor_speed_std_rpm: speed.std * rpm,
@@ -222,7 +220,7 @@ pub fn summarise(records: &[TurbineRecord], top: f64, pitch_min_rad: f64) -> Tur
         power_std_kw: power.std / 1e3,
         thrust_mean_n: thrust.mean,
         thrust_std_n: thrust.std,
-        top_std_standard_error_m: spread / n.sqrt(),
+        top_std_standard_error_m: spread.map(|s| s / n.sqrt()),
         top_std_per_realisation_m: per,
         off_table_steps: records.iter().map(|r| r.off_table_steps).sum(),
         calm_steps: records.iter().map(|r| r.calm_steps).sum(),
