@@ -71,7 +71,7 @@ const PRESETS = [
       { pointer: "/load/wind/v_ref_m_per_s", label: "Load case (IEC class B)", unit: "m/s", kind: "loadcase" },
       { pointer: "/structure/mode", label: "Mode", unit: "–", range: "1 … 20", step: 1 },
       { pointer: "/load/wind/forcing", label: "Forcing", unit: "", kind: "select", options: ["kaimal", "ar1", "white"] },
-      { pointer: "/aerodynamics", label: "Aerodynamics (default: the rotor on analytic, the thesis' model on pde and Monte Carlo so far)", unit: "", kind: "select", options: ["", "rotor", "thesis"] }],
+      { pointer: "/aerodynamics", label: "Aerodynamics (default: the rotor on analytic and Monte Carlo, the thesis' model on pde)", unit: "", kind: "select", options: ["", "rotor", "thesis"] }],
   },
   {
     id: "tower-drag", title: "Tower drag, load case 2", processes: ["tower-drag", "pde", "monte-carlo"],
@@ -785,7 +785,8 @@ function renderResults() {
   } else if (r.process === "rotor") {
     rotorView(r, box, plots);
   } else if (r.process === "modal") {
-    box.append(table(r.modes.slice(0, 6).map((m) => [`mode ${m.mode}`, `${m.frequency_hz.toFixed(4)} Hz, M̃ = ${m.modal_mass_kg.toFixed(1)} kg, K̃ = ${m.modal_stiffness_n_per_m.toExponential(5)} N/m`])));
+    box.append(table(r.modes.slice(0, 6).map((m) => [`mode ${m.mode}`, `${m.frequency_hz.toFixed(4)} Hz${m.point_mass_frequency_hz != null ? ` (RNA a point mass: ${m.point_mass_frequency_hz.toFixed(4)} Hz)` : ""}, M̃ = ${m.modal_mass_kg.toFixed(1)} kg, K̃ = ${m.modal_stiffness_n_per_m.toExponential(5)} N/m`])));
+    if (r.settings && r.settings.aerodynamics) box.append(table([["aerodynamics", r.settings.aerodynamics === "rotor" ? "rotor: the RNA a rigid body on the top with P-Δ" : "thesis: the RNA a point mass"]]));
     if (r.warnings.length) box.append(el("p", { class: "problem" }, r.warnings.join("\n")));
     const z = [0, ...r.heights_m];
     plots.append(linePlot("Mode shapes against height", "height [m]", "φ", z, r.modes.slice(0, 3).map((m) => ({ label: `mode ${m.mode} (${m.frequency_hz.toFixed(3)} Hz)`, y: [0, ...m.shape] }))));
@@ -793,8 +794,9 @@ function renderResults() {
     box.append(table([["φ", r.phi], ["noise σ", r.noise_std], ["variance", r.variance], ["method", r.method]]));
     const w = r.spectra.omega_rad_per_s.slice(1);
     const s = [{ label: "AR(1)", y: r.spectra.ar1.slice(1) }];
-    if (r.spectra.target) s.unshift({ label: "Kaimal", y: r.spectra.target.slice(1) });
-    plots.append(linePlot("Kaimal vs AR(1) spectrum", "ω [rad/s]", "S(ω)", w, s, { logY: true }));
+    const target = r.unit === "N" ? "rotor thrust" : "Kaimal";
+    if (r.spectra.target) s.unshift({ label: target, y: r.spectra.target.slice(1) });
+    plots.append(linePlot(`${target} vs AR(1) spectrum`, "ω [rad/s]", "S(ω)", w, s, { logY: true }));
   } else if (r.process === "tower-drag") {
     box.append(table([["Â [N/(m/s)²]", r.a], ["B̂ [N/(m/s)]", r.b], ["Ĉ [N]", r.c], ["r_c [N]", r.r_c_n], ["mean [N]", r.mean_n], ["std [N]", r.std_n]]));
     plots.append(linePlot("PDF of the modal drag force", "R [N]", "f(R) [1/N]", r.pdf.r_n, [{ label: "f(R)", y: r.pdf.density }]));

@@ -222,8 +222,10 @@ fn lifetime_is_the_probability_weighted_sum_of_its_cases() {
                 .collect();
             let expected: f64 = hours * d.iter().zip(&p).map(|(a, b)| a * b).sum::<f64>();
             let got = f(&section["lifetime_damage"][method]);
+            // The lifetime's rotor integrals run to 1e-6 relative, `analytic`'s to 1e-7; the
+            // damage goes as σ^m (m up to 5): 5e-6.
             assert!(
-                (got / expected - 1.0).abs() < 1e-9,
+                (got / expected - 1.0).abs() < 5e-6,
                 "{method}: {got} vs {expected}"
             );
             let shares: f64 = section["contributions"]
@@ -240,7 +242,8 @@ fn lifetime_is_the_probability_weighted_sum_of_its_cases() {
                 .map(|(s, pk)| pk * f(&s["sections"][i]["fatigue"]["del_mpa"][method]).powi(4))
                 .sum();
             let del = (hours * 3600.0 * m4 / 1e7).powf(0.25);
-            assert!((f(&section["lifetime_del_mpa"][method]) / del - 1.0).abs() < 1e-9);
+            // DEL ∝ σ: the integrals' 1e-6 (see above).
+            assert!((f(&section["lifetime_del_mpa"][method]) / del - 1.0).abs() < 5e-6);
         }
         // The 50-year stress: Σ p_k ν_k(a) = 1 / 50 years with Rice's rates of each case.
         let a = f(&section["extreme_stress_mpa"]);
@@ -819,8 +822,10 @@ fn the_lifetime_damage_of_one_case_is_its_hours_times_the_independent_rate() {
     );
     let expected = 20.0 * 8766.0 * p * rate;
     let got = f(&section["lifetime_damage"]["narrow_band"]);
+    // The lifetime's rotor integrals run to 1e-6 relative, `analytic`'s (ν₀ here) to 1e-7;
+    // the damage goes as σ^m (m up to 5): 5e-6.
     assert!(
-        (got / expected - 1.0).abs() < 1e-7,
+        (got / expected - 1.0).abs() < 5e-6,
         "{got} against {expected}"
     );
 }

@@ -164,7 +164,7 @@ fn sdof_white_noise_matches_the_discrete_truth_within_its_sampling_error() {
 fn tower_mode_1_load_case_10_matches_the_spectral_answer_within_its_sampling_error() {
     let r = run(
         "monte-carlo",
-        json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
+        json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1}, "aerodynamics": "thesis",
         "load": {"wind": {"v_ref_m_per_s": 20, "turbulence_class": "B"}},
         "discretisation": {"duration_s": 36000, "seed": 2}}),
     );

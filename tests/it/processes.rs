@@ -67,7 +67,12 @@ fn custom_tower_equal_to_preset_gives_preset_results_and_other_sizes_work() {
         "rotor_mass_kg": 110000.0, "nacelle_mass_kg": 240000.0, "damping_ratio": 0.01,
         "hub_height_m": 90.55
     });
-    let preset = run("modal", json!({"structure": {"tower": "nrel5mw-thesis"}}));
+    // The preset carries the NREL 5-MW's RNA by default; a user's tower, with no rotor, the
+    // point mass: compare the thesis' model of both.
+    let preset = run(
+        "modal",
+        json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "thesis"}),
+    );
     let mine = run("modal", json!({"structure": {"tower": custom.clone()}}));
     assert_eq!(preset["modes"], mine["modes"]);
     // Refining the beam (40 → 200 elements) moves the first frequency by under 0.1 %.
