@@ -120,7 +120,7 @@ fn prepare(raw: &Ar1FitInputs, _: &Value, _: &Limits) -> Preparation {
         other => match resolve_load(other, None, &FIT_LOADS, &mut checks) {
             Some(Load::Wind(w)) if rotor => Some(Ar1Target::Rotor {
                 wind: w,
-                turbine: super::analytic::nrel5mw_on_tower(),
+                turbine: Box::new(super::analytic::nrel5mw_on_tower()),
             }),
             Some(Load::Wind(w)) => Some(Ar1Target::Wind(w)),
             _ => None,

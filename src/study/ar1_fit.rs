@@ -23,7 +23,7 @@ pub enum Ar1Target {
     /// The turbine's thrust under a wind load on a still tower.
     Rotor {
         wind: WindLoad,
-        turbine: super::turbine::TurbineOnTower,
+        turbine: Box<super::turbine::TurbineOnTower>,
     },
 }
 
