@@ -178,6 +178,9 @@ pub struct AnalyticOutcome {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub extremes: Option<ExtremesDocument>,
     pub warnings: Vec<String>,
+    /// With the rotor: the wind spectra, the tower's transfer and the top's PSD (for plots).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor_spectra: Option<super::turbine::RotorSpectra>,
     /// The structure, load, grids and integration that produced these numbers.
     #[schema(value_type = Object)]
     pub settings: AnalyticSettings,
@@ -281,6 +284,7 @@ impl AnalyticProblem {
             RotorSettings,
             RnaMode,
             Option<SectionsOutcome>,
+            super::turbine::RotorSpectra,
         ),
         StudyError,
     > {
@@ -323,7 +327,15 @@ impl AnalyticProblem {
             .sections
             .as_ref()
             .map(|plan| case.sections(&tower, plan, true));
-        Ok((moments, force, settings, tower.solved().clone(), sections))
+        let spectra = case.spectra();
+        Ok((
+            moments,
+            force,
+            settings,
+            tower.solved().clone(),
+            sections,
+            spectra,
+        ))
     }
 
     /// The grids it fills and the spectral integrals' work (a few hundred thousand evaluations
@@ -365,6 +377,7 @@ impl AnalyticProblem {
             },
         };
         let mut rotor_sections = None;
+        let mut rotor_spectra = None;
         let mut oscillator = OscillatorSummary::of(&system.oscillator, system.participation);
         let (moments, discrete, force, rotor) = match &self.rotor {
             None => (
@@ -374,8 +387,10 @@ impl AnalyticProblem {
                 None,
             ),
             Some(r) => {
-                let (moments, force, settings, m, sections) = self.rotor_response(r, &system)?;
+                let (moments, force, settings, m, sections, spectra) =
+                    self.rotor_response(r, &system)?;
                 rotor_sections = sections;
+                rotor_spectra = Some(spectra);
                 oscillator = OscillatorSummary::of(
                     &Oscillator {
                         mass_kg: m.modal_mass_kg,
@@ -425,6 +440,7 @@ impl AnalyticProblem {
             extremes: sections.as_ref().map(|o| o.top.extremes.clone()),
             sections: sections.map(|o| o.sections.into_iter().map(|s| s.document).collect()),
             warnings,
+            rotor_spectra,
             settings: AnalyticSettings {
                 sections: self.sections.as_ref().map(SectionPlan::settings),
                 structure: system.settings,

@@ -139,6 +139,21 @@ pub struct CaseDocument {
     pub displacement_mean_m: Option<f64>,
     pub displacement_std_m: Option<f64>,
     pub sections: Vec<CaseSection>,
+    /// With the rotor: the case's operating point and the rotor's damping of the mode.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotor: Option<CaseRotor>,
+}
+
+/// A load case's turbine (the rotor's cases).
+#[derive(Debug, Clone, Copy, Serialize, ToSchema)]
+pub struct CaseRotor {
+    pub rotor_speed_rpm: f64,
+    pub pitch_deg: f64,
+    /// Re T_u(iω_n) φ² / (2 M̃ ω_n) with the controller, and with speed and pitch held.
+    pub aerodynamic_damping_ratio: f64,
+    pub frozen_aerodynamic_damping_ratio: f64,
+    /// The thrust's σ on a still tower, N.
+    pub thrust_std_n: f64,
 }
 
 /// One section over the lifetime.
@@ -218,23 +233,30 @@ impl LifetimeProblem {
         system: Option<&ModalSystem>,
         tower: Option<&TowerWithRna>,
         observer: &dyn Observer,
-    ) -> Result<SectionsOutcome, StudyError> {
+    ) -> Result<(SectionsOutcome, Option<CaseRotor>), StudyError> {
         let case = &self.cases[k];
         let (outcome, warnings) = match &self.routes[k] {
             CaseRoute::Analytic if tower.is_some() => {
                 let (Some(turbine), Some(tower)) = (&self.turbine, tower) else {
                     unreachable!("a tower with the RNA comes with the turbine")
                 };
-                let mut o = turbine
-                    .case_to(tower, &case.wind, LIFETIME_RELATIVE_TOLERANCE)?
-                    .sections(tower, &self.plan, false);
+                let c = turbine.case_to(tower, &case.wind, LIFETIME_RELATIVE_TOLERANCE)?;
+                let s = c.steady();
+                let rotor = CaseRotor {
+                    rotor_speed_rpm: s.rotor_speed_rad_per_s * 30.0 / std::f64::consts::PI,
+                    pitch_deg: s.pitch_rad.to_degrees(),
+                    aerodynamic_damping_ratio: c.response.aerodynamic_damping_ratio,
+                    frozen_aerodynamic_damping_ratio: c.response.frozen_aerodynamic_damping_ratio,
+                    thrust_std_n: c.response.thrust_std_n,
+                };
+                let mut o = c.sections(tower, &self.plan, false);
                 let v_ref = case.wind.v_ref_m_per_s;
                 o.warnings = o
                     .warnings
                     .iter()
                     .map(|w| format!("load case at {v_ref} m/s: {w}"))
                     .collect();
-                return Ok(o);
+                return Ok((o, Some(rotor)));
             }
             CaseRoute::Analytic => {
                 let (Structure::Tower { model, mode }, Some(system)) = (&self.structure, system)
@@ -246,14 +268,10 @@ impl LifetimeProblem {
                 let spectrum = load
                     .spectrum()
                     .ok_or_else(|| StudyError::invalid(Part::Load, "not a Gaussian load"))?;
-                return Ok(analytic_sections(
-                    model,
-                    analysis,
-                    &self.plan,
-                    load.mean_n(),
-                    spectrum,
-                    false,
-                )?);
+                return Ok((
+                    analytic_sections(model, analysis, &self.plan, load.mean_n(), spectrum, false)?,
+                    None,
+                ));
             }
             CaseRoute::MonteCarlo(problem) => {
                 let (outcome, sections) = problem.solve(observer)?;
@@ -271,7 +289,7 @@ impl LifetimeProblem {
             .iter()
             .map(|w| format!("load case at {v_ref} m/s: {w}"))
             .collect();
-        Ok(o)
+        Ok((o, None))
     }
 
     /// Solves every operating case, then the lifetime.
@@ -310,17 +328,25 @@ impl LifetimeProblem {
             .largest_case_bytes()
             .saturating_mul(rayon::current_num_threads() as u128)
             <= u128::from(self.memory_budget_bytes);
-        let outcomes: Vec<Result<SectionsOutcome, StudyError>> = if side_by_side {
-            operating.par_iter().map(one).collect()
-        } else {
-            operating.iter().map(one).collect()
-        };
+        let outcomes: Vec<Result<(SectionsOutcome, Option<CaseRotor>), StudyError>> =
+            if side_by_side {
+                operating.par_iter().map(one).collect()
+            } else {
+                operating.iter().map(one).collect()
+            };
         if observer.is_cancelled() {
             return Err(StudyError::Cancelled);
         }
-        let outcomes: Vec<SectionsOutcome> = outcomes.into_iter().collect::<Result<_, _>>()?;
+        let (outcomes, rotors): (Vec<SectionsOutcome>, Vec<Option<CaseRotor>>) = outcomes
+            .into_iter()
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .unzip();
         observer.report(0.96, "lifetime");
-        let outcome = self.assemble(&operating, &outcomes);
+        let mut outcome = self.assemble(&operating, &outcomes);
+        for (k, r) in operating.iter().zip(rotors) {
+            outcome.load_cases[*k].rotor = r;
+        }
         observer.report(1.0, "done");
         Ok(outcome)
     }
@@ -342,6 +368,7 @@ impl LifetimeProblem {
                 displacement_mean_m: None,
                 displacement_std_m: None,
                 sections: Vec::new(),
+                rotor: None,
             })
             .collect();
         for (k, o) in operating.iter().zip(outcomes) {

@@ -4,6 +4,7 @@
 //! response and the sections' stresses. Shared by `analytic` and `lifetime`.
 
 use serde::Serialize;
+use utoipa::ToSchema;
 
 use super::error::{Part, StudyError};
 use super::load::WindLoad;
@@ -222,7 +223,70 @@ impl StillTowerThrust {
     }
 }
 
+/// The spectra behind a rotor case, for plots: the hub-point and the rotor-effective wind, the
+/// tower's transfer from the effective wind to the top, and the top's PSD, on a log grid.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct RotorSpectra {
+    /// 241 log-spaced points from 0.005 to 30 rad/s.
+    pub omega_rad_per_s: Vec<f64>,
+    /// The hub-point Kaimal spectrum, one-sided, (m/s)²·s/rad.
+    pub point_wind_m2_per_s2_s_per_rad: Vec<f64>,
+    /// The rotor-effective wind: the disk average with the blade harmonics (what drives the
+    /// rotor), (m/s)²·s/rad.
+    pub effective_wind_m2_per_s2_s_per_rad: Vec<f64>,
+    /// The disk average alone (no rotational sampling), (m/s)²·s/rad.
+    pub disk_average_wind_m2_per_s2_s_per_rad: Vec<f64>,
+    /// |x/v|²: the top's displacement per unit effective wind, the rotor damping the mode and
+    /// forcing it, m²/(m/s)².
+    pub tower_transfer_squared_m2_per_m2_per_s2: Vec<f64>,
+    /// The top's displacement PSD, m²·s/rad.
+    pub top_displacement_m2_s_per_rad: Vec<f64>,
+    /// The solved mode's natural frequency and the blade-passing one (3P), rad/s.
+    pub mode_rad_per_s: f64,
+    pub blade_passing_rad_per_s: f64,
+}
+
 impl TurbineCase {
+    /// The case's spectra on [`RotorSpectra`]'s grid.
+    pub fn spectra(&self) -> RotorSpectra {
+        let k = self.kaimal;
+        let omega: Vec<f64> = (0..241)
+            .map(|i| 0.005 * (30.0f64 / 0.005).powf(i as f64 / 240.0))
+            .collect();
+        let per_rad = |wind: &RotorWind, w: f64| {
+            wind.spectrum_per_hz(|f| k.psd_per_hz(f), w / (2.0 * PI)) / (2.0 * PI)
+        };
+        let disk = RotorWind {
+            harmonics: 0,
+            ..self.wind
+        };
+        let transfer: Vec<f64> = omega
+            .iter()
+            .map(|w| crate::rotor::response::hub_transfer_squared(&self.linear, &self.mode, *w))
+            .collect();
+        let effective: Vec<f64> = omega.iter().map(|w| per_rad(&self.wind, *w)).collect();
+        RotorSpectra {
+            point_wind_m2_per_s2_s_per_rad: omega
+                .iter()
+                .map(|w| k.psd_per_hz(w / (2.0 * PI)) / (2.0 * PI))
+                .collect(),
+            disk_average_wind_m2_per_s2_s_per_rad: omega
+                .iter()
+                .map(|w| per_rad(&disk, *w))
+                .collect(),
+            top_displacement_m2_s_per_rad: transfer
+                .iter()
+                .zip(&effective)
+                .map(|(h, s)| h * s)
+                .collect(),
+            effective_wind_m2_per_s2_s_per_rad: effective,
+            tower_transfer_squared_m2_per_m2_per_s2: transfer,
+            mode_rad_per_s: self.mode.natural_frequency_rad_per_s(),
+            blade_passing_rad_per_s: self.wind.rotor_speed_rad_per_s * self.wind.blades as f64,
+            omega_rad_per_s: omega,
+        }
+    }
+
     pub fn steady(&self) -> &SteadyState {
         &self.linear.steady
     }

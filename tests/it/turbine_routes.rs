@@ -190,3 +190,101 @@ fn ar1_fit_fits_the_rotors_thrust_when_asked() {
         assert!(at.contains(&pointer.to_string()), "{load}: {at:?}");
     }
 }
+
+/// `analytic` with the rotor gives the spectra behind its σ (the dashboard plots them): the
+/// top's PSD is the tower's transfer times the effective wind at every point; the point
+/// spectrum is the case's Kaimal; rotational sampling only adds to the disk average; at the
+/// tower's frequency the disk keeps a small fraction of the point spectrum
+/// (`turbine::the_disk_keeps_a_small_fraction_of_the_wind_at_the_towers_frequency`); and the
+/// PSD's integral on the log grid (trapezoids in ln ω, the flat part below it added) is the
+/// route's σ within 2 %.
+#[test]
+fn analytic_gives_the_spectra_behind_its_sigma() {
+    let out = run_to_completion(
+        "analytic",
+        &json!({"structure": {"tower": "nrel5mw-thesis"},
+                "load": {"wind": {"v_ref_m_per_s": 10, "turbulence_class": "B"}}}),
+        &Silent,
+    )
+    .unwrap();
+    let s = &out["rotor_spectra"];
+    let col = |k: &str| -> Vec<f64> { s[k].as_array().unwrap().iter().map(g).collect() };
+    let (w, point, eff, disk, h, top) = (
+        col("omega_rad_per_s"),
+        col("point_wind_m2_per_s2_s_per_rad"),
+        col("effective_wind_m2_per_s2_s_per_rad"),
+        col("disk_average_wind_m2_per_s2_s_per_rad"),
+        col("tower_transfer_squared_m2_per_m2_per_s2"),
+        col("top_displacement_m2_s_per_rad"),
+    );
+    assert_eq!(w.len(), 241);
+    let sigma = g(&out["settings"]["wind"]["sigma_v_m_per_s"]);
+    let l = g(&out["settings"]["wind"]["kaimal"]["length_scale_m"]);
+    for i in 0..w.len() {
+        assert!((top[i] - h[i] * eff[i]).abs() <= 1e-12 * top[i].abs().max(1e-300));
+        assert!(disk[i] <= eff[i] * (1.0 + 1e-12), "{}", w[i]);
+        let f = w[i] / (2.0 * std::f64::consts::PI);
+        let kaimal = 4.0 * sigma * sigma * (l / 10.0) / (1.0 + 6.0 * f * l / 10.0).powf(5.0 / 3.0);
+        assert!((point[i] - kaimal / (2.0 * std::f64::consts::PI)).abs() < 1e-9 * point[i]);
+    }
+    let wn = g(&s["mode_rad_per_s"]);
+    let k = w.iter().position(|x| *x >= wn).unwrap();
+    assert!(disk[k] < 0.05 * point[k], "{} {}", disk[k], point[k]);
+    let var: f64 = (1..w.len())
+        .map(|i| 0.5 * (top[i] * w[i] + top[i - 1] * w[i - 1]) * (w[i] / w[i - 1]).ln())
+        .sum::<f64>()
+        // Below the grid's 0.005 rad/s the spectrum is flat (Kaimal's corner is near 0.03
+        // rad/s at 10 m/s) and the tower quasi-static: S(ω₀)·ω₀, 9 % of the variance.
+        + top[0] * w[0];
+    let std = g(&out["displacement"]["std_m"]);
+    assert!(
+        (var.sqrt() / std - 1.0).abs() < 0.02,
+        "{} {std}",
+        var.sqrt()
+    );
+}
+
+/// The lifetime's rotor cases state their operating point and damping: each is `analytic`'s for
+/// the same case (the damping ratios are evaluated, not integrated: equal to 1e-12).
+#[test]
+fn lifetime_cases_state_the_rotors_damping() {
+    let life = run_to_completion(
+        "lifetime",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}}),
+        &Silent,
+    )
+    .unwrap();
+    let cases = life["load_cases"].as_array().unwrap();
+    let mut checked = 0;
+    for c in cases.iter().filter(|c| c["operating"] == true) {
+        let v = g(&c["v_ref_m_per_s"]);
+        if ![6.0, 12.0, 20.0].iter().any(|x| (x - v).abs() < 1e-9) {
+            continue;
+        }
+        let a = run_to_completion(
+            "analytic",
+            &json!({"structure": {"tower": "nrel5mw-thesis"},
+                    "load": {"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}}}),
+            &Silent,
+        )
+        .unwrap();
+        let (r, ar) = (&c["rotor"], &a["settings"]["rotor"]);
+        for key in [
+            "aerodynamic_damping_ratio",
+            "frozen_aerodynamic_damping_ratio",
+            "rotor_speed_rpm",
+            "pitch_deg",
+        ] {
+            assert!(
+                (g(&r[key]) - g(&ar[key])).abs() <= 1e-12 * g(&ar[key]).abs().max(1.0),
+                "{v} m/s {key}"
+            );
+        }
+        assert!(
+            (g(&r["thrust_std_n"]) / g(&a["force"]["std_n"]) - 1.0).abs() < 1e-5,
+            "{v} m/s"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 3, "the default cases include 6, 12 and 20 m/s");
+}
