@@ -96,7 +96,8 @@ const PRESETS = [
       { pointer: "/fatigue/sn_curve", label: "S–N curve (DNV-RP-C203, in air)", unit: "", kind: "select", options: ["dnv-d", "dnv-e"] },
       { pointer: "/fatigue/scf", label: "Stress concentration factor", unit: "–", range: "0 < SCF ≤ 20", step: 0.05 },
       { pointer: "/fatigue/wohler_exponent", label: "DEL Wöhler exponent m", unit: "–", range: "0 < m ≤ 20", step: 1 },
-      { pointer: "/extremes/return_period_years", label: "Return period", unit: "years", range: "0 < T_R ≤ 10000" }],
+      { pointer: "/extremes/return_period_years", label: "Return period", unit: "years", range: "0 < T_R ≤ 10000" },
+      { pointer: "/aerodynamics", label: "Aerodynamics (default: the rotor on the analytic route)", unit: "", kind: "select", options: ["", "rotor", "thesis"] }],
   },
   {
     id: "tower-sections", title: "Tower sections: stress, fatigue and 10-minute extremes (one load case)", processes: ["analytic", "monte-carlo", "pde"],
@@ -435,8 +436,9 @@ function linePlot(title, xLabel, yLabel, x, series, opts = {}) {
   const width = Math.min(560, ($("#results").clientWidth || 900) - 20);
   const data = [x, ...series.map((s) => s.y)];
   const u = new uPlot({
-    width, height: 240, scales: { x: { time: false }, y: opts.logY ? { distr: 3 } : {} },
-    axes: [{ label: xLabel }, { label: yLabel, size: 70, values: opts.logY ? (u, vals) => vals.map((v) => (v == null ? "" : v.toExponential(0))) : undefined }],
+    width, height: 240, scales: { x: opts.logX ? { time: false, distr: 3 } : { time: false }, y: opts.logY ? { distr: 3 } : {} },
+    axes: [{ label: xLabel, values: opts.logX ? (u, vals) => vals.map((v) => (v == null ? "" : String(+v.toPrecision(2)))) : undefined },
+      { label: yLabel, size: 70, values: opts.logY ? (u, vals) => vals.map((v) => (v == null ? "" : v.toExponential(0))) : undefined }],
     series: [{ label: xLabel }, ...series.map((s, i) => ({ label: s.label, stroke: COLORS[i % COLORS.length], width: 1.6, dash: s.dash,
       points: opts.bars ? { show: true, size: 7 } : undefined }))],
   }, data, box);
@@ -564,6 +566,19 @@ function lifetimeView(r, box, plots) {
   box.append(table(rows));
   if (r.warnings && r.warnings.length) box.append(el("p", { class: "problem", role: "note" }, r.warnings.join("\n")));
   plots.append(linePlot(`Stress σ against wind speed (${base.height_m} m)`, "V [m/s]", "σ [MPa]", v, [{ label: "σ", y: cases.map((c) => c.sections[0].std_mpa) }]));
+  // The top's σ, beside a compared lifetime's (e.g. the same climate with "aerodynamics": "thesis").
+  const tops = [{ label: `top σ (${r.settings.aerodynamics})`, y: cases.map((c) => c.displacement_std_m) }];
+  const other = state.compare && state.compare.process === "lifetime" && state.compare.load_cases;
+  if (other) {
+    const by = new Map(other.filter((c) => c.operating).map((c) => [c.v_ref_m_per_s, c.displacement_std_m]));
+    tops.push({ label: `compare: top σ (${state.compare.settings.aerodynamics})`, y: v.map((x) => by.get(x) ?? null), dash: [6, 4] });
+  }
+  plots.append(linePlot("Tower-top σ against wind speed", "V [m/s]", "σ_x [m]", v, tops));
+  if (cases.some((c) => c.rotor)) {
+    plots.append(linePlot("Aerodynamic damping ratio of the mode against wind speed", "V [m/s]", "ζ_aero", v, [
+      { label: "with the controller", y: cases.map((c) => c.rotor ? c.rotor.aerodynamic_damping_ratio : null) },
+      { label: "speed and pitch held", y: cases.map((c) => c.rotor ? c.rotor.frozen_aerodynamic_damping_ratio : null), dash: [6, 4] }]));
+  }
   plots.append(linePlot(`DEL (1 Hz) against wind speed (${base.height_m} m)`, "V [m/s]", "DEL [MPa]", v, methods.map(([k, name]) => ({ label: name, y: cases.map((c) => c.sections[0].del_mpa[k]) }))));
   const shares = r.load_cases.map((c, i) => [c, base.contributions[i]]).filter(([c]) => c.operating);
   plots.append(linePlot(`Damage contribution per load case (${base.height_m} m)`, "V [m/s]", "share of lifetime damage", v,
@@ -573,6 +588,21 @@ function lifetimeView(r, box, plots) {
     methods.map(([k, name]) => ({ label: name, y: r.sections.map((q) => positive(q.lifetime_damage[k])) })), { logY: true }));
   plots.append(linePlot(`${r.extremes.return_period_years}-year stress along the tower`, "height [m]", "σ [MPa]", z, [{ label: "return level", y: r.sections.map((q) => q.extreme_stress_mpa) }]));
   plots.append(linePlot("Long-term PDF of the top displacement", "x [m]", "f(x) [1/m]", r.long_term_pdf.x_m, [{ label: "mixture over the load cases", y: r.long_term_pdf.density }]));
+}
+
+// With the rotor: the wind the rotor sees against the hub point's (the disk average and its
+// blade harmonics), and the tower's transfer from it with the top's PSD, ω_n and 3P marked in
+// the titles.
+function rotorSpectraView(sp, plots) {
+  const w = sp.omega_rad_per_s;
+  const marks = `ω_n ${sp.mode_rad_per_s.toFixed(2)}, 3P ${sp.blade_passing_rad_per_s.toFixed(2)} rad/s`;
+  plots.append(linePlot(`Wind spectra: hub point and rotor-effective (${marks})`, "ω [rad/s]", "S [(m/s)²·s/rad]", w, [
+    { label: "hub point (Kaimal)", y: sp.point_wind_m2_per_s2_s_per_rad },
+    { label: "rotor-effective (disk + 3P harmonics)", y: sp.effective_wind_m2_per_s2_s_per_rad },
+    { label: "disk average alone", y: sp.disk_average_wind_m2_per_s2_s_per_rad, dash: [6, 4] }], { logX: true, logY: true }));
+  plots.append(linePlot(`Tower-top transfer and PSD (${marks})`, "ω [rad/s]", "|x/v|² [m²/(m/s)²], S_x [m²·s/rad]", w, [
+    { label: "|x/v|² (rotor-damped mode)", y: sp.tower_transfer_squared_m2_per_m2_per_s2 },
+    { label: "top displacement PSD", y: sp.top_displacement_m2_s_per_rad }], { logX: true, logY: true }));
 }
 
 // The transient: the x-marginal at the time the slider picks (with the exact Gaussian of that
@@ -775,6 +805,7 @@ function renderResults() {
       const h = r.convergence.residual_history;
       plots.append(linePlot("PDE convergence", "iteration", "residual", h.map((p) => p[0]), [{ label: "residual", y: h.map((p) => Math.max(p[1], 1e-300)) }], { logY: true }));
     }
+    if (r.rotor_spectra) rotorSpectraView(r.rotor_spectra, plots);
     if (r.sections && r.sections.length) sectionsView(r, box, plots);
   } else if (r.process === "lifetime" && r.climate) {
     offshoreView(r, box, plots);

@@ -120,8 +120,10 @@ test("the 20-year fatigue preset runs a lifetime job and draws it", async () => 
   assert.equal(await page.getByLabel("Operating range (cut-in, cut-out) [m/s]").inputValue(), "3, 25");
   await page.getByRole("button", { name: "Submit" }).click();
   await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+  // The preset runs the rotor (the default): its damping against wind speed is drawn.
   for (const title of ["Stress σ against wind speed (0 m)", "DEL (1 Hz) against wind speed (0 m)", "Damage contribution per load case (0 m)",
-    "Lifetime damage along the tower", "50-year stress along the tower", "Long-term PDF of the top displacement"]) {
+    "Lifetime damage along the tower", "50-year stress along the tower", "Long-term PDF of the top displacement",
+    "Tower-top σ against wind speed", "Aerodynamic damping ratio of the mode against wind speed"]) {
     await page.waitForSelector(`[data-plot="${title}"] canvas`);
   }
   const summary = await page.$eval("table.moments", (t) => t.textContent);
@@ -214,6 +216,9 @@ test("the tower load case runs the rotor by default on the analytic route and st
   assert.match(rows, /rotor at 20 m\/s: 12\.10 rpm/);
   assert.match(rows, /aerodynamic damping ratio \(speed and pitch held\)0\.04\d+ \(0\.04\d+\)/);
   assert.match(rows, /RNA a point mass\)0\.3160 \(0\.3361\)/);
+  // The spectra behind σ: the wind the rotor sees against the hub point's, the tower's transfer.
+  await page.waitForSelector('[data-plot^="Wind spectra: hub point and rotor-effective"] canvas');
+  await page.waitForSelector('[data-plot^="Tower-top transfer and PSD"] canvas');
   assert.deepEqual(problems, [], "console errors");
   await page.close();
 });
