@@ -7,7 +7,7 @@
 //! - the whole `rotor` process with its defaults (51 speeds 0–50 m/s, no surfaces) and with the
 //!   default surfaces, results document included;
 //! - Rotor II's turbine in the loop (`monte-carlo` with `aerodynamics: rotor`): the quasi-steady
-//!   table (89 × 85 BEM solves, once per process), one realisation of 600 s at Δt = 0.05 s
+//!   table (89 × 85 BEM solves, once per mean wind and process), one realisation of 600 s at Δt = 0.05 s
 //!   (12 000 steps: effective-wind synthesis, RK4 with the controller) on one core, target
 //!   < 50 ms; the `monte-carlo` process at 18 m/s with 8 realisations on the pool's threads.
 
@@ -103,7 +103,7 @@ fn main() {
         "| `rotor` process with the default surfaces (60 × 80, rows on {} threads) | {with_surfaces:.1} | |",
         rayon::current_num_threads()
     );
-    println!("| quasi-steady table 89 × 85 (once per process), one core | {table:.1} | |");
+    println!("| quasi-steady table 89 × 85 (once per mean wind and process), one core | {table:.1} | |");
     println!(
         "| turbine in the loop: one realisation, 600 s at Δt 0.05 s (synthesis + RK4 + controller), one core | {realisation:.2} | < 50 |"
     );
