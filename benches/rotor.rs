@@ -103,7 +103,9 @@ fn main() {
         "| `rotor` process with the default surfaces (60 × 80, rows on {} threads) | {with_surfaces:.1} | |",
         rayon::current_num_threads()
     );
-    println!("| quasi-steady table 89 × 85 (once per mean wind and process), one core | {table:.1} | |");
+    println!(
+        "| quasi-steady table 89 × 85 (once per mean wind and process), one core | {table:.1} | |"
+    );
     println!(
         "| turbine in the loop: one realisation, 600 s at Δt 0.05 s (synthesis + RK4 + controller), one core | {realisation:.2} | < 50 |"
     );

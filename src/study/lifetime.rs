@@ -109,7 +109,8 @@ pub struct LifetimeProblem {
     pub operating_range_m_per_s: [f64; 2],
     pub time_step_s: f64,
     pub memory_budget_bytes: u64,
-    /// The turbine on the tower (`aerodynamics: rotor`, the analytic route's cases).
+    /// The turbine on the tower (`aerodynamics: rotor`: the analytic route's cases; the Monte
+    /// Carlo route's carry it in their problems).
     pub turbine: Option<TurbineOnTower>,
     /// Why the thesis' model ran where the rotor was the default (a warning).
     pub aerodynamics_note: Option<String>,
@@ -526,7 +527,10 @@ impl LifetimeProblem {
                 rotor: "nrel5mw",
                 body: t.body,
                 blade_harmonics: t.blade_harmonics,
-                cases: "each case as analytic's: the RNA mode under the rotor linearised with its baseline controller at the case's steady state, the disk-averaged and rotationally sampled Kaimal wind; the mean moment by statics of the static response, the fluctuation the solved mode's",
+                cases: match self.method {
+                    LifetimeMethod::MonteCarlo => "each case as monte-carlo's: the turbine nonlinear in the loop on the solved RNA mode (quasi-steady BEM table at the relative wind, DISCON's logic once a step), the disk-averaged and rotationally sampled Kaimal wind synthesised per realisation; the records' rainflow fatigue",
+                    _ => "each case as analytic's: the RNA mode under the rotor linearised with its baseline controller at the case's steady state, the disk-averaged and rotationally sampled Kaimal wind; the mean moment by statics of the static response, the fluctuation the solved mode's",
+                },
             }),
             long_term_rate: "nu_LT(a) = sum_k p_k nu_k(a) over the operating cases (availability not applied to extremes)",
             bins: "each case stands for the bin halfway to its neighbours, clipped to the operating range",

@@ -902,12 +902,14 @@ fn lifetime_runs_the_rotor_by_default() {
     let a = one["sections"][0]["stress"]["std_mpa"].as_f64().unwrap();
     let b = case["sections"][0]["std_mpa"].as_f64().unwrap();
     assert!((a - b).abs() <= 1e-5 * a, "{a} against {b}");
-    let mut mc = base.clone();
-    mc["method"] = json!("monte-carlo");
-    mc["aerodynamics"] = json!("rotor");
+    // The PDE's lifetime does not run the rotor yet: named, it is refused by pointer (the
+    // Monte Carlo method runs it: `turbine_monte_carlo::the_lifetimes_monte_carlo_runs_…`).
+    let mut pde = base.clone();
+    pde["method"] = json!("pde");
+    pde["aerodynamics"] = json!("rotor");
     match processes::find("lifetime")
         .unwrap()
-        .prepare(&mc, &Default::default())
+        .prepare(&pde, &Default::default())
     {
         Err(ProcessError::InvalidInputs(errors)) => {
             assert!(

@@ -196,3 +196,45 @@ fn the_turbine_route_is_reproducible_and_names_its_model() {
         _ => panic!("the rotor on mdof-newmark was not refused"),
     }
 }
+
+/// The lifetime's `monte-carlo` method runs the turbine by default: each case is the
+/// `monte-carlo` route's answer to the same case (its seed + k, the same records), so the
+/// case's base damage rate equals that route's exactly, its top σ within the density
+/// estimate's smoothing; the settings say which ran.
+#[test]
+fn the_lifetimes_monte_carlo_runs_the_turbine_case_by_case() {
+    let cases = [8.0, 18.0];
+    let life = run_to_completion(
+        "lifetime",
+        &json!({"structure": {"tower": "nrel5mw-thesis"},
+                "load_cases": cases.iter().map(|v| json!({"v_ref_m_per_s": v, "turbulence_class": "B"})).collect::<Vec<_>>(),
+                "method": "monte-carlo",
+                "discretisation": {"duration_s": 300, "realisations": 2, "seed": 5},
+                "sections": {"heights_m": [0]}, "fatigue": {"sn_curve": "dnv-d", "scf": 1}}),
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(life["settings"]["aerodynamics"], "rotor");
+    assert!(life["settings"]["rotor"]["cases"].as_str().unwrap().contains("monte-carlo"));
+    for (k, v) in cases.iter().enumerate() {
+        let mc = run_to_completion(
+            "monte-carlo",
+            &json!({"structure": {"tower": "nrel5mw-thesis"},
+                    "load": {"wind": {"v_ref_m_per_s": v, "turbulence_class": "B"}},
+                    "discretisation": {"duration_s": 300, "realisations": 2, "seed": 5 + k as u64},
+                    "sections": {"heights_m": [0]}, "fatigue": {"sn_curve": "dnv-d", "scf": 1}}),
+            &Silent,
+        )
+        .unwrap();
+        assert_eq!(mc["settings"]["aerodynamics"], "rotor");
+        let case = &life["load_cases"][k];
+        let std = g(&case["displacement_std_m"]);
+        let mc_std = g(&mc["displacement"]["std_m"]);
+        // The lifetime's σ is the moments of the top's density estimate, whose kernel adds its
+        // bandwidth's square to the variance (Silverman's h ≈ 1.06 σ n^(−1/5)): a few per cent.
+        assert!((std / mc_std - 1.0).abs() < 0.03, "{v} m/s: {std} against {mc_std}");
+        let rate = g(&case["sections"][0]["damage_per_hour"]["rainflow"]);
+        let mc_rate = g(&mc["sections"][0]["fatigue"]["damage_per_hour"]["rainflow"]);
+        assert!((rate / mc_rate - 1.0).abs() < 1e-9, "{v} m/s: {rate} against {mc_rate}");
+    }
+}

@@ -4,7 +4,7 @@
 //! controller at the load case's steady state (aerodynamic damping, disk-averaged and
 //! rotationally sampled turbulence) on the tower with its rigid RNA and P-Δ. `"rotor"` is the
 //! default of `analytic` (one tower mode and its sections), `monte-carlo` (the turbine nonlinear
-//! in the loop on the solved mode, its sections) and the analytic `lifetime` for the NREL 5-MW
+//! in the loop on the solved mode, its sections) and the analytic and Monte Carlo `lifetime` for the NREL 5-MW
 //! tower under a wind load, and of `modal` (the rigid RNA with P-Δ) for that tower; `pde` runs
 //! it by name; the other routes keep `"thesis"` and refuse `"rotor"` by pointer until Rotor II
 //! reaches them.
@@ -294,14 +294,14 @@ pub fn resolve_structure_aerodynamics(
 }
 
 /// Whether a lifetime's cases run the rotor: as [`resolve_aerodynamics`] for each of its wind
-/// load cases (the 15 IEC class-B cases when none are given), on the `analytic` method only so
+/// load cases (the 15 IEC class-B cases when none are given), on the `analytic` and `monte-carlo` methods so
 /// far. Past the rotor's 50 m/s, cases outside the operating range are not solved and do not
 /// count against it.
 pub fn resolve_lifetime_aerodynamics(
     given: Option<AerodynamicsInput>,
     structure: &StructureInput,
     stiffness: Option<StiffnessRoute>,
-    analytic: bool,
+    supported: bool,
     load_cases: Option<&[WindInput]>,
     operating_range_m_per_s: [f64; 2],
     checks: &mut Checks,
@@ -323,10 +323,10 @@ pub fn resolve_lifetime_aerodynamics(
     }
     let p = "/inputs/aerodynamics";
     let mut out: Vec<(String, String)> = Vec::new();
-    if !analytic {
+    if !supported {
         out.push((
             p.into(),
-            "`rotor` runs on the `analytic` method so far (Rotor II reaches Monte Carlo and the PDE next): use `thesis`".into(),
+            "`rotor` runs on the `analytic` and `monte-carlo` methods so far (the PDE's lifetime next): use `thesis`".into(),
         ));
     }
     if !structure_has_rotor(structure) {

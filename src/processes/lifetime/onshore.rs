@@ -193,6 +193,7 @@ fn case_route(
         time_step_s,
     }: Case,
     limits: &Limits,
+    turbine: Option<&crate::study::turbine::TurbineOnTower>,
 ) -> Result<CaseRoute, ProcessError> {
     let d = &raw.discretisation;
     let given = raw.load_cases.is_some();
@@ -221,7 +222,7 @@ fn case_route(
                 integration: Integration::ModalZoh,
                 estimators: estimators.at(time_step_s, steps, skip),
                 sections: Some(plan.clone()),
-                rotor: None,
+                rotor: turbine.cloned(),
                 aerodynamics_note: None,
             };
             problem
@@ -301,7 +302,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         raw.aerodynamics,
         &raw.structure,
         disc.stiffness,
-        method == LifetimeMethod::Analytic,
+        method != LifetimeMethod::Pde,
         raw.load_cases.as_deref(),
         range,
         &mut checks,
@@ -353,6 +354,9 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating: weights.operating[k],
         })
         .collect();
+    let turbine = choice
+        .rotor
+        .then(crate::processes::analytic::nrel5mw_on_tower);
     let mut routes = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
         routes.push(if case.operating {
@@ -361,7 +365,15 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
                 k,
                 time_step_s,
             };
-            case_route(raw, &structure, &plan, &grid, case, limits)?
+            case_route(
+                raw,
+                &structure,
+                &plan,
+                &grid,
+                case,
+                limits,
+                turbine.as_ref(),
+            )?
         } else {
             CaseRoute::Analytic
         });
@@ -380,9 +392,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating_range_m_per_s: range,
             time_step_s,
             memory_budget_bytes: limits.memory_budget_bytes,
-            turbine: choice
-                .rotor
-                .then(crate::processes::analytic::nrel5mw_on_tower),
+            turbine,
             aerodynamics_note: choice.default_declined,
         },
         discretisation: raw.discretisation.clone(),
