@@ -215,7 +215,10 @@ fn the_lifetimes_monte_carlo_runs_the_turbine_case_by_case() {
     )
     .unwrap();
     assert_eq!(life["settings"]["aerodynamics"], "rotor");
-    assert!(life["settings"]["rotor"]["cases"].as_str().unwrap().contains("monte-carlo"));
+    assert!(life["settings"]["rotor"]["cases"]
+        .as_str()
+        .unwrap()
+        .contains("monte-carlo"));
     for (k, v) in cases.iter().enumerate() {
         let mc = run_to_completion(
             "monte-carlo",
@@ -232,9 +235,15 @@ fn the_lifetimes_monte_carlo_runs_the_turbine_case_by_case() {
         let mc_std = g(&mc["displacement"]["std_m"]);
         // The lifetime's σ is the moments of the top's density estimate, whose kernel adds its
         // bandwidth's square to the variance (Silverman's h ≈ 1.06 σ n^(−1/5)): a few per cent.
-        assert!((std / mc_std - 1.0).abs() < 0.03, "{v} m/s: {std} against {mc_std}");
+        assert!(
+            (std / mc_std - 1.0).abs() < 0.03,
+            "{v} m/s: {std} against {mc_std}"
+        );
         let rate = g(&case["sections"][0]["damage_per_hour"]["rainflow"]);
         let mc_rate = g(&mc["sections"][0]["fatigue"]["damage_per_hour"]["rainflow"]);
-        assert!((rate / mc_rate - 1.0).abs() < 1e-9, "{v} m/s: {rate} against {mc_rate}");
+        assert!(
+            (rate / mc_rate - 1.0).abs() < 1e-9,
+            "{v} m/s: {rate} against {mc_rate}"
+        );
     }
 }
