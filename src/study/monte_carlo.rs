@@ -155,6 +155,9 @@ pub enum McAnalytic {
         /// what the records' σ estimates when the turbine is linear; `linearised` adds the
         /// effective wind's variance slower than the record, which no record holds.
         on_the_records_frequencies: ReferenceMoments,
+        /// The share of the effective wind's variance on the records' frequencies (what the
+        /// synthesised wind holds; the rest is slower than a record or above Nyquist).
+        wind_variance_held: f64,
         note: String,
     },
 }
@@ -541,22 +544,27 @@ impl MonteCarloProblem {
             })
             .collect();
         let hub = &case.response;
+        let band =
+            super::turbine_records::linear_on_the_records_frequencies(&case, dt, self.steps)?;
+        if band.wind_variance_held < 0.7 {
+            warnings.push(format!(
+                "the records hold {:.0} % of the effective wind's variance (the rest is slower than a record of {:.0} s): their σ is below the stationary one; compare with analytic.on_the_records_frequencies, or lengthen duration_s",
+                100.0 * band.wind_variance_held,
+                self.steps as f64 * dt
+            ));
+        }
         let analytic = McAnalytic::Rotor {
             linearised: ReferenceMoments {
                 mean_m: hub.mean_m,
                 std_m: hub.std_m,
                 std_m_per_s: hub.std_m_per_s,
             },
-            on_the_records_frequencies: {
-                let (std_m, std_m_per_s) = super::turbine_records::linear_on_the_records_frequencies(
-                    &case, dt, self.steps,
-                );
-                ReferenceMoments {
-                    mean_m: hub.mean_m,
-                    std_m,
-                    std_m_per_s,
-                }
+            on_the_records_frequencies: ReferenceMoments {
+                mean_m: hub.mean_m,
+                std_m: band.std_m,
+                std_m_per_s: band.std_m_per_s,
             },
+            wind_variance_held: band.wind_variance_held,
             note: "linearised: the analytic route's turbine linearised at the steady state with its controller, its stationary σ from 0 Hz; on_the_records_frequencies: the same on the synthesis's frequencies, without the wind slower than a record, which no record holds. The records' nonlinearity (the thrust's curvature, the torque law's and pitch loop's regions, the rate and pitch limits) is what separates them, most near rated".into(),
         };
         let point_mass_hz =

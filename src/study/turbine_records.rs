@@ -160,22 +160,54 @@ pub fn linear_on_the_records_frequencies(
     case: &TurbineCase,
     time_step_s: f64,
     n: usize,
-) -> (f64, f64) {
+) -> Result<RecordsBand, StudyError> {
     let two_pi = 2.0 * std::f64::consts::PI;
     let d_omega = two_pi / (n as f64 * time_step_s);
     let kaimal = case.kaimal;
-    let (mut x, mut v) = (0.0, 0.0);
+    let wind_per_rad = |w: f64| {
+        case.wind
+            .spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / two_pi)
+            / two_pi
+    };
+    let (mut x, mut v, mut held) = (0.0, 0.0, 0.0);
     for k in 1..n.div_ceil(2) {
         let w = k as f64 * d_omega;
-        let s = case
-            .wind
-            .spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / two_pi)
-            / two_pi;
-        let h = hub_transfer_squared(&case.linear, &case.mode, w) * s * d_omega;
+        let s = wind_per_rad(w) * d_omega;
+        let h = hub_transfer_squared(&case.linear, &case.mode, w) * s;
         x += h;
         v += w * w * h;
+        held += s;
     }
-    (x.sqrt(), v.sqrt())
+    // The effective wind's whole variance: its spectrum to ∞, the blade harmonics' kinks as
+    // breakpoints.
+    let bp = case.wind.rotor_speed_rad_per_s * case.wind.blades as f64;
+    let mut points = vec![0.0];
+    points.extend((1..=case.wind.harmonics).map(|m| m as f64 * bp));
+    let total = crate::model::quadrature::integrate(
+        wind_per_rad,
+        &points,
+        crate::model::quadrature::Upper::Infinity,
+        crate::model::quadrature::QuadratureConfig {
+            relative_tolerance: 1e-6,
+            ..Default::default()
+        },
+    )?
+    .value;
+    Ok(RecordsBand {
+        std_m: x.sqrt(),
+        std_m_per_s: v.sqrt(),
+        wind_variance_held: if total > 0.0 { held / total } else { 1.0 },
+    })
+}
+
+/// The linearised turbine on the records' frequencies and what share of the effective wind's
+/// variance those frequencies hold.
+#[derive(Debug, Clone, Copy)]
+pub struct RecordsBand {
+    pub std_m: f64,
+    pub std_m_per_s: f64,
+    /// Σ_k S_eff(ω_k) Δω over ∫₀^∞ S_eff dω: the rest is slower than a record or above Nyquist.
+    pub wind_variance_held: f64,
 }
 
 /// The records' summary; `top` the solved mode's top displacement per unit η.

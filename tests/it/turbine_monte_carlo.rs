@@ -46,13 +46,15 @@ fn records_and_linear(mc: &Value) -> (f64, f64, f64, f64, f64) {
 /// slopes of the torque law and the one-sided linearisation misses by 4.5 % (below).
 #[test]
 fn at_small_turbulence_the_turbine_in_the_loop_is_the_linearised_turbine() {
+    let mut held_before = 0.0;
     for v in [6.0, 10.0, 18.0] {
         let mut i = inputs(v, 32);
         i["load"]["wind"] = json!({"v_ref_m_per_s": v, "sigma_v_m_per_s": 0.1});
         let mc = run_to_completion("monte-carlo", &i, &Silent).unwrap();
         assert_eq!(mc["settings"]["aerodynamics"], "rotor", "{v} m/s");
         let (std, std_lin, se, vel, vel_lin) = records_and_linear(&mc);
-        println!("{v} m/s, σ_v 0.1: σ {std:.6} against {std_lin:.6} (SE {se:.6}), velocity {vel:.6} against {vel_lin:.6}");
+        let held = g(&mc["analytic"]["wind_variance_held"]);
+        println!("{v} m/s, σ_v 0.1: σ {std:.6} against {std_lin:.6} (SE {se:.6}), velocity {vel:.6} against {vel_lin:.6}, wind variance held {held:.4}");
         assert!(
             (std - std_lin).abs() < 3.0 * se + 0.015 * std_lin,
             "{v} m/s: σ {std} against {std_lin}, SE {se}"
@@ -61,6 +63,14 @@ fn at_small_turbulence_the_turbine_in_the_loop_is_the_linearised_turbine() {
             (vel / vel_lin - 1.0).abs() < 0.015 + 3.0 * se / std,
             "{v} m/s: velocity σ {vel} against {vel_lin}"
         );
+        // The records' 660 s hold the more of the effective wind's variance the faster the wind
+        // (Kaimal's corner frequency V/(6L) rises with V): 76 %, 85 %, 91 %; under 70 % the
+        // route warns.
+        assert!(
+            held > 0.7 && held < 1.0 && held > held_before,
+            "{v} m/s: {held}"
+        );
+        held_before = held;
         // The stationary σ holds the slow wind besides: it is the larger.
         assert!(
             g(&mc["analytic"]["linearised"]["std_m"]) > std_lin,
