@@ -149,3 +149,80 @@ fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
         }
     }
 }
+
+/// A table of a cubic in λ times a cubic in θ (plus a product term) on non-uniform axes: the
+/// cubic lookup reproduces it exactly inside the table (4-point Lagrange is exact for cubics),
+/// holds the edge values outside it, and on an axis of two or three nodes falls back to linear
+/// interpolation, exact for a function linear along that axis.
+#[test]
+fn the_cubic_lookup_is_exact_for_cubics_and_holds_the_edges() {
+    let ct = |l: f64, p: f64| {
+        1.0 + 2.0 * l - 0.5 * l * l + 0.1 * l.powi(3) + p - 0.3 * p * p + 0.7 * l * p
+    };
+    let cq = |l: f64, p: f64| 0.2 - 0.05 * l + 0.01 * l.powi(3) - 2.0 * p.powi(3) + 0.1 * l * l * p;
+    let table =
+        |ls: &[f64], ps: &[f64], f: &dyn Fn(f64, f64) -> f64, g: &dyn Fn(f64, f64) -> f64| {
+            PerformanceTable {
+                tip_speed_ratio: ls.to_vec(),
+                pitch_rad: ps.to_vec(),
+                power_coefficient: ls
+                    .iter()
+                    .map(|l| ps.iter().map(|p| l * g(*l, *p)).collect())
+                    .collect(),
+                thrust_coefficient: ls
+                    .iter()
+                    .map(|l| ps.iter().map(|p| f(*l, *p)).collect())
+                    .collect(),
+                torque_coefficient: ls
+                    .iter()
+                    .map(|l| ps.iter().map(|p| g(*l, *p)).collect())
+                    .collect(),
+            }
+        };
+    let ls = [1.0, 1.5, 2.5, 3.0, 4.2, 5.0, 7.0];
+    let ps = [-0.05, 0.0, 0.03, 0.1, 0.12, 0.3];
+    let t = table(&ls, &ps, &ct, &cq);
+    for l in [1.0, 1.2, 2.0, 2.9, 3.7, 4.9, 6.3, 7.0] {
+        for p in [-0.05, -0.01, 0.02, 0.07, 0.11, 0.2, 0.3] {
+            let (a, b) = t.coefficients_cubic(l, p);
+            assert!(
+                (a - ct(l, p)).abs() < 1e-12,
+                "C_t at {l}, {p}: {a} against {}",
+                ct(l, p)
+            );
+            assert!(
+                (b - cq(l, p)).abs() < 1e-12,
+                "C_q at {l}, {p}: {b} against {}",
+                cq(l, p)
+            );
+        }
+    }
+    // Outside: the edge values.
+    assert_eq!(
+        t.coefficients_cubic(0.2, -0.4),
+        t.coefficients_cubic(1.0, -0.05)
+    );
+    assert_eq!(
+        t.coefficients_cubic(9.0, 0.5),
+        t.coefficients_cubic(7.0, 0.3)
+    );
+    // Short axes: linear along them.
+    let lin = |l: f64, p: f64| 0.5 + 0.25 * l - 3.0 * p;
+    for (ls, ps) in [
+        (&[2.0, 5.0][..], &[0.0, 0.2][..]),
+        (&[2.0, 3.0, 5.0][..], &[0.0, 0.05, 0.2][..]),
+    ] {
+        let t = table(ls, ps, &lin, &lin);
+        for (l, p) in [(2.0, 0.0), (2.6, 0.01), (4.0, 0.15), (5.0, 0.2)] {
+            let (a, b) = t.coefficients_cubic(l, p);
+            assert!(
+                (a - lin(l, p)).abs() < 1e-12 && (b - lin(l, p)).abs() < 1e-12,
+                "{ls:?} at {l}, {p}: {a}"
+            );
+        }
+        assert_eq!(
+            t.coefficients_cubic(1.0, 0.5),
+            t.coefficients_cubic(2.0, 0.2)
+        );
+    }
+}
