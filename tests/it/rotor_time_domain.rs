@@ -197,6 +197,15 @@ fn the_cubic_lookup_is_exact_for_cubics_and_holds_the_edges() {
             );
         }
     }
+    // Four nodes are enough for the cubic.
+    let t4 = table(&[1.0, 2.0, 3.5, 5.0], &[0.0, 0.1, 0.15, 0.3], &ct, &cq);
+    for (l, p) in [(1.3, 0.05), (2.7, 0.12), (4.4, 0.25)] {
+        let (a, b) = t4.coefficients_cubic(l, p);
+        assert!(
+            (a - ct(l, p)).abs() < 1e-12 && (b - cq(l, p)).abs() < 1e-12,
+            "4 nodes at {l}, {p}"
+        );
+    }
     // Outside: the edge values.
     assert_eq!(
         t.coefficients_cubic(0.2, -0.4),
