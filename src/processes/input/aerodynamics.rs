@@ -264,33 +264,9 @@ pub fn resolve_structure_aerodynamics(
             "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".into(),
         ));
     }
-    if given == Some(AerodynamicsInput::Rotor) {
-        let rotor = out.is_empty();
-        for (pointer, message) in out {
-            checks.error(pointer, message);
-        }
-        return AerodynamicsChoice {
-            rotor,
-            default_declined: None,
-        };
-    }
-    if out.is_empty() {
-        return AerodynamicsChoice {
-            rotor: true,
-            default_declined: None,
-        };
-    }
-    let why = out
-        .iter()
-        .map(|(p, m)| format!("{p}: {m}"))
-        .collect::<Vec<_>>()
-        .join("; ");
-    AerodynamicsChoice {
-        rotor: false,
-        default_declined: Some(format!(
-            "the default is the turbine's RNA, which cannot stand on these inputs ({why}): this is the thesis' point-mass tower, as `aerodynamics: thesis` gives it"
-        )),
-    }
+    decide(given, out, checks, |why| {
+        format!("the default is the turbine's RNA, which cannot stand on these inputs ({why}): this is the thesis' point-mass tower, as `aerodynamics: thesis` gives it")
+    })
 }
 
 /// Whether a lifetime's cases run the rotor: as [`resolve_aerodynamics`] for each of its wind
@@ -380,6 +356,19 @@ pub fn resolve_lifetime_aerodynamics(
             ));
         }
     }
+    decide(given, out, checks, |why| {
+        format!("the default aerodynamics is the rotor, which cannot run on these inputs ({why}): this is the thesis' model, as `aerodynamics: thesis` gives it")
+    })
+}
+
+/// The choice from the obstacles `out`: named `rotor`, each is refused at its field; by
+/// default the rotor runs where there are none, else the thesis' model with `declined(why)`.
+fn decide<P: Into<String> + std::fmt::Display>(
+    given: Option<AerodynamicsInput>,
+    out: Vec<(P, String)>,
+    checks: &mut Checks,
+    declined: impl FnOnce(String) -> String,
+) -> AerodynamicsChoice {
     if given == Some(AerodynamicsInput::Rotor) {
         let rotor = out.is_empty();
         for (pointer, message) in out {
@@ -403,8 +392,6 @@ pub fn resolve_lifetime_aerodynamics(
         .join("; ");
     AerodynamicsChoice {
         rotor: false,
-        default_declined: Some(format!(
-            "the default aerodynamics is the rotor, which cannot run on these inputs ({why}): this is the thesis' model, as `aerodynamics: thesis` gives it"
-        )),
+        default_declined: Some(declined(why)),
     }
 }
