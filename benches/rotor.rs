@@ -46,27 +46,26 @@ fn main() {
     });
     let rotor = &turbine.rotor;
     // As the `rotor` process does: each row along the pitch, each point started from the last.
+    let at = |i: usize, j: usize| OperatingPoint {
+        wind_m_per_s: 10.0,
+        rotor_speed_rad_per_s: (0.1 + 21.9 * i as f64 / 59.0) * 10.0
+            / (rotor.tip_radius_m * rotor.precone_rad.cos()),
+        pitch_rad: f64::to_radians(-5.0 + 45.0 * j as f64 / 79.0),
+        shear_exponent: 0.0,
+    };
     let surface = median_ms(9, || {
-        for i in 0..60 {
-            let l = 0.1 + 21.9 * i as f64 / 59.0;
-            let mut warm = WarmStart::along_a_line();
+        let starts = WarmStart::rows_from(rotor, (0..60).map(|i| at(i, 0)), Fidelity::Table);
+        for (i, mut warm) in starts.into_iter().enumerate() {
             for j in 0..80 {
-                let p = -5.0 + 45.0 * j as f64 / 79.0;
-                let loads = rotor.loads_from(
-                    &OperatingPoint {
-                        wind_m_per_s: 10.0,
-                        rotor_speed_rad_per_s: l * 10.0
-                            / (rotor.tip_radius_m * rotor.precone_rad.cos()),
-                        pitch_rad: f64::to_radians(p),
-                        shear_exponent: 0.0,
-                    },
-                    Fidelity::Full,
-                    &mut warm,
-                );
-                black_box(loads.ok());
+                black_box(rotor.loads_from(&at(i, j), Fidelity::Table, &mut warm).ok());
             }
         }
     });
+    // `cargo bench --bench rotor -- surface`: the first two rows alone.
+    if std::env::args().any(|a| a == "surface") {
+        println!("steady state + derivatives, 30 speeds: {curve:.1} ms; surface 60 × 80: {surface:.1} ms");
+        return;
+    }
     let process = median_ms(9, || {
         black_box(
             run_to_completion(

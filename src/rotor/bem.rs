@@ -17,6 +17,7 @@ use std::f64::consts::PI;
 
 use super::error::RotorError;
 use super::geometry::{Rotor, Station};
+use super::polar::Polar;
 use super::table::PerformanceTable;
 
 /// Air density of AeroDyn's NREL 5-MW model (AirDens), kg/m³.
@@ -32,6 +33,9 @@ pub const SECTORS: usize = 4;
 pub enum Fidelity {
     /// Every azimuth sector, each inflow angle to 1e-12 rad: the answer.
     Full,
+    /// Every azimuth sector, each inflow angle to 1e-9 rad: a table's point (its coefficients
+    /// within about 1e-8 of the answer's, one residual evaluation a station fewer).
+    Table,
     /// One sector at the rotor's mean inflow, the angles to 1e-8 rad: a cheap estimate to
     /// bracket roots with (the steady state's scans), never an answer.
     Estimate,
@@ -47,6 +51,12 @@ pub struct WarmStart {
     /// On a line of equally spaced points (a surface's row): the solve before the last, whose
     /// angles with the last extrapolate to the next.
     line: Option<Vec<f64>>,
+    /// On a line: the solve before that.
+    line2: Vec<f64>,
+    /// On a line: the slopes of the solve before the last.
+    line_slope: Vec<f64>,
+    /// Each cell's polar interval found last.
+    segment: Vec<usize>,
 }
 
 impl WarmStart {
@@ -59,24 +69,65 @@ impl WarmStart {
         }
     }
 
+    /// A start along a line from this one's angles, the line's history dropped: a grid's row
+    /// begun from the solve of its first point in a column.
+    pub fn restart_line(&self) -> WarmStart {
+        let n = self.phi.len();
+        WarmStart {
+            phi: self.phi.clone(),
+            slope: self.slope.clone(),
+            line: Some(vec![f64::NAN; n]),
+            line2: vec![f64::NAN; n],
+            line_slope: vec![f64::NAN; n],
+            segment: self.segment.clone(),
+        }
+    }
+
+    /// The starts of a grid's rows, `firsts` each row's first point: the first points solved
+    /// in turn, each from the one before (a column's points are close), so no row begins with
+    /// a bracket search. A point that does not solve leaves the start as it was.
+    pub fn rows_from(
+        rotor: &Rotor,
+        firsts: impl IntoIterator<Item = OperatingPoint>,
+        fidelity: Fidelity,
+    ) -> Vec<WarmStart> {
+        let mut column = WarmStart::along_a_line();
+        firsts
+            .into_iter()
+            .map(|op| {
+                let _ = rotor.loads_from(&op, fidelity, &mut column);
+                column.restart_line()
+            })
+            .collect()
+    }
+
     /// A start for `sectors` sectors from a one-sector solve's angles (an estimate's): each
     /// sector starts from the azimuth mean.
     pub fn spread(&self, sectors: usize) -> WarmStart {
+        let repeat_usize = |v: &[usize], n: usize| (0..n).flat_map(|_| v.iter().copied()).collect();
         let repeat = |v: &[f64]| (0..sectors).flat_map(|_| v.iter().copied()).collect();
         WarmStart {
             phi: repeat(&self.phi),
             slope: repeat(&self.slope),
             line: None,
+            line2: Vec::new(),
+            line_slope: Vec::new(),
+            segment: repeat_usize(&self.segment, sectors),
         }
     }
 
     /// Sized for `cells` angles, emptied where it was not.
     fn fit(&mut self, cells: usize) {
+        if self.segment.len() != cells {
+            self.segment = vec![0; cells];
+        }
         if self.phi.len() != cells {
             self.phi = vec![f64::NAN; cells];
             self.slope = vec![f64::NAN; cells];
             if let Some(before) = &mut self.line {
                 *before = vec![f64::NAN; cells];
+                self.line2 = vec![f64::NAN; cells];
+                self.line_slope = vec![f64::NAN; cells];
             }
         }
     }
@@ -84,18 +135,35 @@ impl WarmStart {
     /// A cell's new angle and slope; on a line, its last angle becomes the one before.
     fn record(&mut self, cell: usize, (phi, slope): (f64, f64)) {
         if let Some(before) = &mut self.line {
+            self.line2[cell] = before[cell];
             before[cell] = self.phi[cell];
+            self.line_slope[cell] = self.slope[cell];
         }
         (self.phi[cell], self.slope[cell]) = (phi, slope);
     }
 
     /// Where cell's solve starts: the last angle there, carried on along the line where the
     /// two before it are known and close.
-    fn guess(&self, cell: usize) -> f64 {
-        let last = self.phi[cell];
+    fn guess(&self, cell: usize) -> (f64, f64) {
+        let (last, slope) = (self.phi[cell], self.slope[cell]);
         match self.line.as_ref().and_then(|b| b.get(cell)) {
-            Some(&before) if (last - before).abs() < 0.05 => 2.0 * last - before,
-            _ => last,
+            Some(&before) if (last - before).abs() < 0.05 => {
+                let b2 = self.line2[cell];
+                let phi = if (before - b2).abs() < 0.05 {
+                    3.0 * last - 3.0 * before + b2
+                } else {
+                    2.0 * last - before
+                };
+                // The slope carried on too where it changed little.
+                let s0 = self.line_slope[cell];
+                let slope = if (slope - s0).abs() < 0.2 * slope.abs() {
+                    2.0 * slope - s0
+                } else {
+                    slope
+                };
+                (phi, slope)
+            }
+            _ => (last, slope),
         }
     }
 }
@@ -170,26 +238,82 @@ struct Inflow {
     vy: f64,
 }
 
-/// Prandtl's tip and hub loss at radius r for an inflow angle of sine `sin_phi`.
-fn loss(rotor: &Rotor, r: f64, sin_phi: f64) -> f64 {
-    let b = rotor.blades as f64;
-    let s = sin_phi.abs().max(1e-12);
-    // 2/π acos(e^(−x)) = 1 − 2/π e^(−x) + …: 1 to within 1e-16 once x > 38.
-    let prandtl = |x: f64| {
-        if x > 38.0 {
-            1.0
-        } else {
-            2.0 / PI * (-x).exp().min(1.0).acos()
-        }
-    };
-    // AeroDyn's tip is the blade's last station (its zTip), not the tip radius.
-    let tip = prandtl((b / 2.0) * (rotor.loss_tip_m() - r) / (r * s));
-    let hub = if rotor.hub_radius_m > 0.0 {
-        prandtl((b / 2.0) * (r - rotor.hub_radius_m) / (rotor.hub_radius_m * s))
-    } else {
+/// 2/π acos(e^(−x)): Prandtl's loss factor for x = B (R − r) / (2 r sin φ); 1 to within 1e-16
+/// once x > 38 (2/π acos(e^(−x)) = 1 − 2/π e^(−x) + …).
+fn prandtl(x: f64) -> f64 {
+    if x > 38.0 {
         1.0
-    };
-    tip * hub
+    } else {
+        2.0 / PI * (-x).exp().min(1.0).acos()
+    }
+}
+
+/// A station's constants in one solve: what every residual evaluation there shares.
+#[derive(Debug, Clone, Copy)]
+struct StationSolve<'a> {
+    polar: &'a Polar,
+    /// The polar's range, rad.
+    lo: f64,
+    hi: f64,
+    /// Twist plus pitch: α = φ − offset.
+    offset: f64,
+    /// σ′ / 4, σ′ = B c / (2π r) the local solidity.
+    solidity_4: f64,
+    /// Prandtl's exponents times sin φ: B (R_tip − r) / 2r, B (r − R_hub) / 2R_hub (∞ without
+    /// a hub). AeroDyn's tip is the blade's last station (its zTip), not the tip radius.
+    tip: f64,
+    hub: f64,
+    /// V_x / V_y, the inverse of the local speed ratio.
+    inv_lambda: f64,
+    drag_in_induction: bool,
+}
+
+impl<'a> StationSolve<'a> {
+    fn new(rotor: &'a Rotor, st: &Station, pitch: f64, flow: Inflow) -> Self {
+        let polar = &rotor.polars[st.airfoil];
+        let (lo, hi) = polar.range_rad();
+        let half_b = rotor.blades as f64 / 2.0;
+        let r = st.r_m;
+        StationSolve {
+            polar,
+            lo,
+            hi,
+            offset: st.twist_rad + pitch,
+            solidity_4: rotor.blades as f64 * st.chord_m / (2.0 * PI * r) / 4.0,
+            tip: half_b * (rotor.loss_tip_m() - r) / r,
+            hub: if rotor.hub_radius_m > 0.0 {
+                half_b * (r - rotor.hub_radius_m) / rotor.hub_radius_m
+            } else {
+                f64::INFINITY
+            },
+            inv_lambda: flow.vx / flow.vy,
+            drag_in_induction: rotor.drag_in_induction,
+        }
+    }
+
+    /// Prandtl's tip × hub loss for an inflow angle of sine `sin_phi`.
+    fn loss(&self, sin_phi: f64) -> f64 {
+        let s = sin_phi.abs().max(1e-12);
+        // x > 38 (a factor of 1) known without the division.
+        let factor = |e: f64| if e > 38.0 * s { 1.0 } else { prandtl(e / s) };
+        factor(self.tip) * factor(self.hub)
+    }
+}
+
+/// sin and cos of `phi`, from those of a point `near` it by the angle-sum formulas where the
+/// step is under 2 mrad (the series of the step's sine and cosine then exact to 1e-22): the
+/// root finder's later steps cost no trigonometry.
+fn sin_cos_near(phi: f64, near: Option<(f64, f64, f64)>) -> (f64, f64) {
+    match near {
+        Some((p, s, c)) if (phi - p).abs() < 2e-3 => {
+            let d = phi - p;
+            let d2 = d * d;
+            let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0));
+            let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0));
+            (s * cd + c * sd, c * cd - s * sd)
+        }
+        _ => phi.sin_cos(),
+    }
 }
 
 /// Everything at inflow angle φ: the residual and the state it implies.
@@ -203,46 +327,52 @@ struct AtPhi {
     cd: f64,
     f: f64,
     inside_polar: bool,
+    /// sin φ, cos φ.
+    sin_cos: (f64, f64),
 }
 
-fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> AtPhi {
-    let polar = &rotor.polars[st.airfoil];
-    let alpha = phi - (st.twist_rad + pitch);
-    let (lo, hi) = polar.range_rad();
-    let inside_polar = alpha >= lo - 1e-12 && alpha <= hi + 1e-12;
-    let (cl, cd) = polar.at(alpha.clamp(lo, hi)).unwrap_or((0.0, 0.0));
-    let (s, c) = phi.sin_cos();
+/// The state at φ whose sine and cosine are `(s, c)`; `segment` the polar's interval found
+/// last (a hint, updated).
+fn at_phi(k: &StationSolve, phi: f64, (s, c): (f64, f64), segment: &mut usize) -> AtPhi {
+    let alpha = phi - k.offset;
+    let inside_polar = alpha >= k.lo - 1e-12 && alpha <= k.hi + 1e-12;
+    let (cl, cd) = k.polar.at_from(alpha.clamp(k.lo, k.hi), segment);
     let cn = cl * c + cd * s;
     let ct = cl * s - cd * c;
-    let f = loss(rotor, st.r_m, s);
-    let sigma = rotor.blades as f64 * st.chord_m / (2.0 * PI * st.r_m);
+    let f = k.loss(s);
     // The induction's force coefficients: with or without the drag (AIDrag, TIDrag).
-    let (cn_i, ct_i) = if rotor.drag_in_induction {
+    let (cn_i, ct_i) = if k.drag_in_induction {
         (cn, ct)
     } else {
         (cl * c, cl * s)
     };
-    let k = sigma * cn_i / (4.0 * f * s * s);
-    let kp = sigma * ct_i / (4.0 * f * s * c);
-    let lambda = flow.vy / flow.vx;
+    let q = k.solidity_4 / (f * s);
+    let kappa = q * cn_i / s;
+    let kp = q * ct_i / c;
     let (a, residual) = if phi > 0.0 {
-        let a = if k <= 2.0 / 3.0 {
-            k / (1.0 + k)
+        if kappa <= 2.0 / 3.0 {
+            // 1 / (1 − a) = 1 + κ.
+            let residual = s * (1.0 + kappa) - c * k.inv_lambda * (1.0 - kp);
+            (kappa / (1.0 + kappa), residual)
         } else {
             // Buhl (2005): the empirical thrust coefficient with the loss factor.
-            let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
-            let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(0.0);
-            let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
-            if g3.abs() < 1e-6 {
+            let g1 = 2.0 * f * kappa - (10.0 / 9.0 - f);
+            let g2 = (2.0 * f * kappa - f * (4.0 / 3.0 - f)).max(0.0);
+            let g3 = 2.0 * f * kappa - (25.0 / 9.0 - 2.0 * f);
+            let a = if g3.abs() < 1e-6 {
                 1.0 - 1.0 / (2.0 * g2.sqrt())
             } else {
                 (g1 - g2.sqrt()) / g3
-            }
-        };
-        (a, s / (1.0 - a) - c / lambda * (1.0 - kp))
+            };
+            (a, s / (1.0 - a) - c * k.inv_lambda * (1.0 - kp))
+        }
     } else {
-        let a = if k > 1.0 { k / (k - 1.0) } else { 0.0 };
-        (a, s * (1.0 - k) - c / lambda * (1.0 - kp))
+        let a = if kappa > 1.0 {
+            kappa / (kappa - 1.0)
+        } else {
+            0.0
+        };
+        (a, s * (1.0 - kappa) - c * k.inv_lambda * (1.0 - kp))
     };
     AtPhi {
         residual,
@@ -253,17 +383,18 @@ fn at_phi(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> At
         cd,
         f,
         inside_polar,
+        sin_cos: (s, c),
     }
 }
 
 /// A station's loads from its inductions: the relative speed W, the load coefficients at α
 /// (the table's, or its airfoil model's from them), and the forces per unit length normal to
-/// and in the rotor plane, (c_l, c_d, N, T).
+/// and in the rotor plane, (c_l, c_d, N, T); (s, c) the sine and cosine of φ.
 fn loads_at(
     rotor: &Rotor,
     st: &Station,
     flow: Inflow,
-    (phi, alpha): (f64, f64),
+    (alpha, (s, c)): (f64, (f64, f64)),
     (a, ap): (f64, f64),
     static_cl_cd: (f64, f64),
 ) -> (f64, f64, f64, f64) {
@@ -274,7 +405,6 @@ fn loads_at(
         w2.sqrt(),
         rotor.airfoil_aerodynamics,
     );
-    let (s, c) = phi.sin_cos();
     let q = 0.5 * AIR_DENSITY_KG_PER_M3 * w2 * st.chord_m;
     (cl, cd, q * (cl * c + cd * s), q * (cl * s - cd * c))
 }
@@ -293,14 +423,22 @@ fn fixed_station(
     let polar = &rotor.polars[st.airfoil];
     let (lo, hi) = polar.range_rad();
     let table = polar.at(alpha.clamp(lo, hi)).unwrap_or((0.0, 0.0));
-    let (cl, cd, n, t) = loads_at(rotor, st, flow, (phi, alpha), (1.0, 0.0), table);
+    let (cl, cd, n, t) = loads_at(rotor, st, flow, (alpha, phi.sin_cos()), (1.0, 0.0), table);
     (phi, alpha, cl, cd, n, t)
 }
 
 /// The residual and the forces per unit length (normal, tangential) at inflow angle φ.
 fn forces(rotor: &Rotor, st: &Station, pitch: f64, flow: Inflow, phi: f64) -> [f64; 3] {
-    let s = at_phi(rotor, st, pitch, flow, phi);
-    let (_, _, n, t) = loads_at(rotor, st, flow, (phi, s.alpha), (s.a, s.ap), (s.cl, s.cd));
+    let k = StationSolve::new(rotor, st, pitch, flow);
+    let s = at_phi(&k, phi, phi.sin_cos(), &mut 0);
+    let (_, _, n, t) = loads_at(
+        rotor,
+        st,
+        flow,
+        (s.alpha, s.sin_cos),
+        (s.a, s.ap),
+        (s.cl, s.cd),
+    );
     [s.residual, n, t]
 }
 
@@ -368,80 +506,117 @@ pub(crate) fn brent_between(
     roots::find_root_brent(a.min(b), a.max(b), &mut g, &mut convergency).ok()
 }
 
-/// The root of a station's residual g and the residual's slope there (NaN where unknown):
-/// from `guess` (a nearby solution and the slope there, NaN where unknown) by the secant method
-/// while it stays in (0, π/2) and converges within 8 steps, else stepping out from the guess to
-/// a sign change (steps growing from 2 mrad) and Brent's method there; without a guess, or when
-/// neither finds one, Ning's brackets (0, π/2], (−π/4, 0), (π/2, π) in turn.
+/// Ning's brackets of the inflow angle, in his order: the windmill and turbulent states
+/// (0, π/2], the propeller brake (−π/4, 0), then (π/2, π).
+const BRACKETS: [(f64, f64); 3] = [
+    (INFLOW_EPS, PI / 2.0),
+    (-PI / 4.0, -INFLOW_EPS),
+    (PI / 2.0, PI - INFLOW_EPS),
+];
+
+/// How far a bracket's ends stay from 0 and π, rad.
+const INFLOW_EPS: f64 = 1e-6;
+
+/// The root of a station's residual g and the residual's slope there (NaN where unknown), the
+/// root Ning's bracket search finds: in the first of [`BRACKETS`] whose ends change sign. From
+/// `guess` (a nearby solution and the slope there, NaN where unknown) in its bracket, where the
+/// brackets before it have no sign change, by the secant method while it stays inside and
+/// converges within 8 steps, else (in the first bracket) stepping out from the guess to a sign
+/// change (steps growing from 2 mrad) and Brent's method there; without a guess, or when neither
+/// finds one, the brackets in turn by Brent's method.
 fn inflow_angle(g: impl Fn(f64) -> f64, guess: Option<(f64, f64)>, tol: f64) -> Option<(f64, f64)> {
-    const EPS: f64 = 1e-6;
-    if let Some((p0, m)) = guess.filter(|(p, _)| *p > EPS && *p < PI / 2.0) {
-        let f0 = g(p0);
-        if f0 == 0.0 {
-            return Some((p0, m));
-        }
-        // The secant method from the guess and a Newton step on the slope known there (a
-        // step of at most 0.05 rad inside the interval), else a point 10 µrad beside it.
-        let (mut x0, mut y0) = (p0, f0);
-        let newton = p0 - f0 / m;
-        let mut x1 = if m.is_finite()
-            && m != 0.0
-            && (newton - p0).abs() < 0.05
-            && newton > EPS
-            && newton < PI / 2.0
+    // Each bracket's end values, evaluated once (π/2 ends two).
+    let ends = std::cell::RefCell::new(std::collections::HashMap::<u64, f64>::new());
+    let at_end = |x: f64| *ends.borrow_mut().entry(x.to_bits()).or_insert_with(|| g(x));
+    let changes_sign = |(a, b): (f64, f64)| {
+        let (fa, fb) = (at_end(a), at_end(b));
+        (fa.is_finite() && fb.is_finite() && fa * fb <= 0.0).then_some((fa, fb))
+    };
+    if let Some((p0, m)) = guess {
+        let inside = BRACKETS.iter().position(|&(lo, hi)| p0 > lo && p0 < hi);
+        if let Some(k) =
+            inside.filter(|&k| BRACKETS[..k].iter().all(|&b| changes_sign(b).is_none()))
         {
-            newton
-        } else {
-            p0 + 1e-5
-        };
-        let mut y1 = g(x1);
-        for _ in 0..8 {
-            if y1 == 0.0 {
-                return Some((x1, (y1 - y0) / (x1 - x0)));
+            if let Some(root) = from_guess(&g, (p0, m), BRACKETS[k], k == 0, tol) {
+                return Some(root);
             }
-            let slope = (y1 - y0) / (x1 - x0);
-            if !(slope.is_finite() && slope != 0.0) {
-                break;
-            }
-            let x2 = x1 - y1 / slope;
-            if !(x2 > EPS && x2 < PI / 2.0) {
-                break;
-            }
-            // Converged: the step from x1 under the tolerance, from a residual that fell (the
-            // residual is continuous in φ, so no jump can pass for a root): x1 is within the
-            // tolerance of the root, and its state is the last evaluated.
-            if (x2 - x1).abs() < tol && y1.abs() <= y0.abs() {
-                return Some((x1, slope));
-            }
-            let y2 = g(x2);
-            if y2 == 0.0 {
-                return Some((x2, slope));
-            }
-            (x0, y0, x1, y1) = (x1, y1, x2, y2);
-        }
-        // The residual rises through its root on (0, π/2]: step up from below, down from above.
-        let dir = if f0 < 0.0 { 1.0 } else { -1.0 };
-        let (mut a, mut fa, mut step) = (p0, f0, 2e-3);
-        for _ in 0..10 {
-            let b = (a + dir * step).clamp(EPS, PI / 2.0);
-            let fb = g(b);
-            if fb.is_finite() && fa * fb <= 0.0 {
-                return brent_between(&g, (a, fa), (b, fb), tol).map(|x| (x, f64::NAN));
-            }
-            if b == EPS || b == PI / 2.0 {
-                break;
-            }
-            (a, fa, step) = (b, fb, step * 3.0);
         }
     }
-    let brackets = [(EPS, PI / 2.0), (-PI / 4.0, -EPS), (PI / 2.0, PI - EPS)];
-    brackets.iter().find_map(|&(a, b)| {
-        let (fa, fb) = (g(a), g(b));
-        (fa.is_finite() && fb.is_finite() && fa * fb <= 0.0)
-            .then(|| brent_between(&g, (a, fa), (b, fb), tol))
-            .flatten()
-            .map(|x| (x, f64::NAN))
+    BRACKETS.iter().find_map(|&(a, b)| {
+        let (fa, fb) = changes_sign((a, b))?;
+        brent_between(&g, (a, fa), (b, fb), tol).map(|x| (x, f64::NAN))
     })
+}
+
+/// The secant method from `(p0, m)` inside the bracket (lo, hi) (see [`inflow_angle`]);
+/// `rising`: the residual rises through its root there, so a failed secant steps out from the
+/// guess towards it.
+fn from_guess(
+    g: &impl Fn(f64) -> f64,
+    (p0, m): (f64, f64),
+    (lo, hi): (f64, f64),
+    rising: bool,
+    tol: f64,
+) -> Option<(f64, f64)> {
+    let f0 = g(p0);
+    if f0 == 0.0 {
+        return Some((p0, m));
+    }
+    let within = |x: f64| x > lo && x < hi;
+    // The secant method from the guess and a Newton step on the slope known there (a step of
+    // at most 0.05 rad inside the interval), else a point 10 µrad beside it.
+    let (mut x0, mut y0) = (p0, f0);
+    let newton = p0 - f0 / m;
+    let mut x1 = if m.is_finite() && m != 0.0 && (newton - p0).abs() < 0.05 && within(newton) {
+        newton
+    } else if within(p0 + 1e-5) {
+        p0 + 1e-5
+    } else {
+        p0 - 1e-5
+    };
+    let mut y1 = g(x1);
+    for _ in 0..8 {
+        if y1 == 0.0 {
+            return Some((x1, (y1 - y0) / (x1 - x0)));
+        }
+        let slope = (y1 - y0) / (x1 - x0);
+        if !(slope.is_finite() && slope != 0.0) {
+            break;
+        }
+        let x2 = x1 - y1 / slope;
+        if !within(x2) {
+            break;
+        }
+        // Converged: the step from x1 under the tolerance, from a residual that fell (the
+        // residual is continuous in φ, so no jump can pass for a root): x1 is within the
+        // tolerance of the root, and its state is the last evaluated.
+        if (x2 - x1).abs() < tol && y1.abs() <= y0.abs() {
+            return Some((x1, slope));
+        }
+        let y2 = g(x2);
+        if y2 == 0.0 {
+            return Some((x2, slope));
+        }
+        (x0, y0, x1, y1) = (x1, y1, x2, y2);
+    }
+    if !rising {
+        return None;
+    }
+    // The residual rises through its root: step up from below, down from above.
+    let dir = if f0 < 0.0 { 1.0 } else { -1.0 };
+    let (mut a, mut fa, mut step) = (p0, f0, 2e-3);
+    for _ in 0..10 {
+        let b = (a + dir * step).clamp(lo, hi);
+        let fb = g(b);
+        if fb.is_finite() && fa * fb <= 0.0 {
+            return brent_between(g, (a, fa), (b, fb), tol).map(|x| (x, f64::NAN));
+        }
+        if b == lo || b == hi {
+            break;
+        }
+        (a, fa, step) = (b, fb, step * 3.0);
+    }
+    None
 }
 
 /// Solves one station from `guess` (an angle and the residual's slope there): its loads, and
@@ -453,6 +628,7 @@ fn station(
     flow: Inflow,
     guess: Option<(f64, f64)>,
     tol: f64,
+    polar_segment: &mut usize,
 ) -> Result<(StationLoads, Option<(f64, f64)>), RotorError> {
     let st = &rotor.stations[index];
     let r = st.r_m;
@@ -489,10 +665,16 @@ fn station(
     if flow.vx.abs() < 1e-12 || flow.vy.abs() < 1e-12 {
         return Ok((zero, None));
     }
-    // The root finder's last evaluation is usually its answer: kept, not evaluated again.
+    // The root finder's last evaluation is usually its answer: kept, not evaluated again;
+    // each evaluation's sine and cosine start the next's.
+    let k = StationSolve::new(rotor, st, op.pitch_rad, flow);
     let last = std::cell::Cell::new(None::<(f64, AtPhi)>);
+    let segment = std::cell::Cell::new(*polar_segment);
     let g = |phi: f64| {
-        let s = at_phi(rotor, st, op.pitch_rad, flow, phi);
+        let near = last.get().map(|(p, s)| (p, s.sin_cos.0, s.sin_cos.1));
+        let mut seg = segment.get();
+        let s = at_phi(&k, phi, sin_cos_near(phi, near), &mut seg);
+        segment.set(seg);
         last.set(Some((phi, s)));
         s.residual
     };
@@ -505,8 +687,9 @@ fn station(
     })?;
     let s = match last.get() {
         Some((at, s)) if at == phi => s,
-        _ => at_phi(rotor, st, op.pitch_rad, flow, phi),
+        _ => at_phi(&k, phi, phi.sin_cos(), &mut segment.get()),
     };
+    *polar_segment = segment.get();
     if !s.inside_polar {
         return Err(RotorError::PolarRange {
             airfoil: rotor.polars[st.airfoil].name.clone(),
@@ -514,7 +697,14 @@ fn station(
             alpha_deg: s.alpha.to_degrees(),
         });
     }
-    let (cl, cd, n, t) = loads_at(rotor, st, flow, (phi, s.alpha), (s.a, s.ap), (s.cl, s.cd));
+    let (cl, cd, n, t) = loads_at(
+        rotor,
+        st,
+        flow,
+        (s.alpha, s.sin_cos),
+        (s.a, s.ap),
+        (s.cl, s.cd),
+    );
     Ok((
         StationLoads {
             r_m: r,
@@ -530,6 +720,14 @@ fn station(
         },
         Some((phi, slope)),
     ))
+}
+
+/// [`along_blade`] of the values `y(i)` at the stations.
+fn along_blade_by(rotor: &Rotor, y: impl Fn(usize) -> f64) -> f64 {
+    let s = &rotor.stations;
+    (1..s.len())
+        .map(|i| 0.5 * (s[i].r_m - s[i - 1].r_m) * (y(i) + y(i - 1)))
+        .sum()
 }
 
 /// ∫ y dr by the trapezoid rule on the stations: the loads linear between them, the blade
@@ -690,6 +888,7 @@ impl Rotor {
         let ct = self.shaft_tilt_rad.cos();
         let (sectors, tol) = match fidelity {
             Fidelity::Full => (self.sectors(op.shear_exponent), 1e-12),
+            Fidelity::Table => (self.sectors(op.shear_exponent), 1e-9),
             Fidelity::Estimate => (1, 1e-8),
         };
         let n = self.stations.len();
@@ -707,12 +906,16 @@ impl Rotor {
                 psi.sin_cos()
             };
             let mut loads = Vec::with_capacity(n);
-            let mut dloads = vec![[0.0; 6]; n];
+            let mut dloads = if derivatives {
+                vec![[0.0; 6]; n]
+            } else {
+                Vec::new()
+            };
             for (j, s) in self.stations.iter().enumerate() {
                 // The station's height above the hub (CCBlade's windComponents, no yaw).
                 let (x_az, z_az) = (-s.r_m * sc, s.r_m * cc);
                 let above_hub = z_az * ca * ct - x_az * st;
-                let profile = if sectors == 1 {
+                let profile = if sectors == 1 || op.shear_exponent == 0.0 {
                     1.0
                 } else {
                     (1.0 + above_hub / self.hub_height_m)
@@ -729,7 +932,7 @@ impl Rotor {
                 // Start from the last solve's angle here (carried on along a line), else this
                 // solve's in the sector before, else the station inboard's.
                 let cell = k * n + j;
-                let guess = [(warm.guess(cell), warm.slope[cell])]
+                let guess = [warm.guess(cell)]
                     .into_iter()
                     .chain((k > 0).then(|| (warm.phi[cell - n], warm.slope[cell - n])))
                     .chain((j > 0).then(|| (warm.phi[cell - 1], warm.slope[cell - 1])))
@@ -741,6 +944,7 @@ impl Rotor {
                     flow_at(op.wind_m_per_s, op.rotor_speed_rad_per_s),
                     guess,
                     tol,
+                    &mut warm.segment[cell],
                 )?;
                 warm.record(cell, phi.unwrap_or((f64::NAN, f64::NAN)));
                 if derivatives {
@@ -768,13 +972,9 @@ impl Rotor {
                     *d += self.blades as f64 * along_blade(self, &y);
                 }
             }
-            let np: Vec<f64> = loads.iter().map(|l| l.normal_n_per_m * cc).collect();
-            let tq: Vec<f64> = loads
-                .iter()
-                .map(|l| l.tangential_n_per_m * l.r_m * cc)
-                .collect();
-            thrust += self.blades as f64 * along_blade(self, &np);
-            torque += self.blades as f64 * along_blade(self, &tq);
+            let b = self.blades as f64;
+            thrust += b * along_blade_by(self, |i| loads[i].normal_n_per_m * cc);
+            torque += b * along_blade_by(self, |i| loads[i].tangential_n_per_m * loads[i].r_m * cc);
             for (acc, l) in sum.iter_mut().zip(&loads) {
                 acc.r_m = l.r_m;
                 acc.axial_induction += l.axial_induction;

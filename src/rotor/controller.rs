@@ -305,7 +305,7 @@ impl Turbine {
         let (mut warm_estimate, mut warm_full) = (WarmStart::default(), WarmStart::default());
         let mut aero = |omega: f64, pitch: f64, fidelity: Fidelity| -> Result<f64, RotorError> {
             let warm = match fidelity {
-                Fidelity::Full => &mut warm_full,
+                Fidelity::Full | Fidelity::Table => &mut warm_full,
                 Fidelity::Estimate => &mut warm_estimate,
             };
             Ok(self

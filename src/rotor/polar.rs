@@ -182,6 +182,35 @@ impl Polar {
     }
 }
 
+impl Polar {
+    /// (c_l, c_d) at `alpha_rad` inside the table (clamped there), as [`Polar::at`], the
+    /// interval tried first being `segment`'s (the last one found, which is updated): a root
+    /// finder's steps mostly stay in one.
+    pub fn at_from(&self, alpha_rad: f64, segment: &mut usize) -> (f64, f64) {
+        let a = &self.alpha_rad;
+        let j = *segment;
+        let j = if j >= 1 && j < a.len() && a[j - 1] <= alpha_rad && alpha_rad < a[j] {
+            j
+        } else {
+            let (lo, hi) = self.range_rad();
+            let alpha = alpha_rad.clamp(lo, hi);
+            let bin =
+                (((alpha - lo) * self.bin_per_rad).max(0.0) as usize).min(self.bin_start.len() - 1);
+            let mut j = self.bin_start[bin] as usize;
+            while j < a.len() && a[j] <= alpha {
+                j += 1;
+            }
+            j.clamp(1, a.len() - 1)
+        };
+        *segment = j;
+        let t = ((alpha_rad - a[j - 1]) / (a[j] - a[j - 1])).clamp(0.0, 1.0);
+        (
+            self.cl[j - 1] + t * (self.cl[j] - self.cl[j - 1]),
+            self.cd[j - 1] + t * (self.cd[j] - self.cd[j - 1]),
+        )
+    }
+}
+
 /// 0 at or below `lo`, 1 at or above `hi`, a half cosine between (NWTC's `BlendCosine`).
 fn blend_cosine(x: f64, lo: f64, hi: f64) -> f64 {
     if x >= hi {
@@ -226,7 +255,7 @@ fn beddoes_leishman_steady(
     } else {
         attached
     };
-    let potential = attached * alpha.tan();
+    let potential = attached * (sa / ca);
     let cc = if alpha.abs() < 1e-12 || delta.abs() < 1e-12 {
         potential
     } else {

@@ -318,27 +318,34 @@ impl RotorProblem {
         // One row per task (the rows are independent), each point of a row started from the two
         // before it: along a row the pitch steps little.
         type Row = (Vec<Option<f64>>, Vec<Option<f64>>, usize, Option<String>);
+        let at = |l: f64, p: f64| OperatingPoint {
+            wind_m_per_s: v,
+            rotor_speed_rad_per_s: l * v / (rotor.tip_radius_m * rotor.precone_rad.cos()),
+            pitch_rad: p.to_radians(),
+            shear_exponent: self.shear_exponent,
+        };
+        // The rows' first points solved down the column first, each row's from its own.
+        let p0 = axes.pitch_deg.first().copied().unwrap_or(0.0);
+        let starts = WarmStart::rows_from(
+            rotor,
+            axes.tip_speed_ratio.iter().map(|&l| at(l, p0)),
+            Fidelity::Table,
+        );
         let rows: Vec<Row> = axes
             .tip_speed_ratio
             .par_iter()
-            .map(|&l| {
+            .zip(starts)
+            .map(|(&l, mut warm)| {
                 check(observer).map_err(|_| StudyError::Cancelled)?;
                 let (mut row_p, mut row_t) = (Vec::new(), Vec::new());
                 let (mut unsolved, mut first) = (0, None);
-                let mut warm = WarmStart::along_a_line();
                 for &p in &axes.pitch_deg {
-                    let op = OperatingPoint {
-                        wind_m_per_s: v,
-                        rotor_speed_rad_per_s: l * v
-                            / (rotor.tip_radius_m * rotor.precone_rad.cos()),
-                        pitch_rad: p.to_radians(),
-                        shear_exponent: self.shear_exponent,
-                    };
+                    let op = at(l, p);
                     let outside = rotor
                         .performance
                         .as_ref()
                         .is_some_and(|tab| !tab.covers(l, p.to_radians()));
-                    let solved = match rotor.loads_from(&op, Fidelity::Full, &mut warm) {
+                    let solved = match rotor.loads_from(&op, Fidelity::Table, &mut warm) {
                         Ok(_) if outside => Err(format!(
                             "tip-speed ratio {l}, pitch {p}°: outside the performance table"
                         )),

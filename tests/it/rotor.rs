@@ -450,15 +450,15 @@ fn the_rotor_process_reports_the_curve_the_surfaces_and_spanwise_loads() {
                 })
                 .unwrap();
             // The surface starts each point from its neighbour's inflow angles: the same
-            // roots, to the solver's tolerance (1e-12 rad in the angles).
+            // roots, to a table's tolerance (1e-9 rad in the angles, Fidelity::Table).
             let got = num(&surf["power_coefficient"][i][j]);
             assert!(
-                (got - loads.power_coefficient).abs() < 1e-10,
+                (got - loads.power_coefficient).abs() < 1e-8,
                 "{l} {p}: {got} against {}",
                 loads.power_coefficient
             );
             assert!(
-                (num(&surf["thrust_coefficient"][i][j]) - loads.thrust_coefficient).abs() < 1e-10
+                (num(&surf["thrust_coefficient"][i][j]) - loads.thrust_coefficient).abs() < 1e-8
             );
         }
     }
