@@ -96,14 +96,8 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let mut checks = Checks::new();
     let basis = raw.basis(&GAUSSIAN_LOADS, &mut checks);
     let grid = resolve_grid(&raw.options, &mut checks);
-    let mut sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
+    let sections = resolve_plan(&raw.plan(), basis.structure.as_ref(), &mut checks);
     let choice = raw.rotor(RotorSupport::Yes, &mut checks);
-    if choice.rotor {
-        // The rotor's sections are the solved mode's (superposed modes under it: not yet).
-        if let Some(plan) = sections.as_mut() {
-            plan.modes = vec![raw.structure.mode.unwrap_or(1) as usize];
-        }
-    }
     if raw.options.rotational_sampling.is_some()
         && !choice.rotor
         && raw.aerodynamics != Some(AerodynamicsInput::Rotor)

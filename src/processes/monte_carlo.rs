@@ -220,7 +220,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
-    let mut choice = raw.rotor(RotorSupport::Yes, &mut checks);
+    let mut choice = raw.rotor(RotorSupport::SolvedModeSections, &mut checks);
     let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);
@@ -248,7 +248,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         }
     }
     if choice.rotor {
-        // The rotor's sections are the solved mode's (superposed modes under it: not yet).
+        // The turbine in the loop runs on the solved mode: its sections are that mode's.
         if let Some(plan) = plan.as_mut() {
             plan.modes = vec![raw.structure.mode.unwrap_or(1) as usize];
         }

@@ -17,6 +17,7 @@ use realfft::num_complex::Complex64;
 
 use super::linear::LinearTurbine;
 use super::turbulence::RotorWind;
+use crate::model::analytic::ModalCrossMoments;
 use crate::model::quadrature::{integrate_many, QuadratureConfig, Upper};
 use crate::model::ModelError;
 
@@ -167,5 +168,162 @@ pub fn hub_response(
             .max(rel(&m4))
             .max(rel(&thrust)),
         evaluations: m0.evaluations,
+    })
+}
+
+/// Several tower modes under the linearised turbine, coupled through the hub: with
+/// d_n = K̃_n − M̃_nω² + iωC̃_n, p_n each mode's participation and G = Σ p_n²/d_n, a force F at
+/// the hub (the thrust of the effective wind, or any other) moves the modal coordinates by
+///
+/// η_n = (p_n / d_n) F / (1 + iω T_u(iω) G),
+///
+/// the rotor damping every mode through the hub's velocity Σ p_n η̇_n (one mode: the
+/// [`dynamic_stiffness`] above). The receptances η_n / F at ω.
+pub fn coupled_receptances(lin: &LinearTurbine, modes: &[TowerMode], omega: f64) -> Vec<Complex64> {
+    let s = Complex64::new(0.0, omega);
+    let single: Vec<Complex64> = modes
+        .iter()
+        .map(|m| {
+            let d = Complex64::new(
+                m.modal_stiffness_n_per_m - m.modal_mass_kg * omega * omega,
+                omega * m.modal_damping_kg_per_s,
+            );
+            m.participation / d
+        })
+        .collect();
+    let g: Complex64 = single
+        .iter()
+        .zip(modes)
+        .map(|(h, m)| h * m.participation)
+        .sum();
+    let feedback = Complex64::new(1.0, 0.0) + s * lin.thrust_per_wind(omega) * g;
+    single.into_iter().map(|h| h / feedback).collect()
+}
+
+/// The one-sided PSD per rad/s at ω of y = Σ c_n η_n, the coordinates of `modes` coupled
+/// through the hub ([`coupled_receptances`]), under the effective wind of `wind`.
+pub fn coupled_output_psd(
+    lin: &LinearTurbine,
+    wind: &RotorWind,
+    point_per_hz: impl Fn(f64) -> f64,
+    modes: &[TowerMode],
+    c: &[f64],
+    omega: f64,
+) -> f64 {
+    let h: Complex64 = coupled_receptances(lin, modes, omega)
+        .iter()
+        .zip(c)
+        .map(|(h, c)| h * c)
+        .sum();
+    h.norm_sqr()
+        * lin.thrust_psd_factor(omega)
+        * wind.spectrum_per_hz(&point_per_hz, omega / (2.0 * PI))
+        / (2.0 * PI)
+}
+
+/// The spectral moments λ_k^{ij} (k = 0, 1, 2, 4) of the coordinates of `modes` coupled
+/// through the hub under the effective wind of `wind`, cross terms kept: any y = Σ c_n η_n
+/// (a section's stress, the top) has λ_k = Σ c_i c_j λ_k^{ij}
+/// ([`ModalCrossMoments::combine`]). Each cross term is integrated as the positive
+/// |H_i + H_j|², so its tolerance is relative to the pair's own moments: λ^{ij} = (λ(e_i +
+/// e_j) − λ^{ii} − λ^{jj}) / 2. The means are the coordinates' under the mean thrust and each
+/// mode's steady force, (p_n T̄ + F_g,n) / K̃_n.
+pub fn coupled_cross_moments(
+    lin: &LinearTurbine,
+    wind: &RotorWind,
+    point_per_hz: impl Fn(f64) -> f64,
+    modes: &[TowerMode],
+    config: QuadratureConfig,
+) -> Result<ModalCrossMoments, ModelError> {
+    /// Pairs integrated together (their integrand shares the spectrum and the receptances).
+    const CHUNK: usize = 6;
+    let n = modes.len();
+    if n == 0 {
+        return Err(ModelError::InvalidParameter("no modes".into()));
+    }
+    // Breakpoints: each mode's resonance band with its rotor damping, the blade harmonics.
+    let mut points = vec![0.0];
+    for m in modes {
+        let wn = m.natural_frequency_rad_per_s();
+        let critical = 2.0 * m.modal_mass_kg * wn;
+        let zeta = m.modal_damping_kg_per_s / critical
+            + (lin.aerodynamic_damping_n_s_per_m(wn) * m.participation * m.participation
+                / critical)
+                .max(0.0);
+        for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
+            points.push(wn * (1.0 + k * zeta.max(1e-3)));
+        }
+    }
+    let bp = wind.rotor_speed_rad_per_s * wind.blades as f64;
+    points.extend((1..=wind.harmonics).map(|m| m as f64 * bp));
+    points.retain(|p| p.is_finite() && *p >= 0.0);
+    points.sort_by(f64::total_cmp);
+    points.dedup();
+    // The diagonals first, then the pairs.
+    let pairs: Vec<(usize, usize)> = (0..n)
+        .map(|i| (i, i))
+        .chain((0..n).flat_map(|i| (i + 1..n).map(move |j| (i, j))))
+        .collect();
+    let mut sums = vec![[0.0; 4]; pairs.len()];
+    let mut errors = vec![[0.0; 4]; pairs.len()];
+    let mut evaluations = 0;
+    for (chunk, range) in pairs.chunks(CHUNK).zip((0..pairs.len()).step_by(CHUNK)) {
+        let out = integrate_many::<{ 4 * CHUNK }>(
+            |w| {
+                let spectrum = lin.thrust_psd_factor(w)
+                    * wind.spectrum_per_hz(&point_per_hz, w / (2.0 * PI))
+                    / (2.0 * PI);
+                let h = coupled_receptances(lin, modes, w);
+                let mut v = [0.0; 4 * CHUNK];
+                for (p, &(i, j)) in chunk.iter().enumerate() {
+                    let x = if i == j { h[i] } else { h[i] + h[j] }.norm_sqr() * spectrum;
+                    let w2 = w * w;
+                    v[4 * p..4 * p + 4].copy_from_slice(&[x, w * x, w2 * x, w2 * w2 * x]);
+                }
+                v
+            },
+            &points,
+            Upper::Infinity,
+            config,
+        )?;
+        evaluations += out[0].evaluations;
+        for p in 0..chunk.len() {
+            for k in 0..4 {
+                sums[range + p][k] = out[4 * p + k].value;
+                errors[range + p][k] = out[4 * p + k].error_estimate;
+            }
+        }
+    }
+    let mut lambda: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n * n]);
+    let mut rel: f64 = 0.0;
+    for (p, &(i, j)) in pairs.iter().enumerate() {
+        for k in 0..4 {
+            let value = if i == j {
+                sums[p][k]
+            } else {
+                0.5 * (sums[p][k] - lambda[k][i * n + i] - lambda[k][j * n + j])
+            };
+            let scale = if i == j {
+                sums[p][k].abs()
+            } else {
+                (lambda[k][i * n + i] * lambda[k][j * n + j]).sqrt()
+            };
+            rel = rel.max(errors[p][k] / scale.max(f64::MIN_POSITIVE));
+            lambda[k][i * n + j] = value;
+            lambda[k][j * n + i] = value;
+        }
+    }
+    Ok(ModalCrossMoments {
+        modes: n,
+        lambda,
+        mean: modes
+            .iter()
+            .map(|m| {
+                (m.participation * lin.mean_thrust_n + m.steady_modal_force_n)
+                    / m.modal_stiffness_n_per_m
+            })
+            .collect(),
+        relative_error_estimate: rel,
+        evaluations,
     })
 }

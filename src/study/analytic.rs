@@ -333,7 +333,8 @@ impl AnalyticProblem {
         let sections = self
             .sections
             .as_ref()
-            .map(|plan| case.sections(&tower, plan, true));
+            .map(|plan| case.sections(&tower, plan, true))
+            .transpose()?;
         let spectra = case.spectra();
         Ok((
             moments,

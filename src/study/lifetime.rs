@@ -250,7 +250,7 @@ impl LifetimeProblem {
                     frozen_aerodynamic_damping_ratio: c.response.frozen_aerodynamic_damping_ratio,
                     thrust_std_n: c.response.thrust_std_n,
                 };
-                let mut o = c.sections(tower, &self.plan, false);
+                let mut o = c.sections(tower, &self.plan, false)?;
                 let v_ref = case.wind.v_ref_m_per_s;
                 o.warnings = o
                     .warnings

@@ -10,11 +10,11 @@ use utoipa::ToSchema;
 use super::documents::{Displacement, DisplacementPdf, JointPdf, Velocity, VelocityPdf};
 use super::error::{Part, Size, StudyError};
 use super::load::{ForceSettings, Load};
-use super::sections::pde::pde_sections;
+use super::sections::pde::{pde_rotor_sections, pde_sections, Density};
 use super::sections::{
     ExtremesDocument, SectionDocument, SectionPlan, SectionsOutcome, SectionsSettings,
 };
-use super::turbine::{PdeRotorSettings, TurbineOnTower};
+use super::turbine::{PdeRotorSettings, TowerWithRna, TurbineOnTower};
 use super::Needs;
 use crate::model::structure::{Structure, StructureSettings, TowerModel};
 use crate::observe::Observer;
@@ -47,14 +47,29 @@ pub struct PdeProblem {
     /// Sections of the solved mode (a tower).
     pub sections: Option<SectionPlan>,
     /// The turbine on the tower (`aerodynamics: rotor`): the solved RNA mode with the rotor's
-    /// damping under its thrust's fitted AR(1) (no sections yet).
+    /// damping under its thrust's fitted AR(1), its sections the RNA mode's.
     pub rotor: Option<TurbineOnTower>,
+}
+
+/// Where a PDE's sections come from: the thesis' tower mode, or the RNA mode with the
+/// turbine's static response.
+enum PdeSections {
+    Tower(SectionPlan, TowerModel, usize),
+    Rotor(SectionPlan, Box<TowerWithRna>, Vec<f64>),
+}
+
+impl PdeSections {
+    fn plan(&self) -> &SectionPlan {
+        match self {
+            PdeSections::Tower(p, ..) | PdeSections::Rotor(p, ..) => p,
+        }
+    }
 }
 
 /// A PDE problem with its load on the grid, sized: ready to solve.
 pub struct PdeStudy {
     plan: Plan,
-    sections: Option<(SectionPlan, TowerModel, usize)>,
+    sections: Option<PdeSections>,
     warnings: Vec<String>,
     structure: StructureSettings,
     force: ForceSettings,
@@ -285,6 +300,7 @@ impl PdeProblem {
     pub fn prepare(mut self, memory_budget_bytes: u64) -> Result<PdeStudy, StudyError> {
         // The turbine: its case becomes the PDE's oscillator and AR(1) force.
         let mut rotor = None;
+        let mut rotor_sections = None;
         if let Some(t) = self.rotor.take() {
             let (Structure::Tower { model, mode }, Some(wind)) =
                 (&self.structure, self.load.wind())
@@ -306,6 +322,13 @@ impl PdeProblem {
                 frequency_hz: tower.solved().frequency_hz,
             };
             rotor = Some((settings, case.pde_settings(&tower, &t, point_hz)));
+            if let Some(plan) = self.sections.take() {
+                rotor_sections = Some(PdeSections::Rotor(
+                    plan,
+                    Box::new(tower.clone()),
+                    case.static_response.clone(),
+                ));
+            }
             // The rotor's thrust is slower than the hub point's (the disk keeps the low
             // frequencies: φ ≈ 0.999 at Δt 0.05 s against the thesis' 0.997): the force axis's
             // default cells from φ, a cell about five innovations wide, where the AR(1)
@@ -391,8 +414,10 @@ impl PdeProblem {
             ));
         }
         let sections = match (self.sections, &self.structure) {
-            (Some(p), Structure::Tower { model, mode }) => Some((p, model.clone(), *mode)),
-            _ => None,
+            (Some(p), Structure::Tower { model, mode }) => {
+                Some(PdeSections::Tower(p, model.clone(), *mode))
+            }
+            _ => rotor_sections,
         };
         let (structure, rotor) = match rotor {
             Some((s, r)) => (s, Some(r)),
@@ -557,7 +582,7 @@ impl PdeStudy {
             _ => None,
         };
         let sections = match &self.sections {
-            Some((section_plan, model, mode)) => {
+            Some(PdeSections::Tower(section_plan, model, mode)) => {
                 let analysis = model.analyse()?;
                 let density_x = density_document(&grid.x, &px);
                 Some(pde_sections(
@@ -571,6 +596,21 @@ impl PdeStudy {
                     mx,
                     sx,
                 )?)
+            }
+            Some(PdeSections::Rotor(section_plan, tower, static_response)) => {
+                let density_x = density_document(&grid.x, &px);
+                Some(pde_rotor_sections(
+                    tower,
+                    static_response,
+                    section_plan,
+                    &Density {
+                        x_m: &xs,
+                        density_per_m: &density_x,
+                        rates_per_s: &rates,
+                        mean_m: mx,
+                        std_m: sx,
+                    },
+                ))
             }
             None => None,
         };
@@ -697,7 +737,7 @@ impl PdeStudy {
         let (grid, law) = (plan.grid, &plan.law_on_grid);
         let eq = problem.oscillator;
         PdeSettings {
-            sections: self.sections.as_ref().map(|s| s.0.settings()),
+            sections: self.sections.as_ref().map(|s| s.plan().settings()),
             structure: self.structure.clone(),
             aerodynamics: if self.rotor.is_some() {
                 "rotor"

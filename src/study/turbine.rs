@@ -17,6 +17,7 @@ use crate::fatigue::extremes::CrossingModel;
 use crate::fatigue::spectral::Moments;
 use std::f64::consts::PI;
 
+use crate::model::analytic::ModalCrossMoments;
 use crate::model::ar1::{fit_to_spectrum, Ar1, SpectralFitConfig};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
@@ -26,7 +27,9 @@ use crate::model::spectra::Kaimal;
 use crate::model::structure::{StiffnessRoute, TowerModel};
 use crate::model::ModelError;
 use crate::rotor::equivalent::{equivalent, Equivalence, SteadyThrustCurve};
-use crate::rotor::response::{hub_response, output_psd, HubResponse, TowerMode};
+use crate::rotor::response::{
+    coupled_cross_moments, coupled_output_psd, hub_response, output_psd, HubResponse, TowerMode,
+};
 use crate::rotor::turbulence::RotorWind;
 use crate::rotor::{LinearTurbine, SteadyState, Turbine};
 use crate::study::documents::linspace;
@@ -89,6 +92,18 @@ pub fn rna_tower_modes(model: &TowerModel, body: &RnaBody) -> Result<RnaTowerMod
     )?)
 }
 
+/// An RNA tower's mode as the rotor sees it, the top its output.
+pub fn tower_mode(m: &RnaMode) -> TowerMode {
+    TowerMode {
+        modal_mass_kg: m.modal_mass_kg,
+        modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
+        modal_damping_kg_per_s: m.modal_damping_kg_per_s,
+        participation: m.thrust_participation,
+        output: m.top(),
+        steady_modal_force_n: m.weight_modal_force_n,
+    }
+}
+
 /// A tower with the turbine's RNA: its modes and the solved one.
 #[derive(Debug, Clone)]
 pub struct TowerWithRna {
@@ -116,6 +131,8 @@ pub struct TurbineCase {
     pub static_response: Vec<f64>,
     /// What the equivalent linearisation did (absent when off).
     pub equivalence: Option<Equivalence>,
+    /// The relative tolerance of its integrals (the sections' too).
+    pub relative_tolerance: f64,
 }
 
 /// What a run states of its equivalent linearisation ([`crate::rotor::equivalent`]).
@@ -232,15 +249,7 @@ impl TurbineOnTower {
         relative_tolerance: f64,
     ) -> Result<TurbineCase, StudyError> {
         let (linear, effective, equivalence) = self.linearised_with(wind)?;
-        let m = tower.solved();
-        let mode = TowerMode {
-            modal_mass_kg: m.modal_mass_kg,
-            modal_stiffness_n_per_m: m.modal_stiffness_n_per_m,
-            modal_damping_kg_per_s: m.modal_damping_kg_per_s,
-            participation: m.thrust_participation,
-            output: m.top(),
-            steady_modal_force_n: m.weight_modal_force_n,
-        };
+        let mode = tower_mode(tower.solved());
         let kaimal = wind.kaimal;
         let config = QuadratureConfig {
             relative_tolerance,
@@ -256,6 +265,7 @@ impl TurbineOnTower {
             response,
             static_response,
             equivalence,
+            relative_tolerance,
         })
     }
 }
@@ -390,36 +400,100 @@ impl TurbineCase {
         }
     }
 
-    /// The sections of `plan` in the solved mode: the mean moment by statics of the static
-    /// response (thrust at the hub, overhung weight, P-Δ), the fluctuation the mode's moment
-    /// shape times its coordinate; spectral fatigue and Rice's extremes as the thesis' route.
+    /// The sections of `plan` in its superposed modes: the mean moment by statics of the
+    /// static response (thrust at the hub, overhung weight, P-Δ), the fluctuation the modes'
+    /// moment shapes times their coordinates, coupled through the hub (the rotor damps each
+    /// mode by the hub's velocity in all of them, [`coupled_cross_moments`]); the solved mode
+    /// alone from its response. Spectral fatigue and Rice's extremes as the thesis' route.
     /// Without `documents` (the lifetime's cases) the PDFs, PSDs and tables are left empty.
     pub fn sections(
         &self,
         tower: &TowerWithRna,
         plan: &SectionPlan,
         documents: bool,
-    ) -> SectionsOutcome {
-        let top_phi = tower.solved().top();
-        let top = self.top_moments();
+    ) -> Result<SectionsOutcome, StudyError> {
+        let available = tower.modes.modes.len();
+        let indices: Vec<usize> = plan
+            .modes
+            .iter()
+            .map(|&m| {
+                (m >= 1 && m <= available)
+                    .then_some(m - 1)
+                    .ok_or(ModelError::ModeOutOfRange {
+                        requested: m,
+                        available,
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        let modes: Vec<TowerMode> = indices
+            .iter()
+            .map(|&i| tower_mode(&tower.modes.modes[i]))
+            .collect();
+        let kaimal = self.kaimal;
+        let solved_alone = indices == [tower.mode];
+        let cross = if solved_alone {
+            // The solved mode's coordinate: the top's moments over φ_top².
+            let top = self.top_moments();
+            let p2 = tower.solved().top().powi(2);
+            ModalCrossMoments {
+                modes: 1,
+                lambda: [top.l0, top.l1, top.l2, top.l4].map(|l| vec![l / p2]),
+                mean: vec![self.response.mean_m / tower.solved().top()],
+                relative_error_estimate: self.response.relative_error_estimate,
+                evaluations: self.response.evaluations,
+            }
+        } else {
+            let config = QuadratureConfig {
+                relative_tolerance: self.relative_tolerance,
+                ..QuadratureConfig::default()
+            };
+            coupled_cross_moments(
+                &self.linear,
+                &self.wind,
+                |f| kaimal.psd_per_hz(f),
+                &modes,
+                config,
+            )?
+        };
         let omega = if documents {
-            self.psd_grid()
+            self.psd_grid(&modes)
         } else {
             Vec::new()
         };
-        let psd: Vec<f64> = omega.iter().map(|w| self.top_psd(*w)).collect();
+        // The PSD of Σ c_n η_n on the grid.
+        let psd = |c: &[f64]| -> Vec<f64> {
+            omega
+                .iter()
+                .map(|&w| {
+                    if solved_alone {
+                        c[0] * c[0] * self.top_psd(w) / tower.solved().top().powi(2)
+                    } else {
+                        coupled_output_psd(
+                            &self.linear,
+                            &self.wind,
+                            |f| kaimal.psd_per_hz(f),
+                            &modes,
+                            c,
+                            w,
+                        )
+                    }
+                })
+                .collect()
+        };
+        let moments = |c: &[f64]| {
+            let [l0, l1, l2, l4] = cross.combine(c);
+            Moments { l0, l1, l2, l4 }
+        };
         let e = &plan.extremes;
         let mut sections = Vec::with_capacity(plan.heights_m.len());
         for z in &plan.heights_m {
             let section = Section::of(&tower.params, *z);
-            // Stress per metre of top displacement in the mode.
-            let c = section.stress_mpa(tower.modes.modal_moment_n_m(tower.mode, *z)) / top_phi;
-            let m = Moments {
-                l0: c * c * top.l0,
-                l1: c * c * top.l1,
-                l2: c * c * top.l2,
-                l4: c * c * top.l4,
-            };
+            // Stress per unit coordinate of each mode.
+            let c: Vec<f64> = indices
+                .iter()
+                .map(|&i| section.stress_mpa(tower.modes.modal_moment_n_m(i, *z)))
+                .collect();
+            let m = moments(&c);
             let mean = section.stress_mpa(tower.modes.moment_n_m(&self.static_response, *z));
             let std = m.l0.sqrt();
             let nu0 = if std > 0.0 {
@@ -447,7 +521,7 @@ impl TurbineCase {
                 std,
                 gaussian_pdf(mean, if documents { std } else { 0.0 }),
                 documents.then(|| StressPsd {
-                    psd_mpa2_s_per_rad: psd.iter().map(|p| c * c * p).collect(),
+                    psd_mpa2_s_per_rad: psd(&c),
                     omega_rad_per_s: omega.clone(),
                 }),
                 tabulate(&crossing, levels),
@@ -464,6 +538,11 @@ impl TurbineCase {
             sections.push(SectionResult { document, crossing });
         }
         let n = tower.modes.heights_m.len();
+        let c_top: Vec<f64> = indices
+            .iter()
+            .map(|&i| tower.modes.modes[i].top())
+            .collect();
+        let top = moments(&c_top);
         let (mean, std) = (self.static_response[n - 1], top.l0.sqrt());
         let crossing = CrossingModel::Gaussian {
             mean,
@@ -475,7 +554,7 @@ impl TurbineCase {
             },
         };
         let pdf = gaussian_pdf(mean, std);
-        SectionsOutcome {
+        Ok(SectionsOutcome {
             sections,
             top: TopResult {
                 x_m: pdf.stress_mpa,
@@ -487,16 +566,19 @@ impl TurbineCase {
                 crossing,
             },
             warnings: Vec::new(),
-        }
+        })
     }
 
-    /// Log-spaced from a thirtieth of the mode's frequency to past 12P, dense at the resonance
-    /// and at each blade harmonic.
-    fn psd_grid(&self) -> Vec<f64> {
+    /// Log-spaced from a thirtieth of the solved mode's frequency to past 12P and past the
+    /// highest of `modes`, dense at each mode's resonance and at each blade harmonic.
+    fn psd_grid(&self, modes: &[TowerMode]) -> Vec<f64> {
         let w0 = self.mode.natural_frequency_rad_per_s();
         let bp = self.wind.rotor_speed_rad_per_s * self.wind.blades as f64;
         let lo = w0 / 30.0;
-        let hi = (4.0 * w0).max(1.2 * bp * self.wind.harmonics.max(1) as f64);
+        let hi = modes.iter().fold(
+            (4.0 * w0).max(1.2 * bp * self.wind.harmonics.max(1) as f64),
+            |hi, m| hi.max(1.5 * m.natural_frequency_rad_per_s()),
+        );
         let n = 160;
         let mut grid: Vec<f64> = (0..n)
             .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
@@ -505,6 +587,15 @@ impl TurbineCase {
             + self.response.aerodynamic_damping_ratio.max(0.0))
         .max(1e-3);
         grid.extend((-12..=12).map(|k| w0 * (1.0 + 0.5 * k as f64 * z)));
+        for m in modes.iter().filter(|m| **m != self.mode) {
+            let wm = m.natural_frequency_rad_per_s();
+            let critical = 2.0 * m.modal_mass_kg * wm;
+            let p2 = m.participation * m.participation;
+            let zm = (m.modal_damping_kg_per_s / critical
+                + (self.linear.aerodynamic_damping_n_s_per_m(wm) * p2 / critical).max(0.0))
+            .max(1e-3);
+            grid.extend((-12..=12).map(|k| wm * (1.0 + 0.5 * k as f64 * zm)));
+        }
         for h in 1..=self.wind.harmonics {
             grid.extend((-4..=4).map(|k| h as f64 * bp * (1.0 + 0.01 * k as f64)));
         }

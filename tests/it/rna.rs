@@ -225,7 +225,7 @@ fn the_rotors_sections_are_the_deformed_towers_statics() {
     for v in [8.0, 12.0, 20.0] {
         let doc = run_to_completion(
             "analytic",
-            &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": v}},
+            &json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1]}, "load": {"wind": {"v_ref_m_per_s": v}},
                     "sections": {"heights_m": [0.0, 87.6]}, "fatigue": {"sn_curve": "dnv-d"}}),
             &Silent,
         )
@@ -303,4 +303,232 @@ fn the_rotors_sections_are_the_deformed_towers_statics() {
                 > 0.0
         );
     }
+}
+
+/// Superposed modes under the rotor couple through the hub: the receptances of the closed
+/// form η_n = (p_n/d_n) F / (1 + iωT_u Σ p_m²/d_m) are the full modal system's
+/// (diag d_n + iωT_u p pᵀ) η = p F solved directly (to 1e-12 at the first three modes'
+/// frequencies and between); one mode is the single-mode hub response (λ₀, λ₂ to 1e-6); the
+/// cross moments' pair integrals combine to a direct adaptive integral of Σ c_n η_n's PSD
+/// (1e-5) for the top and the base's moment shapes; and all the modes at ω → 0 are the tower's
+/// statics (the base's and a mid section's moment per newton of thrust, 1e-6).
+#[test]
+fn superposed_modes_under_the_rotor_couple_through_the_hub() {
+    use nalgebra::{DMatrix, DVector};
+    use realfft::num_complex::Complex64;
+    use stochtower::model::quadrature::{integrate, QuadratureConfig, Upper};
+    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
+    use stochtower::rotor::response::{
+        coupled_cross_moments, coupled_output_psd, coupled_receptances, hub_response,
+    };
+    use stochtower::rotor::turbulence::RotorWind;
+    use stochtower::rotor::LinearTurbine;
+    use stochtower::study::turbine::tower_mode;
+    let params = nrel5mw_thesis_tower();
+    let body = nrel5mw::rna_body();
+    let tower = tower_with_rna(&params, 20, 40, &body, true).unwrap();
+    let modes: Vec<_> = tower.modes[..3].iter().map(tower_mode).collect();
+    let turbine = nrel5mw::turbine();
+    for v in [8.0, 18.0] {
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        for w in [
+            0.3,
+            2.0,
+            2.0 * std::f64::consts::PI * tower.modes[1].frequency_hz,
+            12.0,
+        ] {
+            let s = Complex64::new(0.0, w);
+            let n = modes.len();
+            let t = lin.thrust_per_wind(w);
+            let d = DMatrix::from_fn(n, n, |i, j| {
+                let m = &modes[i];
+                let diag = if i == j {
+                    Complex64::new(
+                        m.modal_stiffness_n_per_m - m.modal_mass_kg * w * w,
+                        w * m.modal_damping_kg_per_s,
+                    )
+                } else {
+                    Complex64::new(0.0, 0.0)
+                };
+                diag + s * t * m.participation * modes[j].participation
+            });
+            let p = DVector::from_fn(n, |i, _| Complex64::new(modes[i].participation, 0.0));
+            let direct = d.lu().solve(&p).unwrap();
+            let closed = coupled_receptances(&lin, &modes, w);
+            for (a, b) in closed.iter().zip(direct.iter()) {
+                assert!(
+                    (a - b).norm() <= 1e-12 * b.norm(),
+                    "V {v}, ω {w}: {a} against {b}"
+                );
+            }
+        }
+        let lc = kaimal_length_scale_m(90.55);
+        let kaimal = Kaimal {
+            mean_speed_m_per_s: v,
+            sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(v),
+            length_scale_m: lc,
+        };
+        let wind = RotorWind {
+            radius_m: turbine.rotor.tip_radius_m,
+            blades: 3,
+            rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+            mean_wind_m_per_s: v,
+            coherence_length_m: lc,
+            harmonics: 4,
+        };
+        let psd = |f: f64| kaimal.psd_per_hz(f);
+        let config = QuadratureConfig {
+            relative_tolerance: 1e-8,
+            ..QuadratureConfig::default()
+        };
+        // One mode: the hub response's moments.
+        let one = coupled_cross_moments(&lin, &wind, psd, &modes[..1], config).unwrap();
+        let hub = hub_response(&lin, &wind, psd, &modes[0], config).unwrap();
+        let top2 = modes[0].output.powi(2);
+        assert!((one.lambda[0][0] * top2 / hub.std_m.powi(2) - 1.0).abs() < 1e-6);
+        assert!((one.lambda[2][0] * top2 / hub.std_m_per_s.powi(2) - 1.0).abs() < 1e-6);
+        // Three: the combination against a direct integral of its PSD.
+        let all = coupled_cross_moments(&lin, &wind, psd, &modes, config).unwrap();
+        let base: Vec<f64> = (0..3).map(|i| tower.modal_moment_n_m(i, 0.0)).collect();
+        let tops: Vec<f64> = modes.iter().map(|m| m.output).collect();
+        let mut points = vec![0.0];
+        for m in &modes {
+            let wn = m.natural_frequency_rad_per_s();
+            points.extend([0.9, 0.97, 1.0, 1.03, 1.1].map(|k| k * wn));
+        }
+        let bp = 3.0 * lin.steady.rotor_speed_rad_per_s;
+        points.extend((1..=4).map(|k| k as f64 * bp));
+        points.sort_by(f64::total_cmp);
+        for c in [&base, &tops] {
+            let direct = integrate(
+                |w| coupled_output_psd(&lin, &wind, psd, &modes, c, w),
+                &points,
+                Upper::Infinity,
+                config,
+            )
+            .unwrap()
+            .value;
+            let [l0, ..] = all.combine(c);
+            assert!(
+                (l0 / direct - 1.0).abs() < 1e-5,
+                "V {v}: {l0} against {direct}"
+            );
+        }
+        // All the modes at ω → 0 are the statics: Σ c_n p_n / K̃_n is the base moment per
+        // newton of thrust (the rotor's feedback iωT_u G vanishes there).
+        if v == 8.0 {
+            let every: Vec<_> = tower.modes.iter().map(tower_mode).collect();
+            let h = coupled_receptances(&lin, &every, 0.0);
+            for z in [0.0, 50.0] {
+                let modal: f64 = h
+                    .iter()
+                    .enumerate()
+                    .map(|(i, h)| h.re * tower.modal_moment_n_m(i, z))
+                    .sum();
+                let unit = 1e6;
+                let (q1, q0) = (
+                    tower.static_response(unit).unwrap(),
+                    tower.static_response(0.0).unwrap(),
+                );
+                let statics = (tower.moment_n_m(&q1, z) - tower.moment_n_m(&q0, z)) / unit;
+                assert!(
+                    (modal / statics - 1.0).abs() < 1e-6,
+                    "z {z}: {modal} against {statics}"
+                );
+            }
+        }
+    }
+}
+
+/// `analytic` under the rotor superposes the sections' modes (1–3 by default, as the thesis'
+/// model): the settings say so, no warning; the means are the statics' whatever the modes; the
+/// modes move each section's σ a little (by more than 1e-4, under 10 %: mode 1 carries the
+/// tower), and the base's σ of modes 1–3 is the engine's coupled cross moments of the moment
+/// shapes at the case's equivalent linearisation (1e-6).
+#[test]
+fn analytic_superposes_the_modes_under_the_rotor() {
+    use serde_json::json;
+    use stochtower::model::quadrature::QuadratureConfig;
+    use stochtower::model::sections::Section;
+    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
+    use stochtower::observe::Silent;
+    use stochtower::processes::run_to_completion;
+    use stochtower::rotor::response::coupled_cross_moments;
+    use stochtower::rotor::turbulence::RotorWind;
+    use stochtower::rotor::LinearTurbine;
+    use stochtower::study::turbine::tower_mode;
+    let v = 18.0;
+    let run = |modes: serde_json::Value| {
+        let mut structure = json!({"tower": "nrel5mw-thesis"});
+        if !modes.is_null() {
+            structure["modes"] = modes;
+        }
+        run_to_completion(
+            "analytic",
+            &json!({"structure": structure, "load": {"wind": {"v_ref_m_per_s": v}},
+                    "sections": {"heights_m": [0.0, 50.0]}}),
+            &Silent,
+        )
+        .unwrap()
+    };
+    let default = run(serde_json::Value::Null);
+    let one = run(json!([1]));
+    assert_eq!(default["settings"]["aerodynamics"], "rotor");
+    assert_eq!(default["settings"]["sections"]["modes"], json!([1, 2, 3]));
+    assert!(
+        default["warnings"].as_array().is_none_or(|w| w.is_empty()),
+        "{}",
+        default["warnings"]
+    );
+    let std = |doc: &serde_json::Value, k: usize| {
+        doc["sections"][k]["stress"]["std_mpa"].as_f64().unwrap()
+    };
+    for k in 0..2 {
+        let change = (std(&default, k) / std(&one, k) - 1.0).abs();
+        assert!(change > 1e-4 && change < 0.1, "section {k}: {change}");
+        assert_eq!(
+            default["sections"][k]["stress"]["mean_mpa"],
+            one["sections"][k]["stress"]["mean_mpa"]
+        );
+    }
+    // The engine's answer for the base.
+    let params = nrel5mw_thesis_tower();
+    let tower = tower_with_rna(&params, 20, 40, &nrel5mw::rna_body(), true).unwrap();
+    let modes: Vec<_> = tower.modes[..3].iter().map(tower_mode).collect();
+    let turbine = nrel5mw::turbine();
+    let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+    let lc = kaimal_length_scale_m(90.55);
+    let kaimal = Kaimal {
+        mean_speed_m_per_s: v,
+        sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(v),
+        length_scale_m: lc,
+    };
+    let wind = RotorWind {
+        radius_m: turbine.rotor.tip_radius_m,
+        blades: 3,
+        rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+        mean_wind_m_per_s: v,
+        coherence_length_m: lc,
+        harmonics: 4,
+    };
+    let curve = stochtower::rotor::equivalent::SteadyThrustCurve::of(turbine).unwrap();
+    let (lin, _) =
+        stochtower::rotor::equivalent::equivalent(&lin, &wind, |f| kaimal.psd_per_hz(f), &curve)
+            .unwrap();
+    let config = QuadratureConfig {
+        relative_tolerance: stochtower::study::analytic::ROTOR_RELATIVE_TOLERANCE,
+        ..QuadratureConfig::default()
+    };
+    let cross =
+        coupled_cross_moments(&lin, &wind, |f| kaimal.psd_per_hz(f), &modes, config).unwrap();
+    let section = Section::of(&params, 0.0);
+    let c: Vec<f64> = (0..3)
+        .map(|i| section.stress_mpa(tower.modal_moment_n_m(i, 0.0)))
+        .collect();
+    let want = cross.combine(&c)[0].sqrt();
+    assert!(
+        (std(&default, 0) / want - 1.0).abs() < 1e-6,
+        "{} against {want}",
+        std(&default, 0)
+    );
 }

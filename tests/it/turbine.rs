@@ -513,7 +513,7 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
             "/inputs/load/wind/forcing",
         ),
         (
-            "analytic",
+            "monte-carlo",
             json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": wind, "sections": {"heights_m": [0]}, "aerodynamics": "rotor"}),
             "/inputs/structure/modes",
         ),
@@ -526,11 +526,6 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
             "analytic",
             json!({"structure": tower, "load": wind, "discretisation": {"stiffness": "flexibility-matrix"}, "aerodynamics": "rotor"}),
             "/inputs/discretisation/stiffness",
-        ),
-        (
-            "pde",
-            json!({"structure": tower, "load": wind, "aerodynamics": "rotor", "sections": {"heights_m": [0]}}),
-            "/inputs/aerodynamics",
         ),
         (
             "monte-carlo",
@@ -804,8 +799,8 @@ fn the_default_mean_top_displacement_is_openfasts_steady_one() {
     }
 }
 
-/// Where the rotor is the default but cannot run (superposed modes for sections so far, the
-/// thesis' flexibility matrix), the thesis' model runs and the warnings say why, naming the
+/// Where the rotor is the default but cannot run (superposed modes for the turbine in the loop,
+/// the thesis' flexibility matrix), the thesis' model runs and the warnings say why, naming the
 /// field; where the
 /// inputs are not the thesis' wind on a structure with a rotor (white noise, the thesis
 /// model's own `thrust` coefficients or sampled forcing, an SDOF) the thesis' model runs as
@@ -817,16 +812,22 @@ fn the_default_falls_back_to_the_thesis_by_name() {
     use stochtower::processes::run_to_completion;
     let tower = json!({"tower": "nrel5mw-thesis"});
     let run = |inputs: serde_json::Value| run_to_completion("analytic", &inputs, &Silent).unwrap();
-    for (inputs, why) in [
+    let mc =
+        |inputs: serde_json::Value| run_to_completion("monte-carlo", &inputs, &Silent).unwrap();
+    let short = json!({"duration_s": 120, "transient_s": 10});
+    for (inputs, why, route) in [
         (
-            json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}}),
+            json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}, "discretisation": short}),
             "/inputs/structure/modes",
+            "monte-carlo",
         ),
         (
             json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "discretisation": {"stiffness": "flexibility-matrix"}}),
             "/inputs/discretisation/stiffness",
+            "analytic",
         ),
     ] {
+        let run = |i: serde_json::Value| if route == "analytic" { run(i) } else { mc(i) };
         let doc = run(inputs.clone());
         assert_eq!(doc["settings"]["aerodynamics"], "thesis", "{inputs}");
         let warnings = doc["warnings"].to_string();
@@ -865,13 +866,13 @@ fn the_default_falls_back_to_the_thesis_by_name() {
 /// `lifetime` runs the rotor by default on the analytic method: each case is `analytic`'s with
 /// the same sections (the base's σ at 12 m/s to 1e-5: its integrals run to 1e-6, analytic's to
 /// 1e-7), the 20-year life at the base is decades
-/// where the thesis' model gives under one year (0.83), and an explicit `rotor` with the Monte
-/// Carlo method is refused by pointer (the default there stays the thesis', with a warning).
+/// where the thesis' model gives under one year (0.83); the PDE method runs the rotor by name,
+/// each case as `pde` does, its default the thesis' model as on `pde`.
 #[test]
 fn lifetime_runs_the_rotor_by_default() {
     use serde_json::json;
     use stochtower::observe::Silent;
-    use stochtower::processes::{self, run_to_completion, ProcessError};
+    use stochtower::processes::{self, run_to_completion};
     let base = json!({"structure": {"tower": "nrel5mw-thesis"}, "sections": {"heights_m": [0.0]},
                       "fatigue": {"sn_curve": "dnv-d"}});
     let rotor = run_to_completion("lifetime", &base, &Silent).unwrap();
@@ -908,24 +909,38 @@ fn lifetime_runs_the_rotor_by_default() {
     let a = one["sections"][0]["stress"]["std_mpa"].as_f64().unwrap();
     let b = case["sections"][0]["std_mpa"].as_f64().unwrap();
     assert!((a - b).abs() <= 1e-5 * a, "{a} against {b}");
-    // The PDE's lifetime does not run the rotor yet: named, it is refused by pointer (the
-    // Monte Carlo method runs it: `turbine_monte_carlo::the_lifetimes_monte_carlo_runs_…`).
+    // The PDE's lifetime runs the rotor by name, each case as `pde` does (its sections the
+    // same to 1e-9); its default stays the thesis' model, as on `pde`.
+    let grid = json!({"x": {"cells": 41}, "v": {"cells": 41}});
     let mut pde = base.clone();
     pde["method"] = json!("pde");
     pde["aerodynamics"] = json!("rotor");
-    match processes::find("lifetime")
-        .unwrap()
-        .prepare(&pde, &Default::default())
-    {
-        Err(ProcessError::InvalidInputs(errors)) => {
-            assert!(
-                errors.iter().any(|e| e.pointer == "/inputs/aerodynamics"),
-                "{errors:?}"
-            )
-        }
-        Err(other) => panic!("{other:?}"),
-        Ok(_) => panic!("accepted"),
-    }
+    pde["load_cases"] = json!([{"v_ref_m_per_s": 18, "sigma_v_m_per_s": 2.2}]);
+    pde["discretisation"] = json!({"grid": grid});
+    let life_pde = run_to_completion("lifetime", &pde, &Silent).unwrap();
+    assert_eq!(life_pde["settings"]["aerodynamics"], "rotor");
+    let one_pde = run_to_completion(
+        "pde",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "rotor",
+                "load": {"wind": {"v_ref_m_per_s": 18, "sigma_v_m_per_s": 2.2}},
+                "discretisation": {"grid": grid},
+                "sections": {"heights_m": [0.0]}, "fatigue": {"sn_curve": "dnv-d"}}),
+        &Silent,
+    )
+    .unwrap();
+    let a = one_pde["sections"][0]["stress"]["std_mpa"]
+        .as_f64()
+        .unwrap();
+    let b = life_pde["load_cases"][0]["sections"][0]["std_mpa"]
+        .as_f64()
+        .unwrap();
+    assert!((a - b).abs() <= 1e-9 * a, "{a} against {b}");
+    pde.as_object_mut().unwrap().remove("aerodynamics");
+    let default = processes::find("lifetime").unwrap();
+    assert!(default.prepare(&pde, &Default::default()).is_ok());
+    let d = run_to_completion("lifetime", &pde, &Silent).unwrap();
+    assert_eq!(d["settings"]["aerodynamics"], "thesis");
+    assert!(!d["warnings"].to_string().contains("aerodynamics"));
 }
 
 /// `pde` with `"aerodynamics": "rotor"` (by name; its default stays the thesis' model): the RNA
@@ -940,15 +955,35 @@ fn pde_runs_the_rotor_by_name() {
     use stochtower::processes::run_to_completion;
     let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "rotor",
         "load": {"wind": {"v_ref_m_per_s": 18}},
-        "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}}});
+        "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}},
+        "sections": {"heights_m": [0.0, 60.0]}});
     let pde = run_to_completion("pde", &inputs, &Silent).unwrap();
     let analytic = run_to_completion(
         "analytic",
-        &json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": 18}}}),
+        &json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1]},
+                "load": {"wind": {"v_ref_m_per_s": 18}}, "sections": {"heights_m": [0.0, 60.0]}}),
         &Silent,
     )
     .unwrap();
     let g = |d: &serde_json::Value, p: &str| d.pointer(p).unwrap().as_f64().unwrap();
+    // Its sections: the RNA mode's stress per metre of top displacement, analytic's, on the
+    // PDE's σ; the mean moment the statics', analytic's (1e-9).
+    for k in 0..2 {
+        let at = |d: &serde_json::Value, what: &str| g(d, &format!("/sections/{k}/stress/{what}"));
+        let (mp, ma) = (at(&pde, "mean_mpa"), at(&analytic, "mean_mpa"));
+        assert!(
+            (mp - ma).abs() <= 1e-9 * ma.abs(),
+            "section {k}: {mp} against {ma}"
+        );
+        let per_m = |d: &serde_json::Value| at(d, "std_mpa") / g(d, "/displacement/std_m");
+        assert!(
+            (per_m(&pde) / per_m(&analytic) - 1.0).abs() < 1e-9,
+            "section {k}: {} against {}",
+            per_m(&pde),
+            per_m(&analytic)
+        );
+    }
+    assert!(pde["sections"][0]["fatigue"].is_object());
     assert_eq!(pde["settings"]["aerodynamics"], "rotor");
     assert_eq!(pde["settings"]["force"]["kind"], "ar1");
     assert!((g(&pde, "/displacement/mean_m") - g(&analytic, "/displacement/mean_m")).abs() < 1e-6);

@@ -40,11 +40,14 @@ pub enum AerodynamicsInput {
 pub enum RotorSupport {
     /// Not yet: `rotor` refused, the thesis' model the default.
     No,
-    /// The rotor and its sections (of the solved mode).
+    /// The rotor and its sections, superposed modes included (`analytic`).
     Yes,
-    /// The rotor without sections yet, when asked for by name (the thesis' model stays the
-    /// default: `pde`, whose rotor cases at low wind take tens of seconds).
-    ExplicitWithoutSections,
+    /// The rotor and its sections of the solved mode alone (`monte-carlo`: the turbine in the
+    /// loop on one mode).
+    SolvedModeSections,
+    /// The rotor when asked for by name, its sections the solved mode's (the thesis' model stays
+    /// the default: `pde`, whose rotor cases at low wind take tens of seconds).
+    Explicit,
 }
 
 /// What runs: the rotor, or the thesis' model with, where the rotor was the default but could
@@ -96,26 +99,27 @@ fn rotor_obstacles(
         ));
     }
     out.extend(wind_obstacles(load));
-    if sections_asked && support == RotorSupport::ExplicitWithoutSections {
-        out.push((
-            p.into(),
-            "sections, fatigue and extremes under the rotor run on `analytic` so far: use `thesis` here for them".to_string(),
-        ));
-    }
-    if sections_asked {
-        let mode = structure.mode.unwrap_or(1);
-        if structure
-            .modes
-            .as_ref()
-            .is_some_and(|m| m.as_slice() != [mode])
-        {
-            out.push((
-                "/inputs/structure/modes".into(),
-                format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
-            ));
+    if sections_asked && support == RotorSupport::SolvedModeSections {
+        if let Some(obstacle) = superposed_obstacle(structure) {
+            out.push(obstacle);
         }
     }
     out
+}
+
+/// Superposed `structure.modes` where the turbine runs in the loop on the solved mode alone.
+fn superposed_obstacle(structure: &StructureInput) -> Option<(String, String)> {
+    let mode = structure.mode.unwrap_or(1);
+    structure
+        .modes
+        .as_ref()
+        .is_some_and(|m| m.as_slice() != [mode])
+        .then(|| {
+            (
+                "/inputs/structure/modes".into(),
+                format!("the turbine in the loop runs on the solved mode, so its sections are that mode's, [{mode}] (`structure.mode`): superposed modes under the rotor run on `analytic` (and the analytic lifetime); use `thesis` for them here"),
+            )
+        })
 }
 
 /// Why the rotor cannot run on `load`: a `wind` load of Kaimal turbulence, without the thesis
@@ -288,9 +292,7 @@ pub fn resolve_aerodynamics(
             let thesis_wind = matches!(load, LoadInput::Wind(w)
                 if w.thrust.is_none()
                     && (w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal)));
-            if !structure_has_rotor(structure)
-                || !thesis_wind
-                || support == RotorSupport::ExplicitWithoutSections
+            if !structure_has_rotor(structure) || !thesis_wind || support == RotorSupport::Explicit
             {
                 return thesis;
             }
@@ -354,14 +356,15 @@ pub fn resolve_structure_aerodynamics(
 }
 
 /// Whether a lifetime's cases run the rotor: as [`resolve_aerodynamics`] for each of its wind
-/// load cases (the 15 IEC class-B cases when none are given), on the `analytic` and `monte-carlo` methods so
-/// far. Past the rotor's 50 m/s, cases outside the operating range are not solved and do not
-/// count against it.
+/// load cases (the 15 IEC class-B cases when none are given); `superposes`: the method
+/// superposes modes under the rotor (the analytic one; the Monte Carlo and PDE methods run the
+/// solved mode). Past the rotor's 50 m/s, cases outside the operating range are not solved and
+/// do not count against it.
 pub fn resolve_lifetime_aerodynamics(
     given: Option<AerodynamicsInput>,
     structure: &StructureInput,
     stiffness: Option<StiffnessRoute>,
-    supported: bool,
+    superposes: bool,
     load_cases: Option<&[WindInput]>,
     operating_range_m_per_s: [f64; 2],
     checks: &mut Checks,
@@ -383,12 +386,6 @@ pub fn resolve_lifetime_aerodynamics(
     }
     let p = "/inputs/aerodynamics";
     let mut out: Vec<(String, String)> = Vec::new();
-    if !supported {
-        out.push((
-            p.into(),
-            "`rotor` runs on the `analytic` and `monte-carlo` methods so far (the PDE's lifetime next): use `thesis`".into(),
-        ));
-    }
     if !structure_has_rotor(structure) {
         out.push((
             p.into(),
@@ -401,16 +398,8 @@ pub fn resolve_lifetime_aerodynamics(
             "the rotor's RNA is a rigid body on the top's rotation, which the thesis' flexibility matrix lacks: use `beam-fe` (the default)".into(),
         ));
     }
-    let mode = structure.mode.unwrap_or(1);
-    if structure
-        .modes
-        .as_ref()
-        .is_some_and(|m| m.as_slice() != [mode])
-    {
-        out.push((
-            "/inputs/structure/modes".into(),
-            format!("the rotor's sections are the solved mode's, [{mode}] (`structure.mode`): superposed modes under the rotor are not built yet; use `thesis` for them"),
-        ));
+    if !superposes {
+        out.extend(superposed_obstacle(structure));
     }
     for (k, w) in cases.iter().enumerate() {
         let at = format!("/inputs/load_cases/{k}");
