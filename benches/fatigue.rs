@@ -1,7 +1,8 @@
 //! Fatigue benchmark: `cargo bench --bench fatigue` (issue 10's speed targets).
 //!
-//! 1. `lifetime` by the analytic route with its defaults — the rotor's solved mode (the thesis'
-//!    model beside it: 3 modes), the base and every DOF below the top (20 sections),
+//! 1. `lifetime` by the analytic route with its defaults — the rotor with modes 1–3 coupled
+//!    through the hub (the thesis' model beside it: 3 modes), the base and every DOF below the
+//!    top (20 sections),
 //!    narrow-band, Dirlik and Tovo–Benasciutti — over all 15 IEC class-B cases (operating range
 //!    widened to [2, 30] m/s so that every case is solved), on one core.
 //! 2. Rainflow counting of a 10⁷-sample broad-band record on one core, against the PyPI
@@ -43,8 +44,8 @@ fn main() {
         return;
     }
     let only_analytic = std::env::args().any(|a| a == "analytic");
-    // 1. Analytic lifetime, one core: the default (the rotor on the NREL 5-MW tower: the solved
-    // mode's sections), then the thesis' model (3 modes superposed).
+    // 1. Analytic lifetime, one core: the default (the rotor on the NREL 5-MW tower: modes 1–3
+    // coupled through the hub), then the thesis' model (3 modes superposed).
     for (label, aerodynamics) in [
         ("default: the rotor", None),
         ("aerodynamics thesis", Some("thesis")),
