@@ -701,9 +701,12 @@ fn the_offshore_monte_carlo_reports_its_realisations_and_stops_when_dismissed() 
     let err = run_to_completion("offshore", &inputs, &watch).unwrap_err();
     let stopped = watch.asked.lock().unwrap().expect("a realisation reported");
     assert!(matches!(err, ProcessError::Cancelled), "{err:?}");
+    // Unstopped, the run is ~20 s of work on two cores (more under the suite's load); the
+    // in-flight realisations stop within a few thousand steps. 10 s, not 2: the suite runs
+    // beside it on the same two cores.
     let latency = stopped.elapsed();
     assert!(
-        latency < std::time::Duration::from_secs(2),
+        latency < std::time::Duration::from_secs(10),
         "stopped {latency:?} after it was asked"
     );
     let reports = watch.reports.lock().unwrap();
