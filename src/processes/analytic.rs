@@ -12,7 +12,6 @@ use super::input::{
 use super::process::{onshore_pointer, respond, Limits, Preparation, Prepared, ProcessError};
 use crate::observe::Observer;
 use crate::processes::input::RotorSupport;
-use crate::rotor::nrel5mw;
 use crate::study::analytic::{AnalyticOutcome, AnalyticProblem, GridSettings, RotorAerodynamics};
 use crate::study::load::Forcing;
 
@@ -55,20 +54,8 @@ process! {
     AnalyticProcess = "analytic", AnalyticInputs => AnalyticResults(AnalyticOutcome), prepare
 }
 
-/// The blade-passing harmonics of the rotor's effective wind kept (3P to 12P: beyond, the
-/// tower's transfer and the disk's coherence leave nothing the quadrature sees).
-pub const BLADE_HARMONICS: usize = 4;
-
-/// The NREL 5-MW on its tower as every route's default turbine: its rotor and controller, the
-/// blade harmonics [`BLADE_HARMONICS`], its RNA body.
-pub fn nrel5mw_on_tower() -> RotorAerodynamics {
-    RotorAerodynamics {
-        turbine: nrel5mw::turbine().clone(),
-        blade_harmonics: BLADE_HARMONICS,
-        body: nrel5mw::rna_body(),
-        equivalent_linearisation: true,
-    }
-}
+/// The blade harmonics every route keeps and the default turbine (see `input::rotor`).
+pub use super::input::rotor::{nrel5mw_on_tower, BLADE_HARMONICS};
 
 /// The Gaussian loads.
 pub const GAUSSIAN_LOADS: LoadRoute = LoadRoute::new(
@@ -122,10 +109,8 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
         sections,
         aerodynamics_note: choice.default_declined,
         rotor: choice.rotor.then(|| RotorAerodynamics {
-            turbine: nrel5mw::turbine().clone(),
             blade_harmonics: harmonics,
-            body: nrel5mw::rna_body(),
-            equivalent_linearisation: true,
+            ..crate::processes::input::tower_turbine(&raw.structure)
         }),
     }))
 }

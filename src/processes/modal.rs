@@ -74,7 +74,9 @@ fn prepare(raw: &ModalInputs, _: &Value, _: &Limits) -> Preparation {
         Structure::Tower { model, .. } => Ok(Box::new(ModalProblem::Tower {
             tower: model,
             max_modes: raw.options.modes.map(|m| m as usize),
-            rna: choice.rotor.then(crate::rotor::nrel5mw::rna_body),
+            rna: choice
+                .rotor
+                .then(|| super::input::tower_turbine(&raw.structure).body),
             aerodynamics_note: choice.default_declined,
         })),
         Structure::Sdof(_) => Err(ProcessError::field(

@@ -285,7 +285,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         aerodynamics_note: choice.default_declined,
         rotor: choice
             .rotor
-            .then(crate::processes::analytic::nrel5mw_on_tower),
+            .then(|| crate::processes::input::tower_turbine(&raw.structure)),
     })
 }
 

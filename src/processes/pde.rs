@@ -105,7 +105,7 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
         sections,
         rotor: choice
             .rotor
-            .then(crate::processes::analytic::nrel5mw_on_tower),
+            .then(|| crate::processes::input::tower_turbine(&raw.structure)),
     })
 }
 

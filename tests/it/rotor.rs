@@ -722,7 +722,7 @@ fn aerodyn_file(name: &str) -> String {
 
 /// The NREL 5-MW as a user rotor: OpenFAST's own AeroDyn blade and AirfoilInfo files as text,
 /// ElastoDyn's layout beside them, no controller given (the NREL 5-MW's taken, and named).
-fn user_nrel5mw() -> Value {
+pub(crate) fn user_nrel5mw() -> Value {
     serde_json::json!({
         "aerodyn_blade": aerodyn_file("NRELOffshrBsline5MW_AeroDyn_blade"),
         "airfoils": AIRFOIL_FILES.iter().map(|a| aerodyn_file(a)).collect::<Vec<_>>(),

@@ -353,3 +353,96 @@ fn a_user_tower_carries_the_turbine_by_structure_rotor() {
     )
     .contains(&"/inputs/structure/rotor".to_string()));
 }
+
+/// A user tower carries a user rotor with its RNA: the NREL 5-MW's own AeroDyn files as a user
+/// rotor, with the built-in RNA's body as numbers, on the preset's tower parameters, is the
+/// preset's answer (mean and σ of the top to 1e-6: the user rotor's steady states are the
+/// built-in's to ~1e-10, `rotor::a_user_rotor_from_aerodyn_files_is_the_built_in_rotor`); a
+/// heavier RNA lowers the mode, and `modal` carries the user's body. Refused by pointer: a
+/// user rotor on a tower without its `rna`, a zero mass, a negative inertia, an offset past
+/// 100 m, and a user rotor's own errors under `/inputs/structure/rotor`.
+#[test]
+fn a_user_tower_carries_a_user_rotor_with_its_rna() {
+    let p = nrel5mw_thesis_tower();
+    let custom = json!({"height_m": p.height_m, "base_outer_diameter_m": p.base_outer_diameter_m,
+        "top_outer_diameter_m": p.top_outer_diameter_m, "base_wall_thickness_m": p.base_wall_thickness_m,
+        "top_wall_thickness_m": p.top_wall_thickness_m, "youngs_modulus_pa": p.youngs_modulus_pa,
+        "shear_modulus_pa": p.shear_modulus_pa, "density_kg_per_m3": p.density_kg_per_m3,
+        "rotor_mass_kg": p.rotor_mass_kg, "nacelle_mass_kg": p.nacelle_mass_kg,
+        "damping_ratio": p.damping_ratio, "hub_height_m": p.hub_height_m});
+    let b = nrel5mw::rna_body();
+    let rna = json!({"mass_kg": b.mass_kg, "cm_downwind_m": b.cm_downwind_m,
+        "cm_above_top_m": b.cm_above_top_m, "pitch_inertia_kg_m2": b.pitch_inertia_kg_m2,
+        "hub_downwind_m": b.hub_downwind_m, "hub_above_top_m": b.hub_above_top_m});
+    let mut rotor = crate::rotor::user_nrel5mw();
+    rotor["rna"] = rna.clone();
+    let wind = json!({"wind": {"v_ref_m_per_s": 14, "turbulence_class": "B"}});
+    let run = |process: &str, structure: Value| {
+        run_to_completion(
+            process,
+            &json!({"structure": structure, "load": wind}),
+            &Silent,
+        )
+        .unwrap()
+    };
+    let preset = run("analytic", json!({"tower": "nrel5mw-thesis", "mode": 1}));
+    let user = run(
+        "analytic",
+        json!({"tower": custom, "mode": 1, "rotor": rotor}),
+    );
+    assert_eq!(user["settings"]["aerodynamics"], "rotor");
+    for k in ["mean_m", "std_m"] {
+        let (a, b) = (g(&user["displacement"][k]), g(&preset["displacement"][k]));
+        assert!((a / b - 1.0).abs() < 1e-6, "{k}: {a} vs {b}");
+    }
+    let f = |d: &Value| g(&d["settings"]["rotor"]["structure"]["frequency_hz"]);
+    assert!((f(&user) / f(&preset) - 1.0).abs() < 1e-9);
+    let mut heavy = rotor.clone();
+    heavy["rna"]["mass_kg"] = json!(1.5 * b.mass_kg);
+    let heavier = run(
+        "analytic",
+        json!({"tower": custom, "mode": 1, "rotor": heavy}),
+    );
+    assert!(
+        f(&heavier) < 0.9 * f(&user),
+        "{} vs {}",
+        f(&heavier),
+        f(&user)
+    );
+    let modal = |rotor: &Value| {
+        run_to_completion(
+            "modal",
+            &json!({"structure": {"tower": custom, "rotor": rotor}}),
+            &Silent,
+        )
+        .unwrap()
+    };
+    let f1 = |d: &Value| g(&d["modes"][0]["frequency_hz"]);
+    assert!((f1(&modal(&rotor)) / f(&user) - 1.0).abs() < 1e-9);
+    // Refusals by pointer, nothing queued.
+    let pointers = |rotor: Value| {
+        refused(
+            "analytic",
+            &json!({"structure": {"tower": custom, "rotor": rotor}, "load": wind}),
+        )
+    };
+    let mut bare = rotor.clone();
+    bare.as_object_mut().unwrap().remove("rna");
+    assert!(pointers(bare).contains(&"/inputs/structure/rotor/rna".to_string()));
+    for (field, value) in [
+        ("mass_kg", json!(0)),
+        ("pitch_inertia_kg_m2", json!(-1)),
+        ("hub_downwind_m", json!(-150)),
+    ] {
+        let mut bad = rotor.clone();
+        bad["rna"][field] = value;
+        let got = pointers(bad);
+        assert!(
+            got.contains(&format!("/inputs/structure/rotor/rna/{field}")),
+            "{field}: {got:?}"
+        );
+    }
+    let mut tip = rotor.clone();
+    tip["tip_radius_m"] = json!(1.0);
+    assert!(pointers(tip).contains(&"/inputs/structure/rotor/tip_radius_m".to_string()));
+}

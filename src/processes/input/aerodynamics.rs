@@ -59,11 +59,11 @@ pub struct AerodynamicsChoice {
 }
 
 /// Whether the structure carries a rotor: the NREL 5-MW tower preset, or a tower with
-/// `structure.rotor: "nrel5mw"`.
+/// `structure.rotor: "nrel5mw"` or a user rotor.
 pub fn structure_has_rotor(structure: &StructureInput) -> bool {
     match (&structure.tower, &structure.rotor) {
         (Some(TowerInput::Preset(name)), None) => name == NREL5MW_THESIS,
-        (Some(_), Some(rotor)) => rotor == "nrel5mw",
+        (Some(_), Some(rotor)) => rotor == "nrel5mw" || rotor.is_object(),
         _ => false,
     }
 }
@@ -89,7 +89,7 @@ fn rotor_obstacles(
     if !structure_has_rotor(structure) {
         out.push((
             p.into(),
-            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor: \"nrel5mw\"`"),
+            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor` (\"nrel5mw\" or a user rotor with its `rna`)"),
         ));
     }
     if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {
@@ -341,7 +341,7 @@ pub fn resolve_structure_aerodynamics(
     if !structure_has_rotor(structure) {
         out.push((
             "/inputs/aerodynamics",
-            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor: \"nrel5mw\"`"),
+            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor` (\"nrel5mw\" or a user rotor with its `rna`)"),
         ));
     }
     if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {
@@ -389,7 +389,7 @@ pub fn resolve_lifetime_aerodynamics(
     if !structure_has_rotor(structure) {
         out.push((
             p.into(),
-            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor: \"nrel5mw\"`"),
+            format!("`rotor` needs a structure with a rotor: the tower `{NREL5MW_THESIS}` (the NREL 5-MW), or a tower with `structure.rotor` (\"nrel5mw\" or a user rotor with its `rna`)"),
         ));
     }
     if stiffness == Some(StiffnessRoute::FlexibilityMatrix) {

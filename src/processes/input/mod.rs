@@ -7,6 +7,7 @@ pub mod climate;
 pub mod grid;
 pub mod load;
 pub mod monopile;
+pub mod rotor;
 pub mod route;
 pub mod schema;
 pub mod sections;

@@ -2,6 +2,7 @@
 //! custom) in one of its modes, or an SDOF, resolved by pointer into the model's structure.
 
 use serde::{Deserialize, Deserializer};
+use serde_json::Value;
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
@@ -46,8 +47,11 @@ pub struct StructureInput {
     pub elastodyn: Option<super::monopile::ElastoDynInput>,
     /// The turbine a `tower` carries: `"nrel5mw"` (the built-in NREL 5-MW, whose rigid RNA then
     /// replaces the tower's rotor and nacelle masses; the preset `nrel5mw-thesis` carries it
-    /// without saying). With it the rotor is the default aerodynamics, as on the preset.
-    pub rotor: Option<String>,
+    /// without saying), or a user rotor as the `rotor` process takes one, with its `rna` (the
+    /// rotor-nacelle assembly's rigid body, which replaces the tower's top mass). With it the
+    /// rotor is the default aerodynamics, as on the preset.
+    #[schema(value_type = Option<super::rotor::RotorChoice>)]
+    pub rotor: Option<Value>,
 }
 
 /// A tower preset by name, or a custom tower.
@@ -256,18 +260,46 @@ pub fn resolve_structure(
 /// `structure.rotor` names the built-in NREL 5-MW on a `tower`: a user rotor's masses and
 /// offsets are not read yet (the `rotor` process takes one alone), and an SDOF has no top.
 pub fn check_tower_rotor(structure: &StructureInput, checks: &mut Checks) {
-    let Some(name) = &structure.rotor else {
+    let Some(rotor) = &structure.rotor else {
         return;
     };
     let p = "/inputs/structure/rotor";
-    if name != "nrel5mw" {
-        checks.error(
-            p,
-            format!("unknown rotor '{name}' on a tower; known: nrel5mw (a user rotor's masses and offsets are not read onto a tower yet: the `rotor` process takes one alone)"),
-        );
-    }
     if structure.tower.is_none() {
         checks.error(p, "a rotor stands on a `tower`");
+        return;
+    }
+    match rotor {
+        Value::String(name) if name == "nrel5mw" => {}
+        Value::Object(_) => {
+            super::rotor::user_turbine(rotor, checks);
+            super::rotor::user_rna(rotor, checks);
+        }
+        other => checks.error(
+            p,
+            format!("unknown rotor {other} on a tower; the built-in rotor is \"nrel5mw\", or give a user rotor with its `rna`"),
+        ),
+    }
+}
+
+/// The turbine on the tower of `structure` (checked by [`check_tower_rotor`]): a user rotor
+/// with its RNA, else the built-in NREL 5-MW (the preset's and `"nrel5mw"`'s).
+pub fn tower_turbine(structure: &StructureInput) -> crate::study::turbine::TurbineOnTower {
+    let nrel = super::rotor::nrel5mw_on_tower();
+    let Some(rotor @ Value::Object(_)) = &structure.rotor else {
+        return nrel;
+    };
+    let mut checks = Checks::new();
+    match (
+        super::rotor::user_turbine(rotor, &mut checks),
+        super::rotor::user_rna(rotor, &mut checks),
+    ) {
+        (Some((turbine, _)), Some(body)) => crate::study::turbine::TurbineOnTower {
+            turbine,
+            body,
+            ..nrel
+        },
+        // Refused by `check_tower_rotor` before any problem is built.
+        _ => nrel,
     }
 }
 

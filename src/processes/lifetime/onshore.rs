@@ -365,7 +365,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         .collect();
     let turbine = choice
         .rotor
-        .then(crate::processes::analytic::nrel5mw_on_tower);
+        .then(|| crate::processes::input::tower_turbine(&raw.structure));
     let mut routes = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
         routes.push(if case.operating {
