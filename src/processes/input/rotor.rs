@@ -6,7 +6,7 @@ use serde::Deserialize;
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::Checks;
+use super::validate::Checks;
 use crate::model::rna::RnaBody;
 use crate::rotor::files::{
     build_rotor, parse_aerodyn_blade, parse_airfoil, table_rotor, RotorLayout,
