@@ -33,7 +33,7 @@ use crate::rotor::response::{
 use crate::rotor::turbulence::RotorWind;
 use crate::rotor::{LinearTurbine, SteadyState, Turbine};
 use crate::study::documents::linspace;
-use std::sync::{Arc, OnceLock};
+use std::sync::{Arc, Mutex};
 
 /// The relative tolerance of the spectral integrals with the rotor: the effective wind is read
 /// from a table good to ~1e-5, the model to far less.
@@ -56,23 +56,59 @@ pub struct TurbineOnTower {
     pub equivalent_linearisation: bool,
 }
 
-/// The steady thrust curve of `turbine`: the built-in NREL 5-MW's tabulated once per process
-/// (251 steady states, ~0.1 s), any other's on each call.
+/// What a turbine costs to tabulate, kept per process and keyed by the turbine and a number
+/// (its wind's bits, or 0): the built-in NREL 5-MW's and a user's alike, the last `capacity`
+/// kept. Built outside the lock, so two workers tabulating different keys run side by side.
+pub struct TurbineCache<T> {
+    entries: Mutex<Vec<(Turbine, u64, Arc<T>)>>,
+    capacity: usize,
+}
+
+impl<T> TurbineCache<T> {
+    pub const fn new(capacity: usize) -> Self {
+        TurbineCache {
+            entries: Mutex::new(Vec::new()),
+            capacity,
+        }
+    }
+
+    /// The entry of (`turbine`, `key`), built by `build` where there is none.
+    pub fn get_or_build<E>(
+        &self,
+        turbine: &Turbine,
+        key: u64,
+        build: impl FnOnce() -> Result<T, E>,
+    ) -> Result<Arc<T>, E> {
+        let find = |entries: &Vec<(Turbine, u64, Arc<T>)>| {
+            entries
+                .iter()
+                .find(|(t, k, _)| *k == key && t == turbine)
+                .map(|(_, _, v)| v.clone())
+        };
+        if let Some(v) = find(&self.entries.lock().unwrap_or_else(|e| e.into_inner())) {
+            return Ok(v);
+        }
+        let value = Arc::new(build()?);
+        let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(v) = find(&entries) {
+            return Ok(v);
+        }
+        if entries.len() >= self.capacity {
+            entries.remove(0);
+        }
+        entries.push((turbine.clone(), key, value.clone()));
+        Ok(value)
+    }
+}
+
+/// The steady thrust curve of `turbine` (251 steady states, ~0.1 s): tabulated once per
+/// turbine and process, the last 8 turbines kept.
 pub fn steady_thrust_curve(turbine: &Turbine) -> Result<Arc<SteadyThrustCurve>, StudyError> {
-    let build = |t: &Turbine| {
-        SteadyThrustCurve::of(t)
-            .map(Arc::new)
+    static CURVES: TurbineCache<SteadyThrustCurve> = TurbineCache::new(8);
+    CURVES.get_or_build(turbine, 0, || {
+        SteadyThrustCurve::of(turbine)
             .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor's steady curve: {e}")))
-    };
-    if turbine != crate::rotor::nrel5mw::turbine() {
-        return build(turbine);
-    }
-    static NREL5MW: OnceLock<Arc<SteadyThrustCurve>> = OnceLock::new();
-    if let Some(c) = NREL5MW.get() {
-        return Ok(c.clone());
-    }
-    let curve = build(turbine)?;
-    Ok(NREL5MW.get_or_init(|| curve).clone())
+    })
 }
 
 /// The beam elements of `model`'s flexibility with the top's rotation: its own, or two per DOF.

@@ -3,7 +3,9 @@
 //! sampled), the nonlinear turbine of [`crate::rotor::simulate`] on the solved RNA mode, the
 //! realisations in parallel on their own random streams; the sections of the records.
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use super::turbine::TurbineCache;
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -23,54 +25,29 @@ use crate::rotor::simulate::{
     quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine, TurbineRecord,
 };
 use crate::rotor::table::PerformanceTable;
-use crate::rotor::{nrel5mw, Turbine};
+use crate::rotor::Turbine;
 
 /// How many of the built-in rotor's tables (one per mean wind) a process keeps: a lifetime's
 /// 15 cases and a few more.
 const CACHED_TABLES: usize = 32;
 
 /// The rotor's quasi-steady table at the mean wind `wind_m_per_s` (see [`quasi_steady_table`]
-/// for why the wind): the built-in NREL 5-MW's tabulated once per wind and process (0.3 s on
-/// one core; the last [`CACHED_TABLES`] kept), any other rotor's on each call.
+/// for why the wind): tabulated once per turbine, wind and process (0.2–0.3 s on one core; the
+/// last [`CACHED_TABLES`] kept), the built-in NREL 5-MW's and a user's alike.
 pub fn rotor_table(
     turbine: &Turbine,
     wind_m_per_s: f64,
 ) -> Result<Arc<PerformanceTable>, StudyError> {
-    let build = |t: &Turbine| {
+    static TABLES: TurbineCache<PerformanceTable> = TurbineCache::new(CACHED_TABLES);
+    TABLES.get_or_build(turbine, wind_m_per_s.to_bits(), || {
         quasi_steady_table(
-            &t.rotor,
+            &turbine.rotor,
             &table_tip_speed_ratios(),
             &table_pitches_rad(),
             wind_m_per_s,
         )
-        .map(Arc::new)
         .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor's table: {e}")))
-    };
-    if turbine != nrel5mw::turbine() {
-        return build(turbine);
-    }
-    static NREL5MW: Mutex<Vec<(u64, Arc<PerformanceTable>)>> = Mutex::new(Vec::new());
-    let key = wind_m_per_s.to_bits();
-    let cached = |cache: &Vec<(u64, Arc<PerformanceTable>)>| {
-        cache
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, t)| t.clone())
-    };
-    if let Some(t) = cached(&NREL5MW.lock().unwrap_or_else(|e| e.into_inner())) {
-        return Ok(t);
-    }
-    // Built outside the lock: two workers on different winds tabulate side by side.
-    let table = build(nrel5mw::turbine())?;
-    let mut cache = NREL5MW.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(t) = cached(&cache) {
-        return Ok(t);
-    }
-    if cache.len() == CACHED_TABLES {
-        cache.remove(0);
-    }
-    cache.push((key, table.clone()));
-    Ok(table)
+    })
 }
 
 /// What the records say of the turbine: the operating point's spread and the model's limits hit.

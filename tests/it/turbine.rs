@@ -1078,3 +1078,42 @@ fn the_equivalent_linearisation_is_the_gaussian_line_through_the_steady_curve() 
     assert!((out.thrust_psd_factor(0.0) / rho - 1.0).abs() < 1e-3);
     assert_eq!(out.mean_thrust_n, e.mean_thrust_n);
 }
+
+/// A user turbine's steady thrust curve and Monte Carlo table are tabulated once per process,
+/// as the built-in's: the same turbine asked twice gets the same tables (one allocation), equal
+/// to a fresh tabulation; another turbine (rated power 10 % down) gets its own, whose thrust
+/// above rated differs.
+#[test]
+fn a_user_turbines_tables_are_kept_per_process() {
+    use std::sync::Arc;
+    use stochtower::rotor::equivalent::SteadyThrustCurve;
+    use stochtower::study::turbine::steady_thrust_curve;
+    use stochtower::study::turbine_records::rotor_table;
+    let mut user = nrel5mw::turbine().clone();
+    user.controller.rated_power_w *= 0.95;
+    let (a, b) = (
+        steady_thrust_curve(&user).unwrap(),
+        steady_thrust_curve(&user).unwrap(),
+    );
+    assert!(Arc::ptr_eq(&a, &b));
+    let fresh = SteadyThrustCurve::of(&user).unwrap();
+    for v in [5.0, 11.0, 18.0] {
+        assert_eq!(a.at(v), fresh.at(v));
+    }
+    let mut other = user.clone();
+    other.controller.rated_power_w *= 0.9;
+    let c = steady_thrust_curve(&other).unwrap();
+    assert!(!Arc::ptr_eq(&a, &c));
+    assert!(
+        (c.at(18.0) / a.at(18.0) - 1.0).abs() > 1e-3,
+        "{} {}",
+        c.at(18.0),
+        a.at(18.0)
+    );
+    let (t1, t2) = (
+        rotor_table(&user, 12.0).unwrap(),
+        rotor_table(&user, 12.0).unwrap(),
+    );
+    assert!(Arc::ptr_eq(&t1, &t2));
+    assert!(!Arc::ptr_eq(&t1, &rotor_table(&user, 13.0).unwrap()));
+}
