@@ -102,6 +102,28 @@ pub fn output_psd(
         / (2.0 * PI)
 }
 
+/// The quadrature's breakpoints under the rotor: each mode's half-power band with its rotor
+/// damping (±1, 3, 20 damping ratios about its frequency) and the blade harmonics' kinks.
+fn breakpoints(lin: &LinearTurbine, wind: &RotorWind, modes: &[TowerMode]) -> Vec<f64> {
+    let mut points = vec![0.0];
+    for m in modes {
+        let wn = m.natural_frequency_rad_per_s();
+        let critical = 2.0 * m.modal_mass_kg * wn;
+        let p2 = m.participation * m.participation;
+        let zeta = m.modal_damping_kg_per_s / critical
+            + (lin.aerodynamic_damping_n_s_per_m(wn) * p2 / critical).max(0.0);
+        for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
+            points.push(wn * (1.0 + k * zeta.max(1e-3)));
+        }
+    }
+    let bp = wind.rotor_speed_rad_per_s * wind.blades as f64;
+    points.extend((1..=wind.harmonics).map(|m| m as f64 * bp));
+    points.retain(|p| p.is_finite() && *p >= 0.0);
+    points.sort_by(f64::total_cmp);
+    points.dedup();
+    points
+}
+
 /// The hub's mean and standard deviations in `mode` under the effective wind of `wind` from the
 /// hub-point spectrum `point_per_hz` (one-sided, (m/s)²/Hz).
 pub fn hub_response(
@@ -115,17 +137,7 @@ pub fn hub_response(
     let p2 = mode.participation * mode.participation;
     let critical = 2.0 * mode.modal_mass_kg * wn;
     let zeta_aero = lin.aerodynamic_damping_n_s_per_m(wn) * p2 / critical;
-    let zeta = mode.modal_damping_kg_per_s / critical + zeta_aero.max(0.0);
-    // Breakpoints: the resonance's half-power band and the blade harmonics' kinks.
-    let mut points = vec![0.0];
-    for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
-        points.push(wn * (1.0 + k * zeta.max(1e-3)));
-    }
-    let bp = wind.rotor_speed_rad_per_s * wind.blades as f64;
-    points.extend((1..=wind.harmonics).map(|m| m as f64 * bp));
-    points.retain(|p| p.is_finite() && *p >= 0.0);
-    points.sort_by(f64::total_cmp);
-    points.dedup();
+    let points = breakpoints(lin, wind, std::slice::from_ref(mode));
     // Per rad/s: S(ω) = S_hz(ω/2π)/2π. The five integrals share their nodes: each ω's
     // spectrum and transfers are computed once, one subdivision serves all.
     let [m0, m1, m2, m4, thrust] = integrate_many(
@@ -241,24 +253,7 @@ pub fn coupled_cross_moments(
     if n == 0 {
         return Err(ModelError::InvalidParameter("no modes".into()));
     }
-    // Breakpoints: each mode's resonance band with its rotor damping, the blade harmonics.
-    let mut points = vec![0.0];
-    for m in modes {
-        let wn = m.natural_frequency_rad_per_s();
-        let critical = 2.0 * m.modal_mass_kg * wn;
-        let zeta = m.modal_damping_kg_per_s / critical
-            + (lin.aerodynamic_damping_n_s_per_m(wn) * m.participation * m.participation
-                / critical)
-                .max(0.0);
-        for k in [-20.0, -3.0, -1.0, 0.0, 1.0, 3.0, 20.0] {
-            points.push(wn * (1.0 + k * zeta.max(1e-3)));
-        }
-    }
-    let bp = wind.rotor_speed_rad_per_s * wind.blades as f64;
-    points.extend((1..=wind.harmonics).map(|m| m as f64 * bp));
-    points.retain(|p| p.is_finite() && *p >= 0.0);
-    points.sort_by(f64::total_cmp);
-    points.dedup();
+    let points = breakpoints(lin, wind, modes);
     // The diagonals first, then the pairs.
     let pairs: Vec<(usize, usize)> = (0..n)
         .map(|i| (i, i))

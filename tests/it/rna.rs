@@ -317,11 +317,9 @@ fn superposed_modes_under_the_rotor_couple_through_the_hub() {
     use nalgebra::{DMatrix, DVector};
     use realfft::num_complex::Complex64;
     use stochtower::model::quadrature::{integrate, QuadratureConfig, Upper};
-    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
     use stochtower::rotor::response::{
         coupled_cross_moments, coupled_output_psd, coupled_receptances, hub_response,
     };
-    use stochtower::rotor::turbulence::RotorWind;
     use stochtower::rotor::LinearTurbine;
     use stochtower::study::turbine::tower_mode;
     let params = nrel5mw_thesis_tower();
@@ -362,20 +360,7 @@ fn superposed_modes_under_the_rotor_couple_through_the_hub() {
                 );
             }
         }
-        let lc = kaimal_length_scale_m(90.55);
-        let kaimal = Kaimal {
-            mean_speed_m_per_s: v,
-            sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(v),
-            length_scale_m: lc,
-        };
-        let wind = RotorWind {
-            radius_m: turbine.rotor.tip_radius_m,
-            blades: 3,
-            rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
-            mean_wind_m_per_s: v,
-            coherence_length_m: lc,
-            harmonics: 4,
-        };
+        let (kaimal, wind) = class_b_rotor_wind(&lin, v);
         let psd = |f: f64| kaimal.psd_per_hz(f);
         let config = QuadratureConfig {
             relative_tolerance: 1e-8,
@@ -450,11 +435,9 @@ fn analytic_superposes_the_modes_under_the_rotor() {
     use serde_json::json;
     use stochtower::model::quadrature::QuadratureConfig;
     use stochtower::model::sections::Section;
-    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
     use stochtower::observe::Silent;
     use stochtower::processes::run_to_completion;
     use stochtower::rotor::response::coupled_cross_moments;
-    use stochtower::rotor::turbulence::RotorWind;
     use stochtower::rotor::LinearTurbine;
     use stochtower::study::turbine::tower_mode;
     let v = 18.0;
@@ -497,20 +480,7 @@ fn analytic_superposes_the_modes_under_the_rotor() {
     let modes: Vec<_> = tower.modes[..3].iter().map(tower_mode).collect();
     let turbine = nrel5mw::turbine();
     let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
-    let lc = kaimal_length_scale_m(90.55);
-    let kaimal = Kaimal {
-        mean_speed_m_per_s: v,
-        sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(v),
-        length_scale_m: lc,
-    };
-    let wind = RotorWind {
-        radius_m: turbine.rotor.tip_radius_m,
-        blades: 3,
-        rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
-        mean_wind_m_per_s: v,
-        coherence_length_m: lc,
-        harmonics: 4,
-    };
+    let (kaimal, wind) = class_b_rotor_wind(&lin, v);
     let curve = stochtower::rotor::equivalent::SteadyThrustCurve::of(turbine).unwrap();
     let (lin, _) =
         stochtower::rotor::equivalent::equivalent(&lin, &wind, |f| kaimal.psd_per_hz(f), &curve)
@@ -531,4 +501,31 @@ fn analytic_superposes_the_modes_under_the_rotor() {
         "{} against {want}",
         std(&default, 0)
     );
+}
+
+/// The class-B Kaimal spectrum at the hub and the wind the NREL 5-MW's rotor sees at `lin`'s
+/// operating point (mean `v`, the blade harmonics to 12P), as the routes build them.
+fn class_b_rotor_wind(
+    lin: &stochtower::rotor::LinearTurbine,
+    v: f64,
+) -> (
+    stochtower::model::spectra::Kaimal,
+    stochtower::rotor::turbulence::RotorWind,
+) {
+    use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
+    let lc = kaimal_length_scale_m(90.55);
+    let kaimal = Kaimal {
+        mean_speed_m_per_s: v,
+        sigma_v_m_per_s: TurbulenceClass::B.sigma_v_m_per_s(v),
+        length_scale_m: lc,
+    };
+    let wind = stochtower::rotor::turbulence::RotorWind {
+        radius_m: nrel5mw::turbine().rotor.tip_radius_m,
+        blades: 3,
+        rotor_speed_rad_per_s: lin.steady.rotor_speed_rad_per_s,
+        mean_wind_m_per_s: v,
+        coherence_length_m: lc,
+        harmonics: 4,
+    };
+    (kaimal, wind)
 }

@@ -306,12 +306,7 @@ fn lifetime_cases_state_the_rotors_damping() {
 #[test]
 fn a_user_tower_carries_the_turbine_by_structure_rotor() {
     let p = nrel5mw_thesis_tower();
-    let custom = json!({"height_m": p.height_m, "base_outer_diameter_m": p.base_outer_diameter_m,
-        "top_outer_diameter_m": p.top_outer_diameter_m, "base_wall_thickness_m": p.base_wall_thickness_m,
-        "top_wall_thickness_m": p.top_wall_thickness_m, "youngs_modulus_pa": p.youngs_modulus_pa,
-        "shear_modulus_pa": p.shear_modulus_pa, "density_kg_per_m3": p.density_kg_per_m3,
-        "rotor_mass_kg": p.rotor_mass_kg, "nacelle_mass_kg": p.nacelle_mass_kg,
-        "damping_ratio": p.damping_ratio, "hub_height_m": p.hub_height_m});
+    let custom = preset_as_custom_tower();
     let wind = json!({"wind": {"v_ref_m_per_s": 14, "turbulence_class": "B"}});
     let run = |structure: Value| {
         run_to_completion(
@@ -359,17 +354,11 @@ fn a_user_tower_carries_the_turbine_by_structure_rotor() {
 /// preset's answer (mean and σ of the top to 1e-6: the user rotor's steady states are the
 /// built-in's to ~1e-10, `rotor::a_user_rotor_from_aerodyn_files_is_the_built_in_rotor`); a
 /// heavier RNA lowers the mode, and `modal` carries the user's body. Refused by pointer: a
-/// user rotor on a tower without its `rna`, a zero mass, a negative inertia, an offset past
-/// 100 m, and a user rotor's own errors under `/inputs/structure/rotor`.
+/// user rotor on a tower without its `rna`, a mass of 0 or past 1e8 kg, a negative inertia,
+/// an offset of ±100 m, and a user rotor's own errors under `/inputs/structure/rotor`.
 #[test]
 fn a_user_tower_carries_a_user_rotor_with_its_rna() {
-    let p = nrel5mw_thesis_tower();
-    let custom = json!({"height_m": p.height_m, "base_outer_diameter_m": p.base_outer_diameter_m,
-        "top_outer_diameter_m": p.top_outer_diameter_m, "base_wall_thickness_m": p.base_wall_thickness_m,
-        "top_wall_thickness_m": p.top_wall_thickness_m, "youngs_modulus_pa": p.youngs_modulus_pa,
-        "shear_modulus_pa": p.shear_modulus_pa, "density_kg_per_m3": p.density_kg_per_m3,
-        "rotor_mass_kg": p.rotor_mass_kg, "nacelle_mass_kg": p.nacelle_mass_kg,
-        "damping_ratio": p.damping_ratio, "hub_height_m": p.hub_height_m});
+    let custom = preset_as_custom_tower();
     let b = nrel5mw::rna_body();
     let rna = json!({"mass_kg": b.mass_kg, "cm_downwind_m": b.cm_downwind_m,
         "cm_above_top_m": b.cm_above_top_m, "pitch_inertia_kg_m2": b.pitch_inertia_kg_m2,
@@ -429,10 +418,14 @@ fn a_user_tower_carries_a_user_rotor_with_its_rna() {
     let mut bare = rotor.clone();
     bare.as_object_mut().unwrap().remove("rna");
     assert!(pointers(bare).contains(&"/inputs/structure/rotor/rna".to_string()));
+    // Each at its limit or one step past it (mass in (0, 1e8] kg, inertia ≥ 0, offsets in
+    // (−100, 100) m).
     for (field, value) in [
         ("mass_kg", json!(0)),
-        ("pitch_inertia_kg_m2", json!(-1)),
-        ("hub_downwind_m", json!(-150)),
+        ("mass_kg", json!(1.000001e8)),
+        ("pitch_inertia_kg_m2", json!(-1e-9)),
+        ("hub_downwind_m", json!(-100)),
+        ("cm_above_top_m", json!(100)),
     ] {
         let mut bad = rotor.clone();
         bad["rna"][field] = value;
@@ -445,4 +438,15 @@ fn a_user_tower_carries_a_user_rotor_with_its_rna() {
     let mut tip = rotor.clone();
     tip["tip_radius_m"] = json!(1.0);
     assert!(pointers(tip).contains(&"/inputs/structure/rotor/tip_radius_m".to_string()));
+}
+
+/// The preset `nrel5mw-thesis`'s parameters as a custom tower.
+fn preset_as_custom_tower() -> Value {
+    let p = nrel5mw_thesis_tower();
+    json!({"height_m": p.height_m, "base_outer_diameter_m": p.base_outer_diameter_m,
+        "top_outer_diameter_m": p.top_outer_diameter_m, "base_wall_thickness_m": p.base_wall_thickness_m,
+        "top_wall_thickness_m": p.top_wall_thickness_m, "youngs_modulus_pa": p.youngs_modulus_pa,
+        "shear_modulus_pa": p.shear_modulus_pa, "density_kg_per_m3": p.density_kg_per_m3,
+        "rotor_mass_kg": p.rotor_mass_kg, "nacelle_mass_kg": p.nacelle_mass_kg,
+        "damping_ratio": p.damping_ratio, "hub_height_m": p.hub_height_m})
 }

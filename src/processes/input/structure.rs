@@ -298,8 +298,11 @@ pub fn tower_turbine(structure: &StructureInput) -> crate::study::turbine::Turbi
             body,
             ..nrel
         },
-        // Refused by `check_tower_rotor` before any problem is built.
-        _ => nrel,
+        // Refused by `check_tower_rotor` before any problem is built: never reached.
+        _ => {
+            debug_assert!(false, "a user rotor that its checks refused reached a problem");
+            nrel
+        }
     }
 }
 
