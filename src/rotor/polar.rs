@@ -161,31 +161,17 @@ impl Polar {
 
     /// (c_l, c_d) at `alpha_rad`, or `None` outside the table.
     pub fn at(&self, alpha_rad: f64) -> Option<(f64, f64)> {
-        let a = &self.alpha_rad;
         let (lo, hi) = self.range_rad();
         if !(alpha_rad >= lo - 1e-12 && alpha_rad <= hi + 1e-12) {
             return None;
         }
-        // The first row above α (as `partition_point` would find it), from its bin's start.
-        let bin =
-            (((alpha_rad - lo) * self.bin_per_rad).max(0.0) as usize).min(self.bin_start.len() - 1);
-        let mut j = self.bin_start[bin] as usize;
-        while j < a.len() && a[j] <= alpha_rad {
-            j += 1;
-        }
-        let j = j.clamp(1, a.len() - 1);
-        let t = ((alpha_rad - a[j - 1]) / (a[j] - a[j - 1])).clamp(0.0, 1.0);
-        Some((
-            self.cl[j - 1] + t * (self.cl[j] - self.cl[j - 1]),
-            self.cd[j - 1] + t * (self.cd[j] - self.cd[j - 1]),
-        ))
+        Some(self.at_from(alpha_rad, &mut 0))
     }
-}
 
-impl Polar {
-    /// (c_l, c_d) at `alpha_rad` inside the table (clamped there), as [`Polar::at`], the
-    /// interval tried first being `segment`'s (the last one found, which is updated): a root
-    /// finder's steps mostly stay in one.
+    /// (c_l, c_d) at `alpha_rad`, linear between the rows about it (the ends held outside the
+    /// table): the interval tried first is `segment`'s (the last one found, updated), since a
+    /// root finder's steps mostly stay in one, else the first row above α from its bin's start
+    /// (as `partition_point` would find it).
     pub fn at_from(&self, alpha_rad: f64, segment: &mut usize) -> (f64, f64) {
         let a = &self.alpha_rad;
         let j = *segment;
