@@ -300,7 +300,10 @@ pub fn tower_turbine(structure: &StructureInput) -> crate::study::turbine::Turbi
         },
         // Refused by `check_tower_rotor` before any problem is built: never reached.
         _ => {
-            debug_assert!(false, "a user rotor that its checks refused reached a problem");
+            debug_assert!(
+                false,
+                "a user rotor that its checks refused reached a problem"
+            );
             nrel
         }
     }
