@@ -2,7 +2,10 @@
 //! row says otherwise; every case runs in its own `stochtower run pde` process (the release
 //! binary), so that its peak memory is its own (from `/usr/bin/time` where it exists).
 //!
-//! 1. Tower mode 1, load case 10, AR(1) forcing at 1 M, 4 M and 16 M state cells (+ 30 noise
+//! 0. The default: the NREL 5-MW tower under the rotor at 4, 8, 12 and 18 m/s on the default
+//!    grid (the AR(1) thrust fitted to the mode's analytic σ and the thrust's spectrum at the
+//!    mode): seconds, cells, φ, σ against the analytic one-mode σ, peak RSS.
+//! 1. Tower mode 1, load case 10, the thesis' AR(1) forcing at 1 M, 4 M and 16 M state cells (+ 30 noise
 //!    cells): seconds, operator applications, σ against the exact discrete-time value, peak RSS.
 //! 2. The SDOF AR(1) example on the thesis' grid, noise axis shifted to hold its law.
 //! 3. `simple` on the SDOF white case at twice the thesis resolution (201 × 561 × 101) against
@@ -66,6 +69,29 @@ fn main() {
     let white = json!({"white_noise": {"mean_n": 30, "std_n": 5}});
     println!("| case (default options unless stated) | cells | seconds | s per M cells | operator applications (fine-grid equivalents) | σ_u vs exact discrete-time | peak RSS |");
     println!("| --- | --- | --- | --- | --- | --- | --- |");
+    for v in [4.0, 8.0, 12.0, 18.0] {
+        let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "load": {"wind": {"v_ref_m_per_s": v}}});
+        let (secs, r, peak) = run(&inputs);
+        let g = &r["settings"]["grid"];
+        let cells: f64 = ["x", "v", "force"]
+            .iter()
+            .map(|a| f(&g[a]["cells"]))
+            .product();
+        let fit = &r["settings"]["rotor"]["thrust_fit"];
+        let (std, exact) = (
+            f(&r["displacement"]["std_m"]),
+            f(&fit["target_response_std_m"]),
+        );
+        println!(
+            "| default (rotor), tower {v} m/s, φ {:.5}{} | {:.2} M | {secs:.1} | {:.2} | | {std:.6} m vs analytic {exact:.6} m ({:+.1e}) | {} |",
+            f(&fit["phi"]),
+            if fit["exact"] == true { "" } else { " (capped)" },
+            cells / 1e6,
+            secs / (cells / 1e6),
+            std / exact - 1.0,
+            rss(peak)
+        );
+    }
     for (nx, nf) in [(126, 63), (200, 100), (320, 160)] {
         let inputs = json!({
             "structure": {"tower": "nrel5mw-thesis", "mode": 1},

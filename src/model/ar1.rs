@@ -266,3 +266,129 @@ pub fn fit_to_response(
         exact: false,
     })
 }
+
+/// An AR(1) force fitted to a structure's response and to the force's spectrum at the
+/// structure's resonance (see [`fit_to_response_and_resonance`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResonantFit {
+    pub process: Ar1,
+    /// The target stationary displacement variance, m².
+    pub target_response_m2: f64,
+    /// The fitted force's, under the ZOH-sampled oscillator (exact Lyapunov), m².
+    pub achieved_response_m2: f64,
+    /// The target one-sided force spectrum at ω_n, N²·s/rad.
+    pub target_psd_at_mode: f64,
+    /// The fitted AR(1)'s there.
+    pub achieved_psd_at_mode: f64,
+    /// false when no φ reaches both targets (then the closest on the resonance, the response
+    /// held).
+    pub exact: bool,
+}
+
+/// The AR(1) force, its variance free, under which the ZOH-sampled `oscillator`'s stationary
+/// displacement variance is `target_response_m2` and whose one-sided spectrum at the
+/// oscillator's natural frequency ω_n is `psd_at_mode_per_rad_per_s`: the two things a
+/// lightly or moderately damped mode takes from its force, the energy at its resonance and the
+/// total it responds to (the quasi-static part below it). For a force whose spectrum falls
+/// faster than an AR(1)'s ω⁻² above its corner (a thrust averaged over a rotor disk), holding
+/// the force's variance instead makes the AR(1) either too strong at the resonance (the
+/// least-squares fit) or nearly quasi-static (the response held, φ → 1); here the variance is
+/// what the fit gives.
+///
+/// For each φ the force variance that holds the response is target / ratio(φ) (see
+/// [`response_variance_ratio`]); the spectrum at ω_n then goes from 0 at φ → 1 to the white
+/// force's at φ = 0, which is above any target whose response is at least its resonant part. The
+/// root in 1 − φ is bracketed on 400 points of log(1 − φ) from 1 − `max_phi` (at least 1e-8)
+/// to 1 and bisected to 1e-13; of several, the one nearest φ = 1. Where the root lies above
+/// `max_phi` (a force nearly quasi-static for the mode, whose φ a solver's grid cannot carry),
+/// φ is `max_phi` with the response held: the spectrum at ω_n is then above the target, and
+/// `exact` false.
+pub fn fit_to_response_and_resonance(
+    oscillator: &super::oscillator::Oscillator,
+    time_step_s: f64,
+    target_response_m2: f64,
+    psd_at_mode_per_rad_per_s: f64,
+    max_phi: f64,
+) -> Result<ResonantFit, ModelError> {
+    for (name, v) in [
+        ("response variance", target_response_m2),
+        ("force spectrum at the mode", psd_at_mode_per_rad_per_s),
+        ("time step", time_step_s),
+        ("largest phi", max_phi),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(ModelError::InvalidParameter(format!("{name} {v}")));
+        }
+    }
+    let wn = oscillator.natural_frequency_rad_per_s();
+    if !(wn * time_step_s < PI) {
+        return Err(ModelError::InvalidParameter(format!(
+            "the natural frequency {wn} rad/s is above the Nyquist frequency of the step {time_step_s} s"
+        )));
+    }
+    let (a, b) = oscillator.zoh_map(time_step_s);
+    // The process at 1 − φ = u holding the response.
+    let at = |u: f64| -> Result<Ar1, ModelError> {
+        let phi = 1.0 - u;
+        let variance = target_response_m2 / stationary_ratio(&a, &b, phi)?;
+        Ok(Ar1 {
+            phi,
+            noise_std: (variance * (1.0 - phi * phi)).sqrt(),
+            time_step_s,
+        })
+    };
+    let miss = |u: f64| -> Result<f64, ModelError> {
+        Ok((at(u)?.psd_per_rad_per_s(wn) / psd_at_mode_per_rad_per_s).ln())
+    };
+    let n = 400;
+    if max_phi >= 1.0 {
+        return Err(ModelError::InvalidParameter(format!(
+            "largest phi {max_phi}"
+        )));
+    }
+    let (lo_u, hi_u) = ((1.0 - max_phi).max(1e-8).ln(), 0.0f64);
+    let points: Vec<f64> = (0..n)
+        .map(|i| (lo_u + (hi_u - lo_u) * i as f64 / (n - 1) as f64).exp())
+        .collect();
+    let values = points
+        .iter()
+        .map(|u| miss(*u))
+        .collect::<Result<Vec<_>, _>>()?;
+    let done = |u: f64, exact: bool| -> Result<ResonantFit, ModelError> {
+        let process = at(u)?;
+        Ok(ResonantFit {
+            process,
+            target_response_m2,
+            achieved_response_m2: process.variance() * stationary_ratio(&a, &b, process.phi)?,
+            target_psd_at_mode: psd_at_mode_per_rad_per_s,
+            achieved_psd_at_mode: process.psd_per_rad_per_s(wn),
+            exact,
+        })
+    };
+    for k in 1..n {
+        let (r0, r1) = (values[k - 1], values[k]);
+        if r0 == 0.0 || r0.signum() != r1.signum() {
+            let (mut lo, mut hi, mut rlo) = (points[k - 1], points[k], r0);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                let rm = miss(mid)?;
+                if rm.signum() == rlo.signum() {
+                    lo = mid;
+                    rlo = rm;
+                } else {
+                    hi = mid;
+                }
+                if hi - lo < 1e-13 {
+                    break;
+                }
+            }
+            return done(0.5 * (lo + hi), true);
+        }
+    }
+    let (k, _) = values
+        .iter()
+        .enumerate()
+        .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+        .expect("points");
+    done(points[k], false)
+}

@@ -39,8 +39,8 @@ pub struct OffshoreInputs {
     /// `rotor`: the NREL 5-MW turbine on the monopile — its RNA a rigid body with P-Δ on the
     /// beam, the rotor linearised with its baseline controller at the case's mean wind
     /// (aerodynamic damping, disk-averaged and rotationally sampled turbulence), damping the
-    /// waves' response too; `monte-carlo` runs it nonlinear in the loop, `pde` (by name, as
-    /// onshore) with its thrust an AR(1) fitted to the rotor's spectrum. The default under wind
+    /// waves' response too; `monte-carlo` runs it nonlinear in the loop, `pde` (by name: its 4-D
+    /// density's thrust state an AR(1) fitted to the rotor's spectrum). The default under wind
     /// on `analytic`, `monte-carlo` and a climate's cases, wherever the monopile carries the
     /// NREL 5-MW (`top_mass_kg` left out).
     /// `thesis`: the thesis' model (point-mass RNA, table-7 thrust, hub-point Kaimal, no

@@ -72,7 +72,7 @@ pub fn problem(raw: &PdeInputs) -> Result<PdeProblem, ProcessError> {
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SAMPLED_LOADS, &mut checks);
-    let choice = raw.rotor(RotorSupport::Explicit, &mut checks);
+    let choice = raw.rotor(RotorSupport::SolvedModeSections, &mut checks);
     let grid_in = d.grid.clone().unwrap_or_default();
     let grid = resolve_grid(&grid_in, &mut checks);
     let options = resolve_options(&raw.options, &mut checks);

@@ -277,9 +277,11 @@ fn density_document(axis: &Axis, probabilities: &[f64]) -> Vec<f64> {
 }
 
 /// The force axis's default cells under the rotor's AR(1) of coefficient `phi`: ±5σ_F in
-/// cells of about five innovations (σ_Z = σ_F √(1 − φ²)), odd, 41 to 161.
+/// cells of about 3⅓ innovations (σ_Z = σ_F √(1 − φ²)), odd, 41 to 161. Five innovations a
+/// cell (45 cells at φ = 0.999) left 1.1e-3 of the density on the frame at 8 m/s; 3⅓ (67
+/// cells) holds it.
 pub fn rotor_force_cells(phi: f64) -> usize {
-    let cells = (2.0 / (1.0 - phi * phi).max(1e-12).sqrt()).ceil() as usize;
+    let cells = (3.0 / (1.0 - phi * phi).max(1e-12).sqrt()).ceil() as usize;
     (cells | 1).clamp(41, 161)
 }
 
@@ -321,7 +323,7 @@ impl PdeProblem {
                 mode: *mode,
                 frequency_hz: tower.solved().frequency_hz,
             };
-            rotor = Some((settings, case.pde_settings(&tower, &t, point_hz)));
+            rotor = Some((settings, case.pde_settings(&tower, &t, &eq, point_hz)));
             if let Some(plan) = self.sections.take() {
                 rotor_sections = Some(PdeSections::Rotor(
                     plan,

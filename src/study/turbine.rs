@@ -18,7 +18,7 @@ use crate::fatigue::spectral::Moments;
 use std::f64::consts::PI;
 
 use crate::model::analytic::ModalCrossMoments;
-use crate::model::ar1::{fit_to_spectrum, Ar1, SpectralFitConfig};
+use crate::model::ar1::{fit_to_response_and_resonance, Ar1, ResonantFit};
 use crate::model::oscillator::Oscillator;
 use crate::model::quadrature::QuadratureConfig;
 use crate::model::rna::{tower_with_rna, RnaBody, RnaMode, RnaTowerModes};
@@ -643,9 +643,11 @@ impl TurbineCase {
 }
 
 /// A turbine case as the PDE solves it: the solved mode in the top's coordinate with the
-/// rotor's aerodynamic damping at its frequency, forced by the thrust on a still tower as an
-/// AR(1) fitted to that thrust's spectrum (|T_u|² times the disk-averaged and rotationally
-/// sampled wind): its σ is the fit's, its contribution the density's shape.
+/// rotor's aerodynamic damping at its frequency, forced by an AR(1) fitted to the thrust on a
+/// still tower (|T_u|² times the disk-averaged and rotationally sampled wind) through the mode:
+/// its spectrum at the mode's frequency the thrust's, its variance the one under which the
+/// mode's σ is analytic's ([`fit_to_response_and_resonance`]). The PDE's σ is then analytic's
+/// one-mode σ; its contribution the density's shape.
 #[derive(Debug, Clone)]
 pub struct PdeEquivalent {
     pub oscillator: Oscillator,
@@ -654,8 +656,11 @@ pub struct PdeEquivalent {
     pub ar1: Ar1,
     /// The aerodynamic damping added to the mode, kg/s (modal).
     pub aerodynamic_damping_kg_per_s: f64,
-    /// The top-coordinate force's standard deviation, N.
+    /// The top-coordinate force's standard deviation, the fit's, N.
     pub force_std_n: f64,
+    /// The same of the thrust on a still tower (|T_u|² S_eff integrated), N.
+    pub still_tower_force_std_n: f64,
+    pub fit: ResonantFit,
 }
 
 /// What the PDE states of its turbine.
@@ -670,8 +675,34 @@ pub struct PdeRotorSettings {
     pub aerodynamic_damping_ratio: f64,
     pub blade_harmonics: usize,
     pub structure: RnaStructureSettings,
+    pub thrust_fit: PdeThrustFit,
     pub model: &'static str,
 }
+
+/// How the PDE's AR(1) thrust was fitted.
+#[derive(Debug, Clone, Serialize)]
+pub struct PdeThrustFit {
+    pub method: &'static str,
+    pub phi: f64,
+    /// The top-coordinate force's σ, the fit's, N.
+    pub force_std_n: f64,
+    /// The same of the thrust on a still tower, N: the fit's variance is free.
+    pub still_tower_force_std_n: f64,
+    /// The analytic σ of the top in the mode (the target), m.
+    pub target_response_std_m: f64,
+    /// The fitted force's σ of the ZOH-sampled mode, m.
+    pub achieved_response_std_m: f64,
+    /// The fit's spectrum at the mode's frequency over the thrust's.
+    pub psd_at_mode_ratio: f64,
+    /// false when no φ meets both (then the closest at the resonance, the response held).
+    pub exact: bool,
+}
+
+/// The largest φ of the PDE's thrust (Δt 0.05 s: a correlation time of 50 s). Above it the
+/// AR(1)'s mean reversion per step, (1 − φ)·5σ_F at the force axis's edge, falls below a
+/// hundredth of a force cell and the cell-to-cell map loses it: the discrete chain's force
+/// wanders to the frame (measured at 8–14 m/s, where the fit asks 0.9997–0.99987).
+pub const PDE_MAX_PHI: f64 = 0.999;
 
 impl TurbineCase {
     /// The PDE's equivalent of this case at the sampling step `time_step_s`.
@@ -696,26 +727,30 @@ impl TurbineCase {
         let mean_force_n =
             (m.thrust_participation * self.linear.mean_thrust_n + m.weight_modal_force_n) / top;
         let k = self.kaimal;
-        let force_std_n = gain.abs() * self.response.thrust_std_n;
-        let fit = fit_to_spectrum(
-            |w| {
-                gain * gain
-                    * self.linear.thrust_psd_factor(w)
-                    * self
-                        .wind
-                        .spectrum_per_hz(|f| k.psd_per_hz(f), w / (2.0 * PI))
-                    / (2.0 * PI)
-            },
-            force_std_n * force_std_n,
+        let psd = |w: f64| {
+            gain * gain
+                * self.linear.thrust_psd_factor(w)
+                * self
+                    .wind
+                    .spectrum_per_hz(|f| k.psd_per_hz(f), w / (2.0 * PI))
+                / (2.0 * PI)
+        };
+        let wn_pde = oscillator.natural_frequency_rad_per_s();
+        let fit = fit_to_response_and_resonance(
+            &oscillator,
             time_step_s,
-            SpectralFitConfig::default(),
+            self.response.std_m * self.response.std_m,
+            psd(wn_pde),
+            PDE_MAX_PHI,
         )?;
         Ok(PdeEquivalent {
             oscillator,
             mean_force_n,
             ar1: fit.process,
             aerodynamic_damping_kg_per_s: aero,
-            force_std_n,
+            force_std_n: fit.process.variance().sqrt(),
+            still_tower_force_std_n: gain.abs() * self.response.thrust_std_n,
+            fit,
         })
     }
 
@@ -724,6 +759,7 @@ impl TurbineCase {
         &self,
         tower: &TowerWithRna,
         turbine: &TurbineOnTower,
+        eq: &PdeEquivalent,
         point_mass_frequency_hz: f64,
     ) -> PdeRotorSettings {
         let s = self.steady();
@@ -737,7 +773,17 @@ impl TurbineCase {
             aerodynamic_damping_ratio: self.response.aerodynamic_damping_ratio,
             blade_harmonics: turbine.blade_harmonics,
             structure: RnaStructureSettings::of(tower, &turbine.body, point_mass_frequency_hz),
-            model: "the RNA mode in the top's coordinate with the rotor's aerodynamic damping Re T_u(iω_n) at its frequency, forced by the thrust on a still tower as an AR(1) least-squares fitted to |T_u|² S_eff (disk-averaged, rotationally sampled Kaimal wind): the PDE's σ is the AR(1)'s, its contribution the density's shape",
+            thrust_fit: PdeThrustFit {
+                method: "response and resonance: the AR(1) whose spectrum at the mode's frequency is the thrust's |T_u|² S_eff and whose variance holds the mode's analytic σ",
+                phi: eq.fit.process.phi,
+                force_std_n: eq.force_std_n,
+                still_tower_force_std_n: eq.still_tower_force_std_n,
+                target_response_std_m: eq.fit.target_response_m2.sqrt(),
+                achieved_response_std_m: eq.fit.achieved_response_m2.sqrt(),
+                psd_at_mode_ratio: eq.fit.achieved_psd_at_mode / eq.fit.target_psd_at_mode,
+                exact: eq.fit.exact,
+            },
+            model: "the RNA mode in the top's coordinate with the rotor's aerodynamic damping Re T_u(iω_n) at its frequency, forced by an AR(1) fitted to the thrust on a still tower (|T_u|² S_eff, disk-averaged, rotationally sampled Kaimal wind) at the mode's frequency and to the mode's analytic σ (thrust_fit): the PDE's σ is analytic's one-mode σ, its contribution the density's shape",
         }
     }
 }

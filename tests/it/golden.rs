@@ -214,9 +214,17 @@ fn cases() -> Vec<(&'static str, &'static str, Value)> {
                    "wind_distribution": {"weibull": {"shape": 2.2, "scale_m_per_s": 9.5}}}),
         ),
         (
+            "lifetime-pde-rotor",
+            "lifetime",
+            json!({"structure": {"tower": "nrel5mw-thesis"}, "load_cases": three_cases, "method": "pde",
+                   "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}},
+                   "sections": {"heights_m": [0, 40]}, "fatigue": {"sn_curve": "dnv-d"}}),
+        ),
+        (
             "lifetime-pde",
             "lifetime",
             json!({"structure": {"tower": "nrel5mw-thesis"}, "load_cases": three_cases, "method": "pde",
+                   "aerodynamics": "thesis",
                    "discretisation": {"grid": small_pde_grid}, "sections": {"heights_m": [0, 40]},
                    "wind_distribution": {"rayleigh": {"iec_class": "II"}},
                    "fatigue": {"sn_curve": {"m1": 3, "log10_a1": 12.164, "m2": 5, "log10_a2": 15.606}}}),

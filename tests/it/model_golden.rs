@@ -609,3 +609,51 @@ fn integrate_many_meets_every_integrals_tolerance() {
         many[0].evaluations
     );
 }
+
+/// The AR(1) fitted to a mode's response and its force's spectrum at the resonance recovers an
+/// AR(1) force it is given the two of (its variance free, so both are met by one φ): the RNA
+/// mode of the NREL 5-MW tower in the top's coordinate (0.32 Hz, 6 % damping with the rotor's)
+/// at Δt 0.05 s, forced by AR(1)s of φ 0.99 and 0.998. Capped below the root, φ is the cap, the
+/// response still held (exact Lyapunov against the target to 1e-12) and the spectrum at the mode
+/// above the target (a slower force puts less there: the cap's is more).
+#[test]
+fn the_resonant_ar1_fit_recovers_the_force_it_was_given() {
+    use stochtower::model::ar1::{fit_to_response_and_resonance, response_variance_ratio};
+    let osc = Oscillator {
+        mass_kg: 4.4e5,
+        stiffness_n_per_m: 4.4e5 * (2.0 * std::f64::consts::PI * 0.32f64).powi(2),
+        damping_kg_per_s: 2.0 * 0.06 * 4.4e5 * 2.0 * std::f64::consts::PI * 0.32,
+    };
+    let dt = 0.05;
+    let wn = osc.natural_frequency_rad_per_s();
+    for (phi, std) in [(0.99, 8.0e4), (0.998, 5.0e4)] {
+        let given = Ar1 {
+            phi,
+            noise_std: std * (1.0f64 - phi * phi).sqrt(),
+            time_step_s: dt,
+        };
+        let response = given.variance() * response_variance_ratio(&osc, dt, phi).unwrap();
+        let fit =
+            fit_to_response_and_resonance(&osc, dt, response, given.psd_per_rad_per_s(wn), 0.9999)
+                .unwrap();
+        assert!(fit.exact);
+        assert!((fit.process.phi - phi).abs() < 1e-9, "{fit:?}");
+        assert!(
+            (fit.process.variance().sqrt() / std - 1.0).abs() < 1e-7,
+            "{fit:?}"
+        );
+        // Capped: φ the cap, the response held, more at the resonance than asked.
+        let cap = phi - 0.004;
+        let capped =
+            fit_to_response_and_resonance(&osc, dt, response, given.psd_per_rad_per_s(wn), cap)
+                .unwrap();
+        assert!(!capped.exact);
+        assert!((capped.process.phi - cap).abs() < 1e-12, "{capped:?}");
+        let held = capped.process.variance()
+            * response_variance_ratio(&osc, dt, capped.process.phi).unwrap();
+        assert!((held / response - 1.0).abs() < 1e-12);
+        assert!(capped.achieved_psd_at_mode > 1.05 * capped.target_psd_at_mode);
+    }
+    // A cap of 1 (no cap) is refused: φ = 1 is no stationary force.
+    assert!(fit_to_response_and_resonance(&osc, dt, 1e-3, 1e-3, 1.0).is_err());
+}

@@ -866,13 +866,13 @@ fn the_default_falls_back_to_the_thesis_by_name() {
 /// `lifetime` runs the rotor by default on the analytic method: each case is `analytic`'s with
 /// the same sections (the base's σ at 12 m/s to 1e-5: its integrals run to 1e-6, analytic's to
 /// 1e-7), the 20-year life at the base is decades
-/// where the thesis' model gives under one year (0.83); the PDE method runs the rotor by name,
-/// each case as `pde` does, its default the thesis' model as on `pde`.
+/// where the thesis' model gives under one year (0.83); the PDE method runs it too,
+/// each case as `pde` does, as on `pde`.
 #[test]
 fn lifetime_runs_the_rotor_by_default() {
     use serde_json::json;
     use stochtower::observe::Silent;
-    use stochtower::processes::{self, run_to_completion};
+    use stochtower::processes::run_to_completion;
     let base = json!({"structure": {"tower": "nrel5mw-thesis"}, "sections": {"heights_m": [0.0]},
                       "fatigue": {"sn_curve": "dnv-d"}});
     let rotor = run_to_completion("lifetime", &base, &Silent).unwrap();
@@ -909,8 +909,8 @@ fn lifetime_runs_the_rotor_by_default() {
     let a = one["sections"][0]["stress"]["std_mpa"].as_f64().unwrap();
     let b = case["sections"][0]["std_mpa"].as_f64().unwrap();
     assert!((a - b).abs() <= 1e-5 * a, "{a} against {b}");
-    // The PDE's lifetime runs the rotor by name, each case as `pde` does (its sections the
-    // same to 1e-9); its default stays the thesis' model, as on `pde`.
+    // The PDE's lifetime runs the rotor, each case as `pde` does (its sections the same to
+    // 1e-9), by default as on `pde`; `thesis` by name runs the thesis' model.
     let grid = json!({"x": {"cells": 41}, "v": {"cells": 41}});
     let mut pde = base.clone();
     pde["method"] = json!("pde");
@@ -936,24 +936,32 @@ fn lifetime_runs_the_rotor_by_default() {
         .unwrap();
     assert!((a - b).abs() <= 1e-9 * a, "{a} against {b}");
     pde.as_object_mut().unwrap().remove("aerodynamics");
-    let default = processes::find("lifetime").unwrap();
-    assert!(default.prepare(&pde, &Default::default()).is_ok());
+    let d = run_to_completion("lifetime", &pde, &Silent).unwrap();
+    assert_eq!(d["settings"]["aerodynamics"], "rotor");
+    let c = |d: &serde_json::Value| {
+        d["load_cases"][0]["sections"][0]["std_mpa"]
+            .as_f64()
+            .unwrap()
+    };
+    assert_eq!(c(&d), c(&life_pde));
+    pde["aerodynamics"] = json!("thesis");
     let d = run_to_completion("lifetime", &pde, &Silent).unwrap();
     assert_eq!(d["settings"]["aerodynamics"], "thesis");
     assert!(!d["warnings"].to_string().contains("aerodynamics"));
 }
 
-/// `pde` with `"aerodynamics": "rotor"` (by name; its default stays the thesis' model): the RNA
-/// mode in the top's coordinate with the rotor's damping, under an AR(1) fitted to the thrust
-/// on a still tower. Its mean is analytic's (the same steady thrust, weight and mode), its σ its
-/// own exact discrete-time reference's (the AR(1) fit's, above analytic's: the fit keeps the
-/// variance but not the disk's roll-off at the tower's frequency), its density Gaussian.
+/// `pde` with the rotor, its default on the NREL 5-MW tower: the RNA mode in the top's
+/// coordinate with the rotor's damping, under an AR(1) fitted to the thrust on a still tower at
+/// the mode's frequency and to the mode's analytic σ. Its mean is analytic's (the same steady
+/// thrust, weight and mode), its σ analytic's one-mode σ (the fit holds it: the density's within
+/// 1e-3 of it, the density's own exact discrete-time reference to 1e-9), its sections analytic's
+/// stress per metre of top displacement.
 #[test]
-fn pde_runs_the_rotor_by_name() {
+fn pde_runs_the_rotor_by_default() {
     use serde_json::json;
     use stochtower::observe::Silent;
     use stochtower::processes::run_to_completion;
-    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "rotor",
+    let inputs = json!({"structure": {"tower": "nrel5mw-thesis"},
         "load": {"wind": {"v_ref_m_per_s": 18}},
         "discretisation": {"grid": {"x": {"cells": 41}, "v": {"cells": 41}}},
         "sections": {"heights_m": [0.0, 60.0]}});
@@ -990,7 +998,18 @@ fn pde_runs_the_rotor_by_name() {
     let (std, exact) = (g(&pde, "/displacement/std_m"), g(&pde, "/analytic/std_m"));
     assert!((std / exact - 1.0).abs() < 0.01, "{std} against {exact}");
     let a = g(&analytic, "/displacement/std_m");
-    assert!(std > a && std < 2.0 * a, "{std} against analytic's {a}");
+    assert!(
+        (exact / a - 1.0).abs() < 1e-9,
+        "{exact} against analytic's {a}"
+    );
+    assert!((std / a - 1.0).abs() < 1e-3, "{std} against analytic's {a}");
+    let fit = &pde["settings"]["rotor"]["thrust_fit"];
+    assert_eq!(fit["exact"], true);
+    assert!((g(fit, "/psd_at_mode_ratio") - 1.0).abs() < 1e-9);
+    // The fit's force within 20 % of the still tower's thrust through the mode (its variance
+    // is free: 66.6 kN against 71.8 kN at 18 m/s).
+    let ratio = g(fit, "/force_std_n") / g(fit, "/still_tower_force_std_n");
+    assert!((0.8..1.2).contains(&ratio), "{ratio}");
     let r = &pde["settings"]["rotor"];
     assert!(
         (g(r, "/aerodynamic_damping_ratio")
@@ -999,13 +1018,12 @@ fn pde_runs_the_rotor_by_name() {
             < 1e-12
     );
     assert!((g(&pde, "/settings/structure/frequency_hz") - 0.3160).abs() < 5e-5);
-    // The default stays the thesis' model on this route.
-    let mut default = inputs.clone();
-    default.as_object_mut().unwrap().remove("aerodynamics");
-    let thesis = stochtower::processes::find("pde").unwrap();
-    assert!(thesis.prepare(&default, &Default::default()).is_ok());
-    let d = run_to_completion("pde", &default, &Silent).unwrap();
+    // `thesis` by name: the thesis' model.
+    let mut thesis = inputs.clone();
+    thesis["aerodynamics"] = json!("thesis");
+    let d = run_to_completion("pde", &thesis, &Silent).unwrap();
     assert_eq!(d["settings"]["aerodynamics"], "thesis");
+    assert!(d["settings"]["rotor"].is_null());
 }
 
 /// The equivalent linearisation's Gaussian expectations against closed forms, on steady curves

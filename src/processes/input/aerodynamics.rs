@@ -25,13 +25,15 @@ pub const MAX_ROTOR_WIND_M_PER_S: f64 = 50.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AerodynamicsInput {
-    /// The NREL 5-MW rotor and its controller on the tower with its rigid RNA: linearised at
-    /// the load case's steady state (`analytic`, the analytic `lifetime`, `pde` by name) or
-    /// nonlinear in the loop (`monte-carlo`); the default for the NREL 5-MW tower preset under
-    /// a `wind` load on `analytic`, `monte-carlo` and `lifetime`.
+    /// The structure's rotor and its controller on the tower with its rigid RNA: linearised at
+    /// the load case's steady state (`analytic`, `pde`, `ar1-fit`, `offshore`, the analytic and
+    /// PDE `lifetime`) or nonlinear in the loop (`monte-carlo`); the default wherever the
+    /// structure has a rotor (the NREL 5-MW tower preset, a tower with `structure.rotor`) under
+    /// a `wind` load of the thesis' turbulence without its `thrust` coefficients.
     Rotor,
     /// The thesis' model: point-mass RNA, table-7 thrust at the hub point, hub-point Kaimal
-    /// turbulence, no aerodynamic damping (the other routes' default so far).
+    /// turbulence, no aerodynamic damping (the default without a rotor, or with the thesis'
+    /// `thrust` coefficients or a named forcing).
     Thesis,
 }
 
@@ -43,11 +45,8 @@ pub enum RotorSupport {
     /// The rotor and its sections, superposed modes included (`analytic`).
     Yes,
     /// The rotor and its sections of the solved mode alone (`monte-carlo`: the turbine in the
-    /// loop on one mode).
+    /// loop on one mode; `pde`: its density is the solved mode's).
     SolvedModeSections,
-    /// The rotor when asked for by name, its sections the solved mode's (the thesis' model stays
-    /// the default: `pde`, whose rotor cases at low wind take tens of seconds).
-    Explicit,
 }
 
 /// What runs: the rotor, or the thesis' model with, where the rotor was the default but could
@@ -292,8 +291,7 @@ pub fn resolve_aerodynamics(
             let thesis_wind = matches!(load, LoadInput::Wind(w)
                 if w.thrust.is_none()
                     && (w.forcing.is_none() || w.forcing == Some(crate::study::load::Forcing::Kaimal)));
-            if !structure_has_rotor(structure) || !thesis_wind || support == RotorSupport::Explicit
-            {
+            if !structure_has_rotor(structure) || !thesis_wind {
                 return thesis;
             }
             let obstacles = rotor_obstacles(structure, stiffness, load, sections_asked, support);

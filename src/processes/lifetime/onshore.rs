@@ -11,12 +11,12 @@ use crate::model::presets;
 use crate::model::structure::Structure;
 use crate::observe::Observer;
 use crate::pde::engine::GridSpec;
+use crate::processes::input::resolve_lifetime_aerodynamics;
 use crate::processes::input::{
     check_forcing, resolve_grid, resolve_life, resolve_operating_range, resolve_options,
     resolve_plan, resolve_structure, resolve_time_step, resolve_wind_climate, resolve_wind_forced,
     resolved, Checks, PdeOptions, PlanInputs, WindInput,
 };
-use crate::processes::input::{resolve_lifetime_aerodynamics, AerodynamicsChoice};
 use crate::processes::monte_carlo::{
     check_records, record_steps, EstimatorOptions, MonteCarloOptions,
 };
@@ -298,24 +298,15 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         "/inputs/operating_range_m_per_s",
         &mut checks,
     );
-    // The PDE method runs the rotor by name, as `pde` does (its rotor cases at low wind take
-    // seconds each); the thesis' model stays its default.
-    let choice = if method == LifetimeMethod::Pde && raw.aerodynamics.is_none() {
-        AerodynamicsChoice {
-            rotor: false,
-            default_declined: None,
-        }
-    } else {
-        resolve_lifetime_aerodynamics(
-            raw.aerodynamics,
-            &raw.structure,
-            disc.stiffness,
-            method == LifetimeMethod::Analytic,
-            raw.load_cases.as_deref(),
-            range,
-            &mut checks,
-        )
-    };
+    let choice = resolve_lifetime_aerodynamics(
+        raw.aerodynamics,
+        &raw.structure,
+        disc.stiffness,
+        method == LifetimeMethod::Analytic,
+        raw.load_cases.as_deref(),
+        range,
+        &mut checks,
+    );
     let (design_life_years, availability) = resolve_life(
         raw.design_life_years,
         raw.availability,
