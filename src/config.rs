@@ -37,8 +37,58 @@ pub struct Config {
     pub shutdown_grace_s: u64,
     pub max_attempts: i64,
     pub memory_budget_bytes: u64,
+    /// Legacy: with `auth = "none"`, POST and DELETE need `Authorization: Bearer <token>`;
+    /// with `auth = "keys"`, one more admin key (tenant `default`).
     #[serde(default, skip_serializing)]
     pub auth_token: Option<String>,
+    /// `none` (loopback use, the default) or `keys`: every route but the landing page,
+    /// conformance, health, the OpenAPI document and the dashboard's assets needs an API key.
+    #[serde(default)]
+    pub auth: AuthMode,
+    /// Per tenant (with keys): most queued + running jobs; 0 is no limit.
+    pub quota_active_jobs: u64,
+    /// Per tenant (with keys): stored result bytes past which submissions are refused; 0 is no
+    /// limit.
+    pub quota_result_bytes: u64,
+    /// Per key and node: requests per second (a token bucket); 0 is no limit.
+    pub rate_limit_per_s: f64,
+    /// Per key and node: the bucket's size.
+    pub rate_limit_burst: u32,
+    /// Peers whose `X-Forwarded-For` names the client (a TLS-terminating proxy); others' is
+    /// ignored.
+    #[serde(default)]
+    pub trusted_proxies: Vec<std::net::IpAddr>,
+    /// Overrides per tenant: `[tenants.NAME]` with any of the four limits above.
+    #[serde(default)]
+    pub tenants: std::collections::BTreeMap<String, TenantLimits>,
+}
+
+/// How requests are authenticated.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AuthMode {
+    #[default]
+    None,
+    Keys,
+}
+
+/// One tenant's limits, each overriding the default of the same name.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TenantLimits {
+    pub quota_active_jobs: Option<u64>,
+    pub quota_result_bytes: Option<u64>,
+    pub rate_limit_per_s: Option<f64>,
+    pub rate_limit_burst: Option<u32>,
+}
+
+/// The limits that apply to one tenant (`u64::MAX` / infinite: none).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    pub active_jobs: u64,
+    pub result_bytes: u64,
+    pub rate_per_s: f64,
+    pub burst: u32,
 }
 
 /// Why a configuration could not be loaded.
@@ -105,6 +155,39 @@ impl Config {
             .then(|| std::time::Duration::from_secs_f64(self.retention_days * 86_400.0))
     }
 
+    /// The limits of `tenant`: its overrides, else the defaults (0 is no limit).
+    pub fn limits(&self, tenant: &str) -> Limits {
+        let t = self.tenants.get(tenant).cloned().unwrap_or_default();
+        let unlimited = |v: u64| if v == 0 { u64::MAX } else { v };
+        let rate = t.rate_limit_per_s.unwrap_or(self.rate_limit_per_s);
+        Limits {
+            active_jobs: unlimited(t.quota_active_jobs.unwrap_or(self.quota_active_jobs)),
+            result_bytes: unlimited(t.quota_result_bytes.unwrap_or(self.quota_result_bytes)),
+            rate_per_s: if rate == 0.0 { f64::INFINITY } else { rate },
+            burst: t.rate_limit_burst.unwrap_or(self.rate_limit_burst),
+        }
+    }
+
+    /// Why `serve` must not start on these settings: a non-loopback address with `auth =
+    /// "none"` (anyone who reaches it reads and submits every job) unless `allowed`.
+    pub fn exposure(&self, allowed: bool) -> Option<String> {
+        use std::net::ToSocketAddrs;
+        if self.auth != AuthMode::None || allowed {
+            return None;
+        }
+        let loopback = self
+            .bind
+            .to_socket_addrs()
+            .map(|mut a| a.all(|a| a.ip().is_loopback()))
+            .unwrap_or(false);
+        (!loopback).then(|| {
+            format!(
+                "bind {} is not a loopback address and auth is \"none\": set auth = \"keys\" (README, Deployment) or pass --allow-unauthenticated",
+                self.bind
+            )
+        })
+    }
+
     /// Rejects settings that cannot work.
     pub fn check(&self, origin: &str) -> Result<(), ConfigError> {
         let bad = |message: &str| {
@@ -143,6 +226,20 @@ impl Config {
         }
         if self.auth_token.as_deref() == Some("") {
             return bad("auth_token must not be empty (leave it out to disable auth)");
+        }
+        let rate_ok = |r: f64| r.is_finite() && (0.0..=1e6).contains(&r);
+        if !rate_ok(self.rate_limit_per_s) || self.rate_limit_burst == 0 {
+            return bad(
+                "rate_limit_per_s must be from 0 (no limit) to 1e6 and rate_limit_burst at least 1",
+            );
+        }
+        for (name, t) in &self.tenants {
+            if !crate::jobs::keys::valid_tenant(name) {
+                return bad("tenant names ([tenants.NAME]) must be 1-64 letters, digits and - _ .");
+            }
+            if t.rate_limit_per_s.is_some_and(|r| !rate_ok(r)) || t.rate_limit_burst == Some(0) {
+                return bad("a tenant's rate_limit_per_s must be from 0 to 1e6 and its rate_limit_burst at least 1");
+            }
         }
         Ok(())
     }

@@ -46,6 +46,15 @@ enum Command {
         /// Address to listen on (default 127.0.0.1:8080).
         #[arg(long, env = "STOCHTOWER_BIND")]
         bind: Option<String>,
+        /// Serve a non-loopback address with `auth = "none"` (anyone who reaches the port reads
+        /// and submits every job); refused without it.
+        #[arg(long)]
+        allow_unauthenticated: bool,
+    },
+    /// API keys (`auth = "keys"`), in the database `serve` uses.
+    Keys {
+        #[command(subcommand)]
+        action: KeysAction,
     },
     /// Starts solver workers without the API, on the same database as `serve` nodes.
     Worker {
@@ -67,8 +76,146 @@ enum Command {
     Openapi,
 }
 
+#[derive(clap::Subcommand)]
+enum KeysAction {
+    /// Makes a key and prints it once (the database keeps its hash and prefix only).
+    Create {
+        #[command(flatten)]
+        node: NodeArgs,
+        /// The tenant whose jobs the key submits and reads.
+        #[arg(long)]
+        tenant: String,
+        /// `submit` (submit, read and dismiss the tenant's jobs), `read` (read only) or
+        /// `admin` (every tenant's jobs).
+        #[arg(long)]
+        role: String,
+        /// A label for `keys list`.
+        #[arg(long)]
+        name: Option<String>,
+        /// Days until the key expires (default never).
+        #[arg(long)]
+        expires: Option<f64>,
+    },
+    /// Lists the keys: prefix, tenant, role, name, dates (never a secret).
+    List {
+        #[command(flatten)]
+        node: NodeArgs,
+    },
+    /// Revokes a key, given whole or by its prefix (`stk_` and 12 hex digits).
+    Revoke {
+        #[command(flatten)]
+        node: NodeArgs,
+        key: String,
+    },
+}
+
+/// Runs a `keys` action on the configured database.
+fn keys_command(action: KeysAction) -> ExitCode {
+    use stochtower::jobs::keys::{self, Role};
+    let node = match &action {
+        KeysAction::Create { node, .. }
+        | KeysAction::List { node }
+        | KeysAction::Revoke { node, .. } => node,
+    };
+    let cfg = match node.clone().config() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("stochtower: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let runtime = match tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+    {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("stochtower: cannot start the runtime: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let outcome: Result<String, String> = runtime.block_on(async {
+        let store = stochtower::jobs::Store::open(&cfg.database, 2)
+            .await
+            .map_err(|e| e.to_string())?;
+        let out = match action {
+            KeysAction::Create {
+                tenant,
+                role,
+                name,
+                expires,
+                ..
+            } => {
+                if !keys::valid_tenant(&tenant) {
+                    return Err("--tenant must be 1-64 letters, digits and - _ .".into());
+                }
+                let role = Role::parse(&role).ok_or("--role must be submit, read or admin")?;
+                if expires.is_some_and(|d| !(d.is_finite() && d > 0.0 && d <= 36_500.0)) {
+                    return Err("--expires must be from 0 to 36500 days".into());
+                }
+                if name.as_ref().is_some_and(|n| n.len() > 200) {
+                    return Err("--name must be at most 200 characters".into());
+                }
+                let (key, record) = keys::generate(&tenant, role, name, expires)
+                    .map_err(|e| format!("no random source: {e}"))?;
+                store.create_key(&record).await.map_err(|e| e.to_string())?;
+                eprintln!(
+                    "created key {} (tenant {tenant}, role {}); it is shown once, here:",
+                    record.prefix,
+                    role.as_str()
+                );
+                format!("{key}\n")
+            }
+            KeysAction::List { .. } => {
+                let list = store.list_keys().await.map_err(|e| e.to_string())?;
+                let t =
+                    |ms: Option<i64>| ms.map_or("-".to_string(), stochtower::jobs::record::rfc3339);
+                let mut out = String::from(
+                    "prefix\ttenant\trole\tname\tcreated\texpires\trevoked\tlast_used\n",
+                );
+                for k in list {
+                    out += &format!(
+                        "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n",
+                        k.prefix,
+                        k.tenant,
+                        k.role,
+                        k.name.as_deref().unwrap_or("-"),
+                        t(Some(k.created_ms)),
+                        t(k.expires_ms),
+                        t(k.revoked_ms),
+                        t(k.last_used_ms)
+                    );
+                }
+                out
+            }
+            KeysAction::Revoke { key, .. } => {
+                let prefix = keys::prefix_of(&key)
+                    .map(str::to_string)
+                    .or_else(|| (key.len() == 16 && key.starts_with("stk_")).then(|| key.clone()))
+                    .ok_or("give the key or its prefix (stk_ and 12 hex digits)")?;
+                if !store.revoke_key(&prefix).await.map_err(|e| e.to_string())? {
+                    return Err(format!("no unrevoked key {prefix}"));
+                }
+                format!(
+                    "revoked {prefix}; every node refuses it within {} s\n",
+                    stochtower::http::auth::KEY_CACHE.as_secs()
+                )
+            }
+        };
+        store.close().await;
+        Ok(out)
+    });
+    match outcome {
+        Ok(text) => emit(&text),
+        Err(e) => {
+            eprintln!("stochtower keys: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
 /// The settings `serve` and `worker` share.
-#[derive(clap::Args)]
+#[derive(clap::Args, Clone)]
 struct NodeArgs {
     /// TOML file overriding config/default.toml (any subset of keys).
     #[arg(long)]
@@ -254,10 +401,19 @@ fn main() -> ExitCode {
                 Err(e) => fail(&e.to_problem(), 1),
             }
         }
-        Command::Serve { node, bind } => match node.config() {
+        Command::Keys { action } => keys_command(action),
+        Command::Serve {
+            node,
+            bind,
+            allow_unauthenticated,
+        } => match node.config() {
             Ok(mut cfg) => {
                 if let Some(b) = bind {
                     cfg.bind = b;
+                }
+                if let Some(why) = cfg.exposure(allow_unauthenticated) {
+                    eprintln!("stochtower: {why}");
+                    return ExitCode::from(2);
                 }
                 run_node(cfg, false)
             }

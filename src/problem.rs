@@ -41,6 +41,9 @@ pub struct Problem {
     /// The size that was asked for, where a limit was exceeded.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub requested: Option<f64>,
+    /// Seconds a client should wait before retrying (the `Retry-After` header, not the body).
+    #[serde(skip)]
+    pub retry_after_s: Option<u64>,
 }
 
 impl Problem {
@@ -55,7 +58,14 @@ impl Problem {
             errors: Vec::new(),
             limit: None,
             requested: None,
+            retry_after_s: None,
         }
+    }
+
+    /// With a `Retry-After` of `seconds`.
+    pub fn with_retry_after(mut self, seconds: u64) -> Self {
+        self.retry_after_s = Some(seconds);
+        self
     }
 
     pub fn with_detail(mut self, detail: impl Into<String>) -> Self {

@@ -67,11 +67,14 @@ fn spawn_http(
 ) -> (oneshot::Sender<()>, JoinHandle<std::io::Result<()>>) {
     let (stop, stopped) = oneshot::channel::<()>();
     let server = tokio::spawn(async move {
-        axum::serve(listener, app)
-            .with_graceful_shutdown(async {
-                let _ = stopped.await;
-            })
-            .await
+        axum::serve(
+            listener,
+            app.into_make_service_with_connect_info::<SocketAddr>(),
+        )
+        .with_graceful_shutdown(async {
+            let _ = stopped.await;
+        })
+        .await
     });
     (stop, server)
 }
@@ -84,9 +87,10 @@ pub async fn start(config: Config) -> anyhow::Result<Running> {
         .with_context(|| format!("binding {}", config.bind))?;
     let addr = listener.local_addr()?;
     let (service, workers, background) = start_node(config.clone()).await?;
-    let app = router(AppState {
-        service: service.clone(),
-    });
+    let state = AppState::new(service.clone());
+    let mut background = background;
+    background.push(crate::http::auth::spawn_touch(state.clone()));
+    let app = router(state);
     let (stop, server) = spawn_http(listener, app);
     info!(%addr, workers = workers.len(), node = %service.node,
         database = %Backend::from_url(&config.database).redacted(), "stochtower listening");
@@ -114,9 +118,7 @@ pub async fn start_worker(config: Config) -> anyhow::Result<Running> {
     let (addr, stop, server) = match listener {
         Some(listener) => {
             let addr = listener.local_addr()?;
-            let app = health_router(AppState {
-                service: service.clone(),
-            });
+            let app = health_router(AppState::new(service.clone()));
             let (stop, server) = spawn_http(listener, app);
             (addr, Some(stop), Some(server))
         }

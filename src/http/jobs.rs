@@ -4,10 +4,12 @@
 use axum::extract::{Path, RawQuery, State};
 use axum::http::{header, HeaderValue, StatusCode};
 use axum::response::{IntoResponse, Response};
+use axum::Extension;
 use axum::Json;
 use serde::Serialize;
 use utoipa::ToSchema;
 
+use super::auth::Caller;
 use super::landing::Link;
 use super::problem::{problem_response, ApiError};
 use super::state::AppState;
@@ -191,10 +193,12 @@ fn page_link(filter: &ListFilter, offset: u64, rel: &str) -> Link {
               (status = 400, body = Problem, content_type = "application/problem+json")))]
 pub async fn list_jobs(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     headers: axum::http::HeaderMap,
     RawQuery(raw): RawQuery,
 ) -> Result<Response, ApiError> {
-    let filter = parse_filter(raw.as_deref())?;
+    let mut filter = parse_filter(raw.as_deref())?;
+    filter.tenant = caller.scope();
     let (jobs, matched) = state.service.store.list(&filter).await?;
     let mut links = vec![page_link(&filter, filter.offset, "self")];
     if filter.offset + (jobs.len() as u64) < matched {
@@ -222,6 +226,18 @@ pub async fn list_jobs(
     ))
 }
 
+/// The job `id` if `caller` may see it; another tenant's job is "no such job", exactly as an
+/// unknown id (nothing says it exists).
+pub async fn owned_job(state: &AppState, caller: &Caller, id: &str) -> Result<JobRecord, ApiError> {
+    state
+        .service
+        .store
+        .get(id)
+        .await?
+        .filter(|j| caller.owns(j))
+        .ok_or_else(|| no_such_job(id))
+}
+
 pub fn no_such_job(id: &str) -> ApiError {
     Problem::new("no-such-job", "No such job", 404)
         .with_detail(format!("there is no job '{id}'"))
@@ -237,15 +253,11 @@ pub fn no_such_job(id: &str) -> ApiError {
               (status = 404, body = Problem, content_type = "application/problem+json")))]
 pub async fn get_job(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     headers: axum::http::HeaderMap,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let job = state
-        .service
-        .store
-        .get(&id)
-        .await?
-        .ok_or_else(|| no_such_job(&id))?;
+    let job = owned_job(&state, &caller, &id).await?;
     Ok(with_etag(&headers, &StatusInfo::from_record(&job)))
 }
 
@@ -258,14 +270,10 @@ pub async fn get_job(
               (status = 422, description = "The job failed: its problem", body = Problem, content_type = "application/problem+json")))]
 pub async fn get_results(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let job = state
-        .service
-        .store
-        .get(&id)
-        .await?
-        .ok_or_else(|| no_such_job(&id))?;
+    let job = owned_job(&state, &caller, &id).await?;
     results_response(&state, &job).await
 }
 
@@ -321,17 +329,13 @@ pub async fn results_response(state: &AppState, job: &JobRecord) -> Result<Respo
               (status = 404, body = Problem, content_type = "application/problem+json")))]
 pub async fn job_events(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
     use axum::response::sse::{Event, KeepAlive, Sse};
     use tokio::sync::broadcast::error::RecvError;
     let receiver = state.service.events.subscribe();
-    let job = state
-        .service
-        .store
-        .get(&id)
-        .await?
-        .ok_or_else(|| no_such_job(&id))?;
+    let job = owned_job(&state, &caller, &id).await?;
     let event = |job: &JobRecord| {
         Event::default()
             .event("status")
@@ -404,14 +408,10 @@ pub async fn job_events(
               (status = 404, body = Problem, content_type = "application/problem+json")))]
 pub async fn get_inputs(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let job = state
-        .service
-        .store
-        .get(&id)
-        .await?
-        .ok_or_else(|| no_such_job(&id))?;
+    let job = owned_job(&state, &caller, &id).await?;
     let mut response = (StatusCode::OK, job.inputs).into_response();
     response.headers_mut().insert(
         header::CONTENT_TYPE,
@@ -458,8 +458,10 @@ pub fn with_etag<T: Serialize>(headers: &axum::http::HeaderMap, value: &T) -> Re
     security((), ("bearer" = [])))]
 pub async fn dismiss_job(
     State(state): State<AppState>,
+    Extension(caller): Extension<Caller>,
     Path(id): Path<String>,
 ) -> Result<Json<StatusInfo>, ApiError> {
+    owned_job(&state, &caller, &id).await?;
     let job = state
         .service
         .dismiss(&id)

@@ -1,6 +1,7 @@
 //! The HTTP layer (OGC API – Processes, API.md): one module per resource, problem details,
 //! the OpenAPI document. Handlers validate, talk to the job service and never compute.
 
+pub mod auth;
 pub mod jobs;
 pub mod landing;
 pub mod openapi;

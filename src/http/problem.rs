@@ -44,6 +44,21 @@ impl From<SubmitError> for ApiError {
                 p.limit = Some(limit as f64);
                 p.into()
             }
+            SubmitError::ActiveQuota { limit, .. } => {
+                let mut p = Problem::new("quota-active-jobs", "Quota of active jobs reached", 429)
+                    .with_detail(format!("{e}; retry when some have finished"))
+                    .with_retry_after(10);
+                p.limit = Some(limit as f64);
+                p.into()
+            }
+            SubmitError::ResultBytesQuota { limit, .. } => {
+                let mut p =
+                    Problem::new("quota-result-bytes", "Quota of stored results reached", 429)
+                        .with_detail(e.to_string())
+                        .with_retry_after(60);
+                p.limit = Some(limit as f64);
+                p.into()
+            }
             SubmitError::Store(s) => s.into(),
         }
     }
@@ -61,6 +76,9 @@ pub fn problem_response(problem: &Problem) -> Response {
     );
     if problem.problem_type == "/problems/queue-full" {
         headers.insert(header::RETRY_AFTER, HeaderValue::from_static("5"));
+    }
+    if let Some(s) = problem.retry_after_s {
+        headers.insert(header::RETRY_AFTER, HeaderValue::from(s));
     }
     if problem.status == 401 {
         headers.insert(

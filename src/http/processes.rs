@@ -175,6 +175,7 @@ fn json_depth(v: &Value) -> usize {
 /// self-contained and a re-run does not depend on the other job still existing.
 async fn resolve_job_references(
     state: &AppState,
+    caller: &super::auth::Caller,
     process_id: &str,
     mut inputs: Value,
 ) -> Result<Value, ApiError> {
@@ -196,6 +197,7 @@ async fn resolve_job_references(
         .store
         .get(&id)
         .await?
+        .filter(|j| caller.owns(j))
         .ok_or_else(|| refuse(format!("no job {id}")))?;
     if job.status != JobStatus::Successful {
         return Err(refuse(format!(
@@ -362,6 +364,7 @@ fn with_location(mut response: Response, job_id: &str, applied: &'static str) ->
     security((), ("bearer" = [])))]
 pub async fn execute(
     State(state): State<AppState>,
+    axum::Extension(caller): axum::Extension<super::auth::Caller>,
     Path(process_id): Path<String>,
     headers: HeaderMap,
     body: Body,
@@ -371,7 +374,7 @@ pub async fn execute(
     let limits = Limits {
         memory_budget_bytes: state.service.config.memory_budget_bytes,
     };
-    let inputs = resolve_job_references(&state, &process_id, inputs).await?;
+    let inputs = resolve_job_references(&state, &caller, &process_id, inputs).await?;
     // Validation solves nothing but may analyse the structure and put the load's law on its
     // grid (milliseconds): off the async runtime. Nothing is stored for a rejected request.
     let checked = inputs.clone();
@@ -396,7 +399,10 @@ pub async fn execute(
     .map(|s| Duration::from_secs(s.min(state.service.config.sync_timeout_s)));
     let mut events = state.service.events.subscribe();
     let inputs_text = serde_json::to_string(&inputs).unwrap_or_default();
-    let job = state.service.submit(process.id(), &inputs_text).await?;
+    let job = state
+        .service
+        .submit(process.id(), &inputs_text, &caller.tenant)
+        .await?;
     let async_answer = |job: &crate::jobs::JobRecord| {
         let response = (StatusCode::CREATED, Json(StatusInfo::from_record(job))).into_response();
         with_location(response, &job.id, "respond-async")

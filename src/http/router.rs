@@ -3,10 +3,8 @@
 
 use std::time::Duration;
 
-use axum::extract::{DefaultBodyLimit, Request, State};
-use axum::http::{header, Method};
-use axum::middleware::{self, Next};
-use axum::response::{IntoResponse, Response};
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::middleware;
 use axum::routing::get;
 use axum::Router;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
@@ -15,36 +13,6 @@ use utoipa_swagger_ui::SwaggerUi;
 
 use super::state::AppState;
 use super::{jobs, landing, openapi, problem, processes};
-use crate::problem::Problem;
-
-/// Requires `Authorization: Bearer <token>` on POST and DELETE when a token is configured.
-async fn require_token(State(state): State<AppState>, request: Request, next: Next) -> Response {
-    let guarded = matches!(*request.method(), Method::POST | Method::DELETE);
-    if let (true, Some(token)) = (guarded, state.service.config.auth_token.as_deref()) {
-        let given = request
-            .headers()
-            .get(header::AUTHORIZATION)
-            .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.strip_prefix("Bearer "))
-            .map(str::trim);
-        // Constant-time comparison: the token is a shared secret.
-        let ok = given.is_some_and(|g| {
-            g.len() == token.len()
-                && g.bytes()
-                    .zip(token.bytes())
-                    .fold(0u8, |acc, (a, b)| acc | (a ^ b))
-                    == 0
-        });
-        if !ok {
-            return problem::ApiError::from(
-                Problem::new("unauthorized", "Unauthorized", 401)
-                    .with_detail("POST and DELETE need Authorization: Bearer <token>"),
-            )
-            .into_response();
-        }
-    }
-    next.run(request).await
-}
 
 /// A worker node's health port: `GET /healthz` only.
 pub fn health_router(state: AppState) -> Router {
@@ -76,7 +44,10 @@ pub fn router(state: AppState) -> Router {
         .route("/jobs/{job_id}/inputs", get(jobs::get_inputs))
         .route("/jobs/{job_id}/events", get(jobs::job_events))
         .method_not_allowed_fallback(problem::method_not_allowed)
-        .route_layer(middleware::from_fn_with_state(state.clone(), require_token))
+        .route_layer(middleware::from_fn_with_state(
+            state.clone(),
+            super::auth::authenticate,
+        ))
         .with_state(state);
     api.merge(crate::dashboard::router())
         .merge(SwaggerUi::new("/api-docs").external_url_unchecked("/openapi.json", openapi::document()))

@@ -1,6 +1,7 @@
 //! The durable job queue: the store (SQLite or PostgreSQL through sqlx), the records it keeps,
 //! and the worker pool that runs processes on a bounded rayon pool.
 
+pub mod keys;
 pub mod record;
 pub mod service;
 pub mod store;

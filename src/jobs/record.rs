@@ -63,6 +63,8 @@ pub struct JobRecord {
     pub node: Option<String>,
     /// Size of the stored results document, bytes (while it is stored).
     pub result_bytes: Option<i64>,
+    /// The tenant of the key that submitted it (`default` without keys).
+    pub tenant: String,
 }
 
 /// A job a worker has claimed.

@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::{broadcast, watch, Notify};
 
 use super::record::{JobRecord, JobStatus};
-use super::store::{Store, StoreError};
+use super::store::{Admission, Inserted, Store, StoreError};
 use crate::config::Config;
 
 /// Why a running solver is asked to stop.
@@ -35,6 +35,18 @@ pub struct JobEvent {
 pub enum SubmitError {
     #[error("the queue holds {queued} jobs (limit {limit})")]
     QueueFull { queued: u64, limit: u64 },
+    #[error("tenant {tenant} has {active} queued and running jobs, its quota (quota_active_jobs {limit})")]
+    ActiveQuota {
+        tenant: String,
+        active: u64,
+        limit: u64,
+    },
+    #[error("tenant {tenant}'s stored results hold {bytes} bytes, at or past its quota (quota_result_bytes {limit}): dismiss finished jobs to free it")]
+    ResultBytesQuota {
+        tenant: String,
+        bytes: u64,
+        limit: u64,
+    },
     #[error(transparent)]
     Store(#[from] StoreError),
 }
@@ -75,19 +87,53 @@ impl JobService {
         }))
     }
 
-    /// Stores a new job (inputs already validated) and wakes a worker.
-    pub async fn submit(&self, process_id: &str, inputs: &str) -> Result<JobRecord, SubmitError> {
+    /// Stores a new job of `tenant` (inputs already validated) and wakes a worker. With keys,
+    /// the tenant's quotas are checked in the same atomic step as the insert.
+    pub async fn submit(
+        &self,
+        process_id: &str,
+        inputs: &str,
+        tenant: &str,
+    ) -> Result<JobRecord, SubmitError> {
         let id = uuid::Uuid::new_v4().to_string();
         let limit = self.config.max_queued_jobs;
-        let Some(job) = self
+        let admission = if self.config.auth == crate::config::AuthMode::Keys {
+            let l = self.config.limits(tenant);
+            Admission {
+                tenant,
+                queue_cap: limit,
+                active_quota: l.active_jobs,
+                result_bytes_quota: l.result_bytes,
+            }
+        } else {
+            Admission::queue_only(tenant, limit)
+        };
+        let job = match self
             .store
-            .insert_within(&id, process_id, inputs, limit)
+            .insert_within(&id, process_id, inputs, &admission)
             .await?
-        else {
-            return Err(SubmitError::QueueFull {
-                queued: self.store.queued_count().await?,
-                limit,
-            });
+        {
+            Inserted::Stored(job) => job,
+            Inserted::QueueFull => {
+                return Err(SubmitError::QueueFull {
+                    queued: self.store.queued_count().await?,
+                    limit,
+                })
+            }
+            Inserted::ActiveQuota { active } => {
+                return Err(SubmitError::ActiveQuota {
+                    tenant: tenant.into(),
+                    active,
+                    limit: admission.active_quota,
+                })
+            }
+            Inserted::ResultBytesQuota { bytes } => {
+                return Err(SubmitError::ResultBytesQuota {
+                    tenant: tenant.into(),
+                    bytes,
+                    limit: admission.result_bytes_quota,
+                })
+            }
         };
         self.publish(&job.id, JobStatus::Accepted, 0, "queued");
         self.wakeup.notify_one();

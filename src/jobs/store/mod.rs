@@ -21,7 +21,10 @@ use std::time::Duration;
 
 use super::record::{ClaimedJob, JobRecord};
 
-pub use common::{ListFilter, StoreError};
+pub use common::{Admission, Inserted, KeyRecord, ListFilter, StoreError};
+
+/// The tenant of jobs submitted without keys (and of jobs from before tenants).
+pub const DEFAULT_TENANT: &str = "default";
 pub use postgres::{Change, ChangeFeed, PgStore};
 pub use sqlite::SqliteStore;
 
@@ -127,27 +130,67 @@ impl Store {
         }
     }
 
-    /// Stores a new `accepted` job.
+    /// Stores a new `accepted` job of tenant `default`, uncapped.
     pub async fn insert(
         &self,
         id: &str,
         process_id: &str,
         inputs: &str,
     ) -> Result<JobRecord, StoreError> {
-        let job = self.insert_within(id, process_id, inputs, u64::MAX).await?;
-        job.ok_or_else(|| StoreError::Corrupt("an uncapped insert stored nothing".into()))
+        match self
+            .insert_within(
+                id,
+                process_id,
+                inputs,
+                &Admission::queue_only(DEFAULT_TENANT, u64::MAX),
+            )
+            .await?
+        {
+            Inserted::Stored(job) => Ok(job),
+            other => Err(StoreError::Corrupt(format!(
+                "an uncapped insert refused: {other:?}"
+            ))),
+        }
     }
 
-    /// Stores a new `accepted` job unless `cap` jobs already wait (`None` then), in one
-    /// statement: the check and the insert are one round trip.
+    /// Stores a new `accepted` job unless the queue cap or its tenant's quotas refuse it, in
+    /// one atomic step across every node (see each backend).
     pub async fn insert_within(
         &self,
         id: &str,
         process_id: &str,
         inputs: &str,
-        cap: u64,
-    ) -> Result<Option<JobRecord>, StoreError> {
-        on_backend!(self, s => s.insert_within(id, process_id, inputs, cap).await)
+        admission: &Admission<'_>,
+    ) -> Result<Inserted, StoreError> {
+        on_backend!(self, s => s.insert_within(id, process_id, inputs, admission).await)
+    }
+
+    /// Stores a new API key (its hash and prefix).
+    pub async fn create_key(&self, key: &KeyRecord) -> Result<(), StoreError> {
+        on_backend!(self, s => s.create_key(key).await)
+    }
+
+    /// The key with this public prefix, revoked or not.
+    pub async fn find_key(&self, prefix: &str) -> Result<Option<KeyRecord>, StoreError> {
+        on_backend!(self, s => s.find_key(prefix).await)
+    }
+
+    /// Every key, by tenant.
+    pub async fn list_keys(&self) -> Result<Vec<KeyRecord>, StoreError> {
+        on_backend!(self, s => s.list_keys().await)
+    }
+
+    /// Revokes a key; `false` when there is none with this prefix or it was revoked already.
+    pub async fn revoke_key(&self, prefix: &str) -> Result<bool, StoreError> {
+        on_backend!(self, s => s.revoke_key(prefix).await)
+    }
+
+    /// Records when keys were last used (batched, off the request path).
+    pub async fn touch_keys(&self, used: &[(String, i64)]) -> Result<(), StoreError> {
+        if used.is_empty() {
+            return Ok(());
+        }
+        on_backend!(self, s => s.touch_keys(used).await)
     }
 
     /// One job.
@@ -306,6 +349,15 @@ mod tests {
         assert_eq!(
             list_where(&f, |i| format!("${i}")),
             "WHERE status IN ($1, $2) AND process_id IN ($3)"
+        );
+        let t = ListFilter {
+            process_ids: vec!["pde".into()],
+            tenant: Some("a".into()),
+            ..Default::default()
+        };
+        assert_eq!(
+            list_where(&t, |i| format!("${i}")),
+            "WHERE process_id IN ($1) AND tenant = $2"
         );
         assert_eq!(list_where(&ListFilter::default(), |_| "?".into()), "");
     }

@@ -12,7 +12,9 @@ use std::time::Duration;
 use sqlx::postgres::{PgConnectOptions, PgListener, PgPool, PgPoolOptions, PgRow};
 use sqlx::Row;
 
-use super::common::{list_where, parse_status, ListFilter, StoreError};
+use super::common::{
+    list_where, parse_status, Admission, Inserted, KeyRecord, ListFilter, StoreError,
+};
 use crate::jobs::record::{ClaimedJob, JobRecord, JobStatus};
 
 /// Longest wait for a pooled connection.
@@ -30,8 +32,28 @@ pub struct PgStore {
 macro_rules! job_columns {
     () => {
         "id, process_id, inputs, status, progress, message, created_ms, started_ms, \
-         finished_ms, updated_ms, attempts, error, node, result_bytes"
+         finished_ms, updated_ms, attempts, error, node, result_bytes, tenant"
     };
+}
+
+macro_rules! key_columns {
+    () => {
+        "prefix, hash, tenant, role, name, created_ms, expires_ms, revoked_ms, last_used_ms"
+    };
+}
+
+fn key_from_row(row: &PgRow) -> Result<KeyRecord, StoreError> {
+    Ok(KeyRecord {
+        prefix: row.try_get("prefix")?,
+        hash: row.try_get("hash")?,
+        tenant: row.try_get("tenant")?,
+        role: row.try_get("role")?,
+        name: row.try_get("name")?,
+        created_ms: row.try_get("created_ms")?,
+        expires_ms: row.try_get("expires_ms")?,
+        revoked_ms: row.try_get("revoked_ms")?,
+        last_used_ms: row.try_get("last_used_ms")?,
+    })
 }
 
 fn job_from_row(row: &PgRow) -> Result<JobRecord, StoreError> {
@@ -51,6 +73,7 @@ fn job_from_row(row: &PgRow) -> Result<JobRecord, StoreError> {
         error: row.try_get("error")?,
         node: row.try_get("node")?,
         result_bytes: row.try_get("result_bytes")?,
+        tenant: row.try_get("tenant")?,
     })
 }
 
@@ -110,27 +133,136 @@ impl PgStore {
         Ok(ChangeFeed { listener })
     }
 
+    /// Stores a new `accepted` job if it fits `admission`. With a tenant quota the insert runs
+    /// under a transaction-scoped advisory lock on the tenant, so two nodes admitting the same
+    /// tenant's jobs at once count each other's (READ COMMITTED sees what the lock's previous
+    /// holder committed).
     pub async fn insert_within(
         &self,
         id: &str,
         process_id: &str,
         inputs: &str,
-        cap: u64,
-    ) -> Result<Option<JobRecord>, StoreError> {
+        admission: &Admission<'_>,
+    ) -> Result<Inserted, StoreError> {
+        let cap = |v: u64| v.min(i64::MAX as u64) as i64;
+        let quotas = admission.active_quota != u64::MAX || admission.result_bytes_quota != u64::MAX;
+        let mut tx = self.pool.begin().await?;
+        if quotas {
+            sqlx::query(
+                "SELECT pg_advisory_xact_lock(hashtextextended('stochtower-tenant:' || $1, 0))",
+            )
+            .bind(admission.tenant)
+            .execute(&mut *tx)
+            .await?;
+        }
         let row = sqlx::query(concat!(
-            "INSERT INTO jobs (id, process_id, inputs, status, progress, message)
-             SELECT $1, $2, $3, 'accepted', 0, 'queued'
-             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < $4
+            "INSERT INTO jobs (id, process_id, inputs, status, progress, message, tenant)
+             SELECT $1, $2, $3, 'accepted', 0, 'queued', $4
+             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < $5
+               AND ($6 >= 9223372036854775807
+                    OR (SELECT COUNT(*) FROM jobs WHERE tenant = $4 AND status IN ('accepted', 'running')) < $6)
+               AND ($7 >= 9223372036854775807
+                    OR (SELECT COALESCE(SUM(result_bytes), 0) FROM jobs WHERE tenant = $4) < $7)
              RETURNING ",
             job_columns!()
         ))
         .bind(id)
         .bind(process_id)
         .bind(inputs)
-        .bind(cap.min(i64::MAX as u64) as i64)
+        .bind(admission.tenant)
+        .bind(cap(admission.queue_cap))
+        .bind(cap(admission.active_quota))
+        .bind(cap(admission.result_bytes_quota))
+        .fetch_optional(&mut *tx)
+        .await?;
+        let refusal = match row {
+            Some(row) => {
+                tx.commit().await?;
+                return Ok(Inserted::Stored(job_from_row(&row)?));
+            }
+            None => {
+                sqlx::query(
+                    "SELECT (SELECT COUNT(*) FROM jobs WHERE tenant = $1 AND status IN ('accepted', 'running')) AS active,
+                            (SELECT COALESCE(SUM(result_bytes), 0)::bigint FROM jobs WHERE tenant = $1) AS bytes",
+                )
+                .bind(admission.tenant)
+                .fetch_one(&mut *tx)
+                .await?
+            }
+        };
+        tx.commit().await?;
+        let active = refusal.try_get::<i64, _>("active")?.max(0) as u64;
+        let bytes = refusal.try_get::<i64, _>("bytes")?.max(0) as u64;
+        Ok(if active >= admission.active_quota {
+            Inserted::ActiveQuota { active }
+        } else if bytes >= admission.result_bytes_quota {
+            Inserted::ResultBytesQuota { bytes }
+        } else {
+            Inserted::QueueFull
+        })
+    }
+
+    pub async fn create_key(&self, key: &KeyRecord) -> Result<(), StoreError> {
+        sqlx::query(
+            "INSERT INTO api_keys (prefix, hash, tenant, role, name, created_ms, expires_ms)
+             VALUES ($1, $2, $3, $4, $5, $6, $7)",
+        )
+        .bind(&key.prefix)
+        .bind(&key.hash)
+        .bind(&key.tenant)
+        .bind(&key.role)
+        .bind(&key.name)
+        .bind(key.created_ms)
+        .bind(key.expires_ms)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    pub async fn find_key(&self, prefix: &str) -> Result<Option<KeyRecord>, StoreError> {
+        let row = sqlx::query(concat!(
+            "SELECT ",
+            key_columns!(),
+            " FROM api_keys WHERE prefix = $1"
+        ))
+        .bind(prefix)
         .fetch_optional(&self.pool)
         .await?;
-        row.as_ref().map(job_from_row).transpose()
+        row.as_ref().map(key_from_row).transpose()
+    }
+
+    pub async fn list_keys(&self) -> Result<Vec<KeyRecord>, StoreError> {
+        let rows = sqlx::query(concat!(
+            "SELECT ",
+            key_columns!(),
+            " FROM api_keys ORDER BY tenant, created_ms"
+        ))
+        .fetch_all(&self.pool)
+        .await?;
+        rows.iter().map(key_from_row).collect()
+    }
+
+    pub async fn revoke_key(&self, prefix: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE api_keys SET revoked_ms = stochtower_now_ms() WHERE prefix = $1 AND revoked_ms IS NULL",
+        )
+        .bind(prefix)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
+    }
+
+    pub async fn touch_keys(&self, used: &[(String, i64)]) -> Result<(), StoreError> {
+        let (prefixes, times): (Vec<String>, Vec<i64>) = used.iter().cloned().unzip();
+        sqlx::query(
+            "UPDATE api_keys k SET last_used_ms = GREATEST(COALESCE(k.last_used_ms, 0), u.ms)
+             FROM UNNEST($1::text[], $2::bigint[]) AS u(prefix, ms) WHERE k.prefix = u.prefix",
+        )
+        .bind(&prefixes)
+        .bind(&times)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
     }
 
     pub async fn get(&self, id: &str) -> Result<Option<JobRecord>, StoreError> {
@@ -170,6 +302,10 @@ impl PgStore {
         for p in &filter.process_ids {
             list = list.bind(p.as_str());
             count = count.bind(p.as_str());
+        }
+        if let Some(t) = &filter.tenant {
+            list = list.bind(t.as_str());
+            count = count.bind(t.as_str());
         }
         let rows = list
             .bind(i64::from(filter.limit))

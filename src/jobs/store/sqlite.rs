@@ -12,7 +12,9 @@ use sqlx::sqlite::{
 };
 use sqlx::Row;
 
-use super::common::{list_where, parse_status, ListFilter, StoreError};
+use super::common::{
+    list_where, parse_status, Admission, Inserted, KeyRecord, ListFilter, StoreError,
+};
 use crate::jobs::record::{now_ms, ClaimedJob, JobRecord, JobStatus};
 
 /// The SQLite job store.
@@ -24,9 +26,29 @@ pub struct SqliteStore {
 macro_rules! job_columns {
     () => {
         "id, process_id, inputs, status, progress, message, created_ms, started_ms, \
-         finished_ms, updated_ms, attempts, error, node, result_bytes"
+         finished_ms, updated_ms, attempts, error, node, result_bytes, tenant"
     };
 }
+macro_rules! key_columns {
+    () => {
+        "prefix, hash, tenant, role, name, created_ms, expires_ms, revoked_ms, last_used_ms"
+    };
+}
+
+fn key_from_row(row: &SqliteRow) -> Result<KeyRecord, StoreError> {
+    Ok(KeyRecord {
+        prefix: row.try_get("prefix")?,
+        hash: row.try_get("hash")?,
+        tenant: row.try_get("tenant")?,
+        role: row.try_get("role")?,
+        name: row.try_get("name")?,
+        created_ms: row.try_get("created_ms")?,
+        expires_ms: row.try_get("expires_ms")?,
+        revoked_ms: row.try_get("revoked_ms")?,
+        last_used_ms: row.try_get("last_used_ms")?,
+    })
+}
+
 const SELECT_JOB_BY_ID: &str = concat!("SELECT ", job_columns!(), " FROM jobs WHERE id = ?");
 
 fn job_from_row(row: &SqliteRow) -> Result<JobRecord, StoreError> {
@@ -46,6 +68,7 @@ fn job_from_row(row: &SqliteRow) -> Result<JobRecord, StoreError> {
         error: row.try_get("error")?,
         node: row.try_get("node")?,
         result_bytes: row.try_get("result_bytes")?,
+        tenant: row.try_get("tenant")?,
     })
 }
 
@@ -69,33 +92,46 @@ impl SqliteStore {
         Ok(Self { pool })
     }
 
-    /// Stores a new `accepted` job.
+    /// Stores a new `accepted` job if it fits `admission`, in one statement (SQLite has one
+    /// writer: the counts and the insert are one atomic step across every process on the file).
     pub async fn insert_within(
         &self,
         id: &str,
         process_id: &str,
         inputs: &str,
-        cap: u64,
-    ) -> Result<Option<JobRecord>, StoreError> {
+        admission: &Admission<'_>,
+    ) -> Result<Inserted, StoreError> {
         let now = now_ms();
+        let cap = |v: u64| v.min(i64::MAX as u64) as i64;
         let done = sqlx::query(
-            "INSERT INTO jobs (id, process_id, inputs, status, progress, message, created_ms, updated_ms, seq)
+            "INSERT INTO jobs (id, process_id, inputs, status, progress, message, created_ms, updated_ms, seq, tenant)
              SELECT ?, ?, ?, 'accepted', 0, 'queued', ?, ?,
-                    (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs)
-             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?",
+                    (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?
+             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?
+               AND (? >= 9223372036854775807
+                    OR (SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('accepted', 'running')) < ?)
+               AND (? >= 9223372036854775807
+                    OR (SELECT COALESCE(SUM(result_bytes), 0) FROM jobs WHERE tenant = ?) < ?)",
         )
         .bind(id)
         .bind(process_id)
         .bind(inputs)
         .bind(now)
         .bind(now)
-        .bind(cap.min(i64::MAX as u64) as i64)
+        .bind(admission.tenant)
+        .bind(cap(admission.queue_cap))
+        .bind(cap(admission.active_quota))
+        .bind(admission.tenant)
+        .bind(cap(admission.active_quota))
+        .bind(cap(admission.result_bytes_quota))
+        .bind(admission.tenant)
+        .bind(cap(admission.result_bytes_quota))
         .execute(&self.pool)
         .await?;
         if done.rows_affected() == 0 {
-            return Ok(None);
+            return self.refusal(admission).await;
         }
-        Ok(Some(JobRecord {
+        Ok(Inserted::Stored(JobRecord {
             id: id.into(),
             process_id: process_id.into(),
             inputs: inputs.into(),
@@ -110,7 +146,95 @@ impl SqliteStore {
             error: None,
             node: None,
             result_bytes: None,
+            tenant: admission.tenant.into(),
         }))
+    }
+
+    /// Which limit refused a submission (read after the refusal: for its message).
+    async fn refusal(&self, admission: &Admission<'_>) -> Result<Inserted, StoreError> {
+        let row = sqlx::query(
+            "SELECT (SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('accepted', 'running')) AS active,
+                    (SELECT COALESCE(SUM(result_bytes), 0) FROM jobs WHERE tenant = ?) AS bytes",
+        )
+        .bind(admission.tenant)
+        .bind(admission.tenant)
+        .fetch_one(&self.pool)
+        .await?;
+        let active = row.try_get::<i64, _>("active")?.max(0) as u64;
+        let bytes = row.try_get::<i64, _>("bytes")?.max(0) as u64;
+        Ok(if active >= admission.active_quota {
+            Inserted::ActiveQuota { active }
+        } else if bytes >= admission.result_bytes_quota {
+            Inserted::ResultBytesQuota { bytes }
+        } else {
+            Inserted::QueueFull
+        })
+    }
+
+    pub async fn create_key(&self, key: &KeyRecord) -> Result<(), StoreError> {
+        sqlx::query(
+            "INSERT INTO api_keys (prefix, hash, tenant, role, name, created_ms, expires_ms)
+             VALUES (?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&key.prefix)
+        .bind(&key.hash)
+        .bind(&key.tenant)
+        .bind(&key.role)
+        .bind(&key.name)
+        .bind(key.created_ms)
+        .bind(key.expires_ms)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    pub async fn find_key(&self, prefix: &str) -> Result<Option<KeyRecord>, StoreError> {
+        let row = sqlx::query(concat!(
+            "SELECT ",
+            key_columns!(),
+            " FROM api_keys WHERE prefix = ?"
+        ))
+        .bind(prefix)
+        .fetch_optional(&self.pool)
+        .await?;
+        row.as_ref().map(key_from_row).transpose()
+    }
+
+    pub async fn list_keys(&self) -> Result<Vec<KeyRecord>, StoreError> {
+        let rows = sqlx::query(concat!(
+            "SELECT ",
+            key_columns!(),
+            " FROM api_keys ORDER BY tenant, created_ms"
+        ))
+        .fetch_all(&self.pool)
+        .await?;
+        rows.iter().map(key_from_row).collect()
+    }
+
+    pub async fn revoke_key(&self, prefix: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE api_keys SET revoked_ms = ? WHERE prefix = ? AND revoked_ms IS NULL",
+        )
+        .bind(now_ms())
+        .bind(prefix)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
+    }
+
+    pub async fn touch_keys(&self, used: &[(String, i64)]) -> Result<(), StoreError> {
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        for (prefix, ms) in used {
+            sqlx::query(
+                "UPDATE api_keys SET last_used_ms = MAX(COALESCE(last_used_ms, 0), ?) WHERE prefix = ?",
+            )
+            .bind(ms)
+            .bind(prefix)
+            .execute(&mut *tx)
+            .await?;
+        }
+        tx.commit().await?;
+        Ok(())
     }
 
     /// One job.
@@ -145,6 +269,10 @@ impl SqliteStore {
         for p in &filter.process_ids {
             list = list.bind(p.as_str());
             count = count.bind(p.as_str());
+        }
+        if let Some(t) = &filter.tenant {
+            list = list.bind(t.as_str());
+            count = count.bind(t.as_str());
         }
         let rows = list
             .bind(i64::from(filter.limit))
