@@ -23,6 +23,8 @@ pub struct Running {
     /// the unspecified address).
     pub addr: SocketAddr,
     pub service: Arc<JobService>,
+    /// The API's authentication state (keys' cache, rate buckets, failure count).
+    pub auth: Arc<crate::http::auth::Auth>,
     stop: Option<oneshot::Sender<()>>,
     server: Option<JoinHandle<std::io::Result<()>>>,
     workers: Vec<JoinHandle<()>>,
@@ -88,6 +90,7 @@ pub async fn start(config: Config) -> anyhow::Result<Running> {
     let addr = listener.local_addr()?;
     let (service, workers, background) = start_node(config.clone()).await?;
     let state = AppState::new(service.clone());
+    let auth = state.auth.clone();
     let mut background = background;
     background.push(crate::http::auth::spawn_touch(state.clone()));
     let app = router(state);
@@ -97,6 +100,7 @@ pub async fn start(config: Config) -> anyhow::Result<Running> {
     Ok(Running {
         addr,
         service,
+        auth,
         stop: Some(stop),
         server: Some(server),
         workers,
@@ -129,6 +133,7 @@ pub async fn start_worker(config: Config) -> anyhow::Result<Running> {
     Ok(Running {
         addr,
         service,
+        auth: Default::default(),
         stop,
         server,
         workers,

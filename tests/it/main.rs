@@ -24,6 +24,7 @@ mod rotor_time_domain;
 mod scale_out;
 mod sections;
 mod service;
+mod tenants;
 mod turbine;
 mod turbine_monte_carlo;
 mod turbine_routes;

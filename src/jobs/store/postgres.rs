@@ -279,7 +279,8 @@ impl PgStore {
 
     pub async fn list(&self, filter: &ListFilter) -> Result<(Vec<JobRecord>, u64), StoreError> {
         let where_clause = list_where(filter, |i| format!("${i}"));
-        let n = filter.statuses.len() + filter.process_ids.len();
+        let n =
+            filter.statuses.len() + filter.process_ids.len() + usize::from(filter.tenant.is_some());
         let list_sql = format!(
             concat!(
                 "SELECT ",
