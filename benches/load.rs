@@ -434,6 +434,87 @@ async fn main() {
             latencies[latencies.len() - 1]
         );
     }
+    // 5. Authentication's cost: status GETs on an idle node with `auth = "keys"` (its own
+    // database; the rate limit raised out of the way, the bucket still taken) against the same
+    // on this node without keys, alternated, same run.
+    let keyed_db = dir.join("keyed.db");
+    let keyed_config = dir.join("keyed.toml");
+    std::fs::write(
+        &keyed_config,
+        "auth = \"keys\"\nrate_limit_per_s = 1000000\nrate_limit_burst = 4000000000\n",
+    )
+    .unwrap();
+    let made = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .args([
+            "keys",
+            "create",
+            "--database",
+            keyed_db.to_str().unwrap(),
+            "--tenant",
+            "bench",
+            "--role",
+            "submit",
+        ])
+        .output()
+        .expect("keys create");
+    let key = String::from_utf8(made.stdout).unwrap().trim().to_string();
+    let (mut keyed, keyed_addr) = spawn_node(&[
+        "serve",
+        "--bind",
+        "127.0.0.1:0",
+        "--database",
+        keyed_db.to_str().unwrap(),
+        "--config",
+        keyed_config.to_str().unwrap(),
+    ]);
+    let keyed_addr = keyed_addr.expect("address");
+    let bearer = format!("Authorization: Bearer {key}\r\n");
+    let mut kconn = Conn::open(keyed_addr).await;
+    let (_, b) = kconn
+        .request(
+            "POST",
+            "/processes/modal/execution",
+            &format!("{json}{bearer}"),
+            &submit_body,
+        )
+        .await;
+    let kd: serde_json::Value = serde_json::from_slice(&b).unwrap();
+    let kpath = format!("/jobs/{}", kd["jobID"].as_str().unwrap());
+    tokio::time::sleep(Duration::from_secs(3)).await;
+    let mut rows = Vec::new();
+    for round in 0..2 {
+        let plain = {
+            let path = path.clone();
+            hammer(addr, 16, 2000, move |_| {
+                ("GET".into(), path.clone(), String::new(), Vec::new())
+            })
+            .await
+        };
+        let with = {
+            let (p, h) = (kpath.clone(), bearer.clone());
+            hammer(keyed_addr, 16, 2000, move |_| {
+                ("GET".into(), p.clone(), h.clone(), Vec::new())
+            })
+            .await
+        };
+        rows.push(format!(
+            "| status GETs, idle, round {}: without keys / with a key | {:.0} /s (p50 {:.3} ms, {} errors) / {:.0} /s (p50 {:.3} ms, {} errors): {:+.1} % throughput, {:+.0} µs at p50 |",
+            round + 1,
+            plain.0,
+            percentile(&plain.1, 0.5),
+            plain.2,
+            with.0,
+            percentile(&with.1, 0.5),
+            with.2,
+            100.0 * (with.0 / plain.0 - 1.0),
+            1e3 * (percentile(&with.1, 0.5) - percentile(&plain.1, 0.5))
+        ));
+    }
+    for r in rows {
+        println!("{r}");
+    }
+    let _ = Command::new("kill").arg(keyed.id().to_string()).status();
+    let _ = keyed.wait();
     let _ = Command::new("kill").arg(child.id().to_string()).status();
     let _ = child.wait();
     println!();

@@ -1,6 +1,7 @@
 # Multi-stage build: compile in the Rust image, run as a non-root user in a slim Debian.
 # Build from the repository root:  docker build -f docker/Dockerfile -t stochtower .
 # One container on its SQLite volume:  docker run -p 8080:8080 -v st:/var/lib/stochtower stochtower
+# (API keys on: see STOCHTOWER_AUTH below for the first key)
 # Many nodes on PostgreSQL:  docker compose -f docker/compose.yaml up --build --scale worker=N
 FROM rust:1-bookworm AS build
 WORKDIR /src
@@ -19,8 +20,11 @@ COPY --from=build /src/target/release/stochtower /usr/local/bin/stochtower
 USER stochtower
 WORKDIR /var/lib/stochtower
 VOLUME ["/var/lib/stochtower"]
+# Bound to every interface, so keys are on: make the first admin key with
+#   docker run --rm -v st:/var/lib/stochtower stochtower keys create --tenant ops --role admin
 ENV STOCHTOWER_BIND=0.0.0.0:8080 \
-    STOCHTOWER_DATABASE=/var/lib/stochtower/stochtower.db
+    STOCHTOWER_DATABASE=/var/lib/stochtower/stochtower.db \
+    STOCHTOWER_AUTH=keys
 EXPOSE 8080
 STOPSIGNAL SIGTERM
 # No shell involved (Debian's dash has no /dev/tcp): the binary checks itself. A worker

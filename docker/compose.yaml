@@ -2,6 +2,9 @@
 #   docker compose -f docker/compose.yaml up --build --scale worker=4
 # The API (dashboard included) is on http://127.0.0.1:8080. Every worker is named after its
 # container (the host name), which statusInfo's `node` and the leases show.
+# API keys are on (STOCHTOWER_AUTH=keys): make the first admin key, shown once, with
+#   docker compose -f docker/compose.yaml run --rm api keys create --tenant ops --role admin
+# then more with it (`keys create --tenant T --role submit|read`), `keys list`, `keys revoke`.
 # One machine needs none of this: `stochtower serve` on its embedded SQLite file is the default.
 name: stochtower
 
@@ -12,6 +15,7 @@ x-stochtower: &stochtower
   image: stochtower:latest
   environment: &environment
     STOCHTOWER_DATABASE: postgres://stochtower:stochtower@postgres:5432/stochtower
+    STOCHTOWER_AUTH: keys
   depends_on:
     postgres:
       condition: service_healthy

@@ -234,7 +234,7 @@ impl Config {
             );
         }
         for (name, t) in &self.tenants {
-            if !crate::jobs::keys::valid_tenant(name) {
+            if !valid_tenant(name) {
                 return bad("tenant names ([tenants.NAME]) must be 1-64 letters, digits and - _ .");
             }
             if t.rate_limit_per_s.is_some_and(|r| !rate_ok(r)) || t.rate_limit_burst == Some(0) {
@@ -243,6 +243,14 @@ impl Config {
         }
         Ok(())
     }
+}
+
+/// A tenant's name: 1–64 letters, digits and `-_.`.
+pub fn valid_tenant(t: &str) -> bool {
+    !t.is_empty()
+        && t.len() <= 64
+        && t.bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b"-_.".contains(&b))
 }
 
 /// The machine's host name (a container's is its id), for node names.

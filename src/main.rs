@@ -229,6 +229,9 @@ struct NodeArgs {
     /// This node's name in leases and statusInfo (default the host name).
     #[arg(long, env = "STOCHTOWER_NODE")]
     node_name: Option<String>,
+    /// `none` or `keys` (config `auth`).
+    #[arg(long, env = "STOCHTOWER_AUTH", value_parser = ["none", "keys"])]
+    auth: Option<String>,
 }
 
 impl NodeArgs {
@@ -246,6 +249,11 @@ impl NodeArgs {
         }
         if let Some(n) = self.node_name {
             cfg.node_name = Some(n);
+        }
+        match self.auth.as_deref() {
+            Some("keys") => cfg.auth = stochtower::config::AuthMode::Keys,
+            Some("none") => cfg.auth = stochtower::config::AuthMode::None,
+            _ => {}
         }
         Ok(cfg)
     }

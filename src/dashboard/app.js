@@ -13,12 +13,66 @@ const el = (tag, attrs = {}, ...children) => {
   return e;
 };
 
-async function api(path, options = {}) {
-  const headers = Object.assign({ Accept: "application/json" }, options.headers || {});
+// The API key (auth = "keys"): kept in sessionStorage (this tab only), sent as a header on
+// every request, never in a URL.
+const KEY = "stochtower-key";
+function authHeaders() {
+  const k = sessionStorage.getItem(KEY);
+  return k ? { Authorization: `Bearer ${k}` } : {};
+}
+
+let keyPrompt = null;
+// Asks for a key (once at a time); resolves when the dialog closes.
+function askKey(why) {
+  if (keyPrompt) return keyPrompt;
+  const d = $("#key-dialog");
+  $("#key-why").textContent = why;
+  $("#key-input").value = "";
+  keyPrompt = new Promise((resolve) => {
+    d.addEventListener("close", () => {
+      const v = $("#key-input").value.trim();
+      if (d.returnValue === "ok" && v) sessionStorage.setItem(KEY, v);
+      keyPrompt = null;
+      resolve(!!(d.returnValue === "ok" && v));
+    }, { once: true });
+  });
+  if (typeof d.showModal === "function") d.showModal(); else d.setAttribute("open", "");
+  return keyPrompt;
+}
+
+// Explains 401, 403 and 429 in the header's notice.
+function explain(status, body) {
+  const n = $("#auth-notice");
+  const detail = body && body.detail ? ` (${body.detail})` : "";
+  if (status === 403) n.textContent = `Not allowed with this key: a read key can look but not submit or dismiss${detail}.`;
+  else if (status === 429) n.textContent = `Too many requests or a quota reached; wait and retry${detail}.`;
+  else if (status === 401) n.textContent = `The server needs a valid API key${detail}.`;
+  else { n.hidden = true; return; }
+  n.hidden = false;
+}
+
+async function api(path, options = {}, retried = false) {
+  const headers = Object.assign({ Accept: "application/json" }, authHeaders(), options.headers || {});
   const r = await fetch(path, Object.assign({}, options, { headers }));
   const type = r.headers.get("content-type") || "";
   const body = r.status === 304 ? null : type.includes("json") ? await r.json() : await r.text();
+  if (r.status === 401 && !retried) {
+    $("#key-button").hidden = false;
+    const why = sessionStorage.getItem(KEY) ? "The key was refused (unknown, revoked or expired): enter another." : "This service needs an API key (ask its operator: `stochtower keys create`). It is kept for this browser tab only.";
+    if (await askKey(why)) { await whoami(); return api(path, options, true); }
+  }
+  if ([401, 403, 429].includes(r.status)) explain(r.status, body);
   return { status: r.status, body, etag: r.headers.get("etag") };
+}
+
+// Who the key is: tenant and role in the header.
+async function whoami() {
+  const r = await fetch("/whoami", { headers: Object.assign({ Accept: "application/json" }, authHeaders()) });
+  if (r.status !== 200) { $("#who").textContent = ""; return; }
+  const w = await r.json();
+  $("#who").textContent = w.auth === "keys" ? ` · tenant ${w.tenant} (${w.role}, key ${w.prefix})` : "";
+  $("#key-button").hidden = w.auth !== "keys";
+  $("#auth-notice").hidden = true;
 }
 
 // JSON pointers (RFC 6901) into the inputs object.
@@ -386,18 +440,42 @@ async function selectJob(id) {
   if (!["successful", "failed", "dismissed"].includes(r.body.status)) follow(id);
 }
 
-// Live status: server-sent events, or polling where EventSource is missing.
+// Live status: the job's server-sent events read with fetch (EventSource cannot send the key's
+// header), or polling where streams are missing.
 function follow(id) {
-  if (window.EventSource) {
-    events = new EventSource(`/jobs/${id}/events`);
-    events.addEventListener("status", (e) => {
-      const j = JSON.parse(e.data);
-      if (j.jobID !== state.selected) return;
-      showStatus(j);
-      if (["successful", "failed", "dismissed"].includes(j.status)) { events.close(); events = null; }
-    });
-    events.onerror = () => { if (events) { events.close(); events = null; } detailTimer = setTimeout(pollDetail, 700); };
-  } else detailTimer = setTimeout(pollDetail, 700);
+  if (!(window.ReadableStream && window.TextDecoder && window.AbortController)) { detailTimer = setTimeout(pollDetail, 700); return; }
+  const abort = new AbortController();
+  events = { close: () => abort.abort() };
+  const mine = events;
+  (async () => {
+    try {
+      const r = await fetch(`/jobs/${id}/events`, { headers: Object.assign({ Accept: "text/event-stream" }, authHeaders()), signal: abort.signal });
+      if (r.status !== 200 || !r.body) throw new Error(`status ${r.status}`);
+      const reader = r.body.getReader();
+      const decoder = new TextDecoder();
+      let buffer = "";
+      for (;;) {
+        const { value, done } = await reader.read();
+        if (done) break;
+        buffer += decoder.decode(value, { stream: true });
+        let end;
+        while ((end = buffer.indexOf("\n\n")) >= 0) {
+          const block = buffer.slice(0, end);
+          buffer = buffer.slice(end + 2);
+          const data = block.split("\n").filter((l) => l.startsWith("data:")).map((l) => l.slice(5).trim()).join("\n");
+          if (!data || !block.includes("event: status")) continue;
+          const j = JSON.parse(data);
+          if (j.jobID !== state.selected) return;
+          showStatus(j);
+          if (["successful", "failed", "dismissed"].includes(j.status)) { abort.abort(); if (events === mine) events = null; return; }
+        }
+      }
+    } catch (e) {
+      if (abort.signal.aborted) return;
+      if (events === mine) events = null;
+      detailTimer = setTimeout(pollDetail, 700);
+    }
+  })();
 }
 
 async function pollDetail() {
@@ -883,6 +961,9 @@ function csv(r) {
 }
 
 async function init() {
+  $("#key-button").addEventListener("click", async () => { if (await askKey("Enter the API key to use in this tab.")) { await whoami(); await refreshJobs(true); } });
+  $("#key-forget").addEventListener("click", () => { sessionStorage.removeItem(KEY); $("#key-dialog").close("forget"); whoami(); });
+  await whoami();
   const presets = await api("/presets");
   state.loadCases = presets.status === 200 ? presets.body.load_cases_iec_class_b : [];
   state.openfast = presets.status === 200 ? presets.body.openfast_nrel5mw_rigid : null;

@@ -7,11 +7,9 @@
 //! reaches every node within that bound plus one lookup. When a key was last used is gathered in
 //! memory and written by a background task every [`TOUCH_EVERY`], never on the request path.
 
-use std::collections::HashMap;
 use std::net::{IpAddr, SocketAddr};
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
+use std::sync::atomic::Ordering;
+use std::time::Duration;
 
 use axum::extract::{ConnectInfo, Request, State};
 use axum::http::{header, Method};
@@ -23,16 +21,14 @@ use super::state::AppState;
 use crate::config::AuthMode;
 use crate::jobs::keys::{self, Role};
 use crate::jobs::record::now_ms;
-use crate::jobs::store::{KeyRecord, DEFAULT_TENANT};
+use crate::jobs::store::DEFAULT_TENANT;
 use crate::jobs::JobRecord;
 use crate::problem::Problem;
 
-/// How long a node trusts what it read of a key: the bound on a revocation's reach.
-pub const KEY_CACHE: Duration = Duration::from_secs(2);
+pub use super::keycache::{Auth, KEY_CACHE};
+
 /// How often "last used" is written.
 pub const TOUCH_EVERY: Duration = Duration::from_secs(5);
-/// Most cached lookups (found or not) before the cache is cleared.
-const MAX_CACHED: usize = 100_000;
 
 /// The caller of a request.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,74 +57,6 @@ impl Caller {
     /// The tenant a listing is scoped to (`None`: all, for an admin).
     pub fn scope(&self) -> Option<String> {
         (self.role != Role::Admin).then(|| self.tenant.clone())
-    }
-}
-
-struct Bucket {
-    tokens: f64,
-    at: Instant,
-}
-
-/// A node's authentication state.
-#[derive(Default)]
-pub struct Auth {
-    cache: Mutex<HashMap<String, (Option<KeyRecord>, Instant)>>,
-    buckets: Mutex<HashMap<String, Bucket>>,
-    used: Mutex<HashMap<String, i64>>,
-    /// Failed authentications since start.
-    pub failures: AtomicU64,
-}
-
-impl Auth {
-    /// Takes what was used since the last call, for the store.
-    pub fn take_used(&self) -> Vec<(String, i64)> {
-        std::mem::take(&mut *self.used.lock().expect("used"))
-            .into_iter()
-            .collect()
-    }
-
-    /// One token of `prefix`'s bucket; `Err(seconds)` until the next when it is empty.
-    fn take_token(&self, prefix: &str, rate: f64, burst: u32) -> Result<(), u64> {
-        if rate.is_infinite() {
-            return Ok(());
-        }
-        let now = Instant::now();
-        let mut buckets = self.buckets.lock().expect("buckets");
-        if buckets.len() > MAX_CACHED {
-            buckets.clear();
-        }
-        let b = buckets.entry(prefix.to_string()).or_insert(Bucket {
-            tokens: f64::from(burst),
-            at: now,
-        });
-        b.tokens = (b.tokens + now.duration_since(b.at).as_secs_f64() * rate).min(f64::from(burst));
-        b.at = now;
-        if b.tokens >= 1.0 {
-            b.tokens -= 1.0;
-            Ok(())
-        } else {
-            Err(((1.0 - b.tokens) / rate).ceil().max(1.0) as u64)
-        }
-    }
-
-    /// The key of `prefix`, from the cache while it is fresh.
-    async fn lookup(
-        &self,
-        state: &AppState,
-        prefix: &str,
-    ) -> Result<Option<KeyRecord>, crate::jobs::StoreError> {
-        if let Some((rec, at)) = self.cache.lock().expect("cache").get(prefix) {
-            if at.elapsed() < KEY_CACHE {
-                return Ok(rec.clone());
-            }
-        }
-        let rec = state.service.store.find_key(prefix).await?;
-        let mut cache = self.cache.lock().expect("cache");
-        if cache.len() > MAX_CACHED {
-            cache.clear();
-        }
-        cache.insert(prefix.to_string(), (rec.clone(), Instant::now()));
-        Ok(rec)
     }
 }
 
@@ -233,7 +161,7 @@ pub async fn authenticate(
         let Some(prefix) = keys::prefix_of(&given) else {
             return failed(&state, &request, None, "malformed key");
         };
-        let record = match state.auth.lookup(&state, prefix).await {
+        let record = match state.auth.lookup(&state.service.store, prefix).await {
             Ok(r) => r,
             Err(e) => return ApiError::from(e).into_response(),
         };
@@ -309,5 +237,36 @@ pub fn spawn_touch(state: AppState) -> tokio::task::JoinHandle<()> {
                 return;
             }
         }
+    })
+}
+
+/// Who a request's key is.
+#[derive(Debug, serde::Serialize, utoipa::ToSchema)]
+pub struct WhoAmI {
+    /// `none` or `keys`.
+    pub auth: &'static str,
+    pub tenant: String,
+    /// `read`, `submit` or `admin` (without keys, the local user: `admin`).
+    pub role: &'static str,
+    /// The key's public prefix.
+    pub prefix: Option<String>,
+}
+
+/// The caller: the service's authentication mode and the key's tenant and role (the
+/// dashboard shows them).
+#[utoipa::path(get, path = "/whoami", tag = "landing",
+    responses((status = 200, body = WhoAmI)))]
+pub async fn whoami(
+    State(state): State<AppState>,
+    axum::Extension(caller): axum::Extension<Caller>,
+) -> axum::Json<WhoAmI> {
+    axum::Json(WhoAmI {
+        auth: match state.service.config.auth {
+            AuthMode::None => "none",
+            AuthMode::Keys => "keys",
+        },
+        tenant: caller.tenant,
+        role: caller.role.as_str(),
+        prefix: caller.prefix,
     })
 }

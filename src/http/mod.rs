@@ -3,6 +3,7 @@
 
 pub mod auth;
 pub mod jobs;
+pub mod keycache;
 pub mod landing;
 pub mod openapi;
 pub mod problem;

@@ -116,6 +116,7 @@ impl Modify for ExecuteLink {
         landing::conformance,
         landing::healthz,
         landing::presets,
+        super::auth::whoami,
         processes::list_processes,
         processes::get_process,
         processes::execute,
@@ -127,6 +128,7 @@ impl Modify for ExecuteLink {
         jobs::dismiss_job,
     ),
     components(schemas(
+        super::auth::WhoAmI,
         landing::Format,
         processes::ResponseMode,
         crate::problem::Problem,
@@ -148,7 +150,39 @@ pub struct ApiDoc;
 pub fn document() -> Value {
     let mut doc = serde_json::to_value(ApiDoc::openapi()).expect("the document serialises");
     add_process_paths(&mut doc);
+    add_security(&mut doc);
     doc
+}
+
+/// Every operation but the open ones (landing, conformance, health) takes the bearer key: none
+/// on a service with `auth = "none"` (`{}`), a key with `auth = "keys"`; each says its 401, 429
+/// and, where it writes, 403 (a read key).
+fn add_security(doc: &mut Value) {
+    let problem = |description: &str| {
+        json!({"description": description, "content": {"application/problem+json": {
+            "schema": {"$ref": "#/components/schemas/Problem"}}}})
+    };
+    let Some(paths) = doc["paths"].as_object_mut() else {
+        return;
+    };
+    for (path, item) in paths.iter_mut() {
+        if matches!(path.as_str(), "/" | "/conformance" | "/healthz") {
+            continue;
+        }
+        let Some(item) = item.as_object_mut() else {
+            continue;
+        };
+        for (method, op) in item.iter_mut() {
+            op["security"] = json!([{}, {"bearer": []}]);
+            let responses = &mut op["responses"];
+            responses["401"] = problem("No key, or an unknown, revoked or expired one (`auth = \"keys\"`); `WWW-Authenticate: Bearer`");
+            responses["429"] =
+                problem("The key's rate limit on this node, or its tenant's quota (`Retry-After`)");
+            if method == "post" || method == "delete" {
+                responses["403"] = problem("A read key cannot submit or dismiss");
+            }
+        }
+    }
 }
 
 /// The templated execution path, the generic one for clients that name the process.

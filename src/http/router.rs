@@ -29,6 +29,7 @@ pub fn router(state: AppState) -> Router {
         .route("/conformance", get(landing::conformance))
         .route("/healthz", get(landing::healthz))
         .route("/presets", get(landing::presets))
+        .route("/whoami", get(super::auth::whoami))
         .route("/processes", get(processes::list_processes))
         .route("/processes/{process_id}", get(processes::get_process))
         .route(

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::auth::Auth;
+use super::keycache::Auth;
 use crate::jobs::service::JobService;
 
 /// What every handler can reach.

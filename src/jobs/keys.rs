@@ -102,13 +102,7 @@ pub fn generate(
     Ok((key, record))
 }
 
-/// A tenant's name: 1–64 letters, digits and `-_.`.
-pub fn valid_tenant(t: &str) -> bool {
-    !t.is_empty()
-        && t.len() <= 64
-        && t.bytes()
-            .all(|b| b.is_ascii_alphanumeric() || b"-_.".contains(&b))
-}
+pub use crate::config::valid_tenant;
 
 #[cfg(test)]
 mod tests {

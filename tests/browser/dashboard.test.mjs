@@ -226,3 +226,44 @@ test("the tower load case runs the rotor by default on the analytic route and st
   assert.deepEqual(problems, [], "console errors");
   await page.close();
 });
+
+test("with API keys the dashboard asks for one, shows its tenant, follows a job with it and never puts it in a URL", async () => {
+  const kdir = mkdtempSync(join(tmpdir(), "stochtower-browser-keys-"));
+  const db = join(kdir, "jobs.db");
+  const made = spawn(binary, ["keys", "create", "--database", db, "--tenant", "wind-team", "--role", "submit"], { stdio: ["ignore", "pipe", "pipe"] });
+  let key = "";
+  made.stdout.on("data", (d) => { key += d; });
+  await new Promise((resolve) => made.on("exit", resolve));
+  key = key.trim();
+  assert.match(key, /^stk_[0-9a-f]{12}_[0-9a-f]{64}$/);
+  const keyed = spawn(binary, ["serve", "--bind", "127.0.0.1:0", "--database", db, "--workers", "2", "--auth", "keys"], {
+    env: { ...process.env, RUST_LOG: "warn" }, stdio: ["ignore", "pipe", "inherit"],
+  });
+  try {
+    const kbase = await new Promise((resolve, reject) => {
+      const lines = createInterface({ input: keyed.stdout });
+      lines.on("line", (l) => { const m = l.match(/(http:\/\/\S+)/); if (m) resolve(m[1]); });
+      keyed.on("exit", (code) => reject(new Error(`stochtower exited with ${code}`)));
+    });
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const urls = [];
+    page.on("request", (r) => urls.push(r.url()));
+    const problems = [];
+    page.on("pageerror", (e) => problems.push(String(e)));
+    await page.goto(kbase + "/", { waitUntil: "domcontentloaded" });
+    await page.waitForSelector("#key-dialog[open]");
+    await page.getByLabel("Key", { exact: true }).fill(key);
+    await page.getByRole("button", { name: "Use this key" }).click();
+    await page.waitForFunction(() => document.getElementById("who").textContent.includes("tenant wind-team"));
+    await page.getByRole("button", { name: "SDOF, white noise (thesis §2.1.3)" }).click();
+    await page.getByLabel("Process", { exact: true }).selectOption("pde");
+    await page.getByRole("button", { name: "Submit" }).click();
+    await page.waitForSelector("#detail-head .badge.successful", { timeout: 120000 });
+    assert.ok(urls.every((u) => !u.includes(key) && !u.includes(key.slice(17))), "a key in a URL");
+    assert.deepEqual(problems, [], "page errors");
+    await page.close();
+  } finally {
+    keyed.kill("SIGTERM");
+    rmSync(kdir, { recursive: true, force: true });
+  }
+});

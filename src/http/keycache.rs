@@ -1,0 +1,83 @@
+//! A node's memory of API keys: what it read of each (for [`KEY_CACHE`]), the per-key token
+//! buckets of the rate limit, and when keys were used since the last write.
+
+use std::collections::HashMap;
+use std::sync::atomic::AtomicU64;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use crate::jobs::store::KeyRecord;
+use crate::jobs::Store;
+
+/// How long a node trusts what it read of a key: the bound on a revocation's reach.
+pub const KEY_CACHE: Duration = Duration::from_secs(2);
+/// Most cached lookups (found or not) before the cache is cleared.
+const MAX_CACHED: usize = 100_000;
+
+struct Bucket {
+    tokens: f64,
+    at: Instant,
+}
+
+/// A node's authentication state.
+#[derive(Default)]
+pub struct Auth {
+    cache: Mutex<HashMap<String, (Option<KeyRecord>, Instant)>>,
+    buckets: Mutex<HashMap<String, Bucket>>,
+    pub(crate) used: Mutex<HashMap<String, i64>>,
+    /// Failed authentications since start.
+    pub failures: AtomicU64,
+}
+
+impl Auth {
+    /// Takes what was used since the last call, for the store.
+    pub fn take_used(&self) -> Vec<(String, i64)> {
+        std::mem::take(&mut *self.used.lock().expect("used"))
+            .into_iter()
+            .collect()
+    }
+
+    /// One token of `prefix`'s bucket; `Err(seconds)` until the next when it is empty.
+    pub(crate) fn take_token(&self, prefix: &str, rate: f64, burst: u32) -> Result<(), u64> {
+        if rate.is_infinite() {
+            return Ok(());
+        }
+        let now = Instant::now();
+        let mut buckets = self.buckets.lock().expect("buckets");
+        if buckets.len() > MAX_CACHED {
+            buckets.clear();
+        }
+        let b = buckets.entry(prefix.to_string()).or_insert(Bucket {
+            tokens: f64::from(burst),
+            at: now,
+        });
+        b.tokens = (b.tokens + now.duration_since(b.at).as_secs_f64() * rate).min(f64::from(burst));
+        b.at = now;
+        if b.tokens >= 1.0 {
+            b.tokens -= 1.0;
+            Ok(())
+        } else {
+            Err(((1.0 - b.tokens) / rate).ceil().max(1.0) as u64)
+        }
+    }
+
+    /// The key of `prefix`, from the cache while it is fresh.
+    pub(crate) async fn lookup(
+        &self,
+        store: &Store,
+        prefix: &str,
+    ) -> Result<Option<KeyRecord>, crate::jobs::StoreError> {
+        if let Some((rec, at)) = self.cache.lock().expect("cache").get(prefix) {
+            if at.elapsed() < KEY_CACHE {
+                return Ok(rec.clone());
+            }
+        }
+        let rec = store.find_key(prefix).await?;
+        let mut cache = self.cache.lock().expect("cache");
+        if cache.len() > MAX_CACHED {
+            cache.clear();
+        }
+        cache.insert(prefix.to_string(), (rec.clone(), Instant::now()));
+        Ok(rec)
+    }
+}
