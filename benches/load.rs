@@ -187,6 +187,103 @@ fn spawn_node(args: &[&str]) -> (std::process::Child, Option<SocketAddr>) {
     (child, addr)
 }
 
+/// Authentication's cost: status GETs on two idle API-only nodes, one without keys and one
+/// with `auth = "keys"` (its rate limit raised out of the way, the bucket still taken), each on
+/// its own fresh database holding one job, alternated three times in the same run.
+async fn auth_cost(dir: &std::path::Path) {
+    let submit_body =
+        br#"{"inputs": {"structure": {"tower": "nrel5mw-thesis"}, "options": {"modes": 3}}}"#
+            .to_vec();
+    let json = "Content-Type: application/json\r\nPrefer: respond-async\r\n";
+    let config = dir.join("keyed.toml");
+    std::fs::write(
+        &config,
+        "auth = \"keys\"\nrate_limit_per_s = 1000000\nrate_limit_burst = 4000000000\n",
+    )
+    .unwrap();
+    let plain_db = dir.join("auth-plain.db");
+    let keyed_db = dir.join("auth-keyed.db");
+    let made = Command::new(env!("CARGO_BIN_EXE_stochtower"))
+        .args([
+            "keys",
+            "create",
+            "--database",
+            keyed_db.to_str().unwrap(),
+            "--tenant",
+            "bench",
+            "--role",
+            "submit",
+        ])
+        .output()
+        .expect("keys create");
+    let key = String::from_utf8(made.stdout).unwrap().trim().to_string();
+    let node = |db: &std::path::Path, keyed: bool| {
+        let mut args = vec![
+            "serve",
+            "--bind",
+            "127.0.0.1:0",
+            "--workers",
+            "0",
+            "--database",
+            db.to_str().unwrap(),
+        ];
+        if keyed {
+            args.extend(["--config", config.to_str().unwrap()]);
+        }
+        let (child, addr) = spawn_node(&args);
+        (child, addr.expect("address"))
+    };
+    let (mut plain, plain_addr) = node(&plain_db, false);
+    let (mut keyed, keyed_addr) = node(&keyed_db, true);
+    let bearer = format!("Authorization: Bearer {key}\r\n");
+    let mut paths = Vec::new();
+    for (addr, h) in [(plain_addr, String::new()), (keyed_addr, bearer.clone())] {
+        let mut c = Conn::open(addr).await;
+        let (_, b) = c
+            .request(
+                "POST",
+                "/processes/modal/execution",
+                &format!("{json}{h}"),
+                &submit_body,
+            )
+            .await;
+        let d: serde_json::Value = serde_json::from_slice(&b).unwrap();
+        paths.push(format!("/jobs/{}", d["jobID"].as_str().unwrap()));
+    }
+    let (mut rates, mut p50s) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    let mut errors = 0;
+    for _ in 0..3 {
+        for (k, (addr, h)) in [(plain_addr, String::new()), (keyed_addr, bearer.clone())]
+            .into_iter()
+            .enumerate()
+        {
+            let p = paths[k].clone();
+            let (rate, lat, bad) = hammer(addr, 16, 2000, move |_| {
+                ("GET".into(), p.clone(), h.clone(), Vec::new())
+            })
+            .await;
+            rates[k].push(rate);
+            p50s[k].push(percentile(&lat, 0.5));
+            errors += bad;
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (r0, r1) = (median(&mut rates[0]), median(&mut rates[1]));
+    let (l0, l1) = (median(&mut p50s[0]), median(&mut p50s[1]));
+    println!(
+        "| status GETs on an idle API node, median of 3 alternated runs: without keys / with a key | {r0:.0} /s (p50 {l0:.3} ms) / {r1:.0} /s (p50 {l1:.3} ms): {:+.1} % throughput, {:+.0} µs at p50, {errors} errors |",
+        100.0 * (r1 / r0 - 1.0),
+        1e3 * (l1 - l0)
+    );
+    for c in [&mut plain, &mut keyed] {
+        let _ = Command::new("kill").arg(c.id().to_string()).status();
+        let _ = c.wait();
+    }
+}
+
 /// Phase 5 on one database: rows of the scale-out table.
 async fn scale_out(label: &str, db: &str) -> Vec<String> {
     let mut nodes = Vec::new();
@@ -292,6 +389,13 @@ async fn scale_out_table(dir: &std::path::Path) {
 async fn main() {
     let dir = std::env::temp_dir().join(format!("stochtower-load-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    if std::env::args().any(|a| a == "auth") {
+        println!("| measurement (16 keep-alive connections, loopback) | result |");
+        println!("| --- | --- |");
+        auth_cost(&dir).await;
+        let _ = std::fs::remove_dir_all(&dir);
+        return;
+    }
     if std::env::args().any(|a| a == "scale-out") {
         scale_out_table(&dir).await;
         let _ = std::fs::remove_dir_all(&dir);
@@ -434,89 +538,9 @@ async fn main() {
             latencies[latencies.len() - 1]
         );
     }
-    // 5. Authentication's cost: status GETs on an idle node with `auth = "keys"` (its own
-    // database; the rate limit raised out of the way, the bucket still taken) against the same
-    // on this node without keys, alternated, same run.
-    let keyed_db = dir.join("keyed.db");
-    let keyed_config = dir.join("keyed.toml");
-    std::fs::write(
-        &keyed_config,
-        "auth = \"keys\"\nrate_limit_per_s = 1000000\nrate_limit_burst = 4000000000\n",
-    )
-    .unwrap();
-    let made = Command::new(env!("CARGO_BIN_EXE_stochtower"))
-        .args([
-            "keys",
-            "create",
-            "--database",
-            keyed_db.to_str().unwrap(),
-            "--tenant",
-            "bench",
-            "--role",
-            "submit",
-        ])
-        .output()
-        .expect("keys create");
-    let key = String::from_utf8(made.stdout).unwrap().trim().to_string();
-    let (mut keyed, keyed_addr) = spawn_node(&[
-        "serve",
-        "--bind",
-        "127.0.0.1:0",
-        "--database",
-        keyed_db.to_str().unwrap(),
-        "--config",
-        keyed_config.to_str().unwrap(),
-    ]);
-    let keyed_addr = keyed_addr.expect("address");
-    let bearer = format!("Authorization: Bearer {key}\r\n");
-    let mut kconn = Conn::open(keyed_addr).await;
-    let (_, b) = kconn
-        .request(
-            "POST",
-            "/processes/modal/execution",
-            &format!("{json}{bearer}"),
-            &submit_body,
-        )
-        .await;
-    let kd: serde_json::Value = serde_json::from_slice(&b).unwrap();
-    let kpath = format!("/jobs/{}", kd["jobID"].as_str().unwrap());
-    tokio::time::sleep(Duration::from_secs(3)).await;
-    let mut rows = Vec::new();
-    for round in 0..2 {
-        let plain = {
-            let path = path.clone();
-            hammer(addr, 16, 2000, move |_| {
-                ("GET".into(), path.clone(), String::new(), Vec::new())
-            })
-            .await
-        };
-        let with = {
-            let (p, h) = (kpath.clone(), bearer.clone());
-            hammer(keyed_addr, 16, 2000, move |_| {
-                ("GET".into(), p.clone(), h.clone(), Vec::new())
-            })
-            .await
-        };
-        rows.push(format!(
-            "| status GETs, idle, round {}: without keys / with a key | {:.0} /s (p50 {:.3} ms, {} errors) / {:.0} /s (p50 {:.3} ms, {} errors): {:+.1} % throughput, {:+.0} µs at p50 |",
-            round + 1,
-            plain.0,
-            percentile(&plain.1, 0.5),
-            plain.2,
-            with.0,
-            percentile(&with.1, 0.5),
-            with.2,
-            100.0 * (with.0 / plain.0 - 1.0),
-            1e3 * (percentile(&with.1, 0.5) - percentile(&plain.1, 0.5))
-        ));
-    }
-    for r in rows {
-        println!("{r}");
-    }
-    let _ = Command::new("kill").arg(keyed.id().to_string()).status();
-    let _ = keyed.wait();
     let _ = Command::new("kill").arg(child.id().to_string()).status();
     let _ = child.wait();
+    auth_cost(&dir).await;
     println!();
     scale_out_table(&dir).await;
     let _ = std::fs::remove_dir_all(&dir);

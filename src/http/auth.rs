@@ -181,16 +181,11 @@ pub async fn authenticate(
         let Some(role) = Role::parse(&record.role) else {
             return failed(&state, &request, Some(prefix), "key with an unknown role");
         };
-        state
-            .auth
-            .used
-            .lock()
-            .expect("used")
-            .insert(record.prefix.clone(), now);
+        state.auth.note_use(&record.prefix, now);
         Caller {
-            tenant: record.tenant,
+            tenant: record.tenant.clone(),
             role,
-            prefix: Some(record.prefix),
+            prefix: Some(record.prefix.clone()),
         }
     };
     let limits = config.limits(&caller.tenant);

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 use std::sync::atomic::AtomicU64;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use crate::jobs::store::KeyRecord;
@@ -22,14 +22,27 @@ struct Bucket {
 /// A node's authentication state.
 #[derive(Default)]
 pub struct Auth {
-    cache: Mutex<HashMap<String, (Option<KeyRecord>, Instant)>>,
+    cache: Mutex<HashMap<String, (Option<Arc<KeyRecord>>, Instant)>>,
     buckets: Mutex<HashMap<String, Bucket>>,
-    pub(crate) used: Mutex<HashMap<String, i64>>,
+    used: Mutex<HashMap<String, i64>>,
     /// Failed authentications since start.
     pub failures: AtomicU64,
 }
 
 impl Auth {
+    /// Notes that `prefix` was used at `now_ms` (to the second: one write of the map a second
+    /// per key).
+    pub(crate) fn note_use(&self, prefix: &str, now_ms: i64) {
+        let mut used = self.used.lock().expect("used");
+        match used.get_mut(prefix) {
+            Some(t) if now_ms - *t < 1000 => {}
+            Some(t) => *t = now_ms,
+            None => {
+                used.insert(prefix.to_string(), now_ms);
+            }
+        }
+    }
+
     /// Takes what was used since the last call, for the store.
     pub fn take_used(&self) -> Vec<(String, i64)> {
         std::mem::take(&mut *self.used.lock().expect("used"))
@@ -47,10 +60,16 @@ impl Auth {
         if buckets.len() > MAX_CACHED {
             buckets.clear();
         }
-        let b = buckets.entry(prefix.to_string()).or_insert(Bucket {
-            tokens: f64::from(burst),
-            at: now,
-        });
+        if !buckets.contains_key(prefix) {
+            buckets.insert(
+                prefix.to_string(),
+                Bucket {
+                    tokens: f64::from(burst),
+                    at: now,
+                },
+            );
+        }
+        let b = buckets.get_mut(prefix).expect("inserted");
         b.tokens = (b.tokens + now.duration_since(b.at).as_secs_f64() * rate).min(f64::from(burst));
         b.at = now;
         if b.tokens >= 1.0 {
@@ -66,13 +85,13 @@ impl Auth {
         &self,
         store: &Store,
         prefix: &str,
-    ) -> Result<Option<KeyRecord>, crate::jobs::StoreError> {
+    ) -> Result<Option<Arc<KeyRecord>>, crate::jobs::StoreError> {
         if let Some((rec, at)) = self.cache.lock().expect("cache").get(prefix) {
             if at.elapsed() < KEY_CACHE {
                 return Ok(rec.clone());
             }
         }
-        let rec = store.find_key(prefix).await?;
+        let rec = store.find_key(prefix).await?.map(Arc::new);
         let mut cache = self.cache.lock().expect("cache");
         if cache.len() > MAX_CACHED {
             cache.clear();
