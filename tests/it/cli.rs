@@ -170,3 +170,69 @@ fn a_reader_that_closes_the_pipe_early_ends_the_command_quietly() {
     assert_eq!(out.status.code(), Some(141), "stderr: {stderr}");
     assert!(stderr.is_empty(), "stderr: {stderr}");
 }
+
+/// `keys create` prints the key once (stdout: the key alone), `keys list` shows its prefix,
+/// tenant and role and never its secret, `keys revoke` by prefix marks it revoked (a second
+/// revocation exits 2), bad arguments exit 2 with the reason; `serve` on a non-loopback address
+/// without keys exits 2 naming `--allow-unauthenticated`.
+#[test]
+fn keys_are_created_listed_and_revoked_from_the_command_line() {
+    let dir = crate::common::TempDir::new("cli-keys");
+    let db = dir.database();
+    let (code, key, err) = stochtower(
+        &[
+            "keys",
+            "create",
+            "--database",
+            &db,
+            "--tenant",
+            "wind",
+            "--role",
+            "read",
+            "--name",
+            "ci",
+            "--expires",
+            "30",
+        ],
+        None,
+    );
+    assert_eq!(code, 0, "{err}");
+    let key = key.trim().to_string();
+    let prefix = stochtower::jobs::keys::prefix_of(&key)
+        .expect("a well-formed key")
+        .to_string();
+    assert!(err.contains(&prefix) && !err.contains(&key[17..]), "{err}");
+    let (code, list, _) = stochtower(&["keys", "list", "--database", &db], None);
+    assert_eq!(code, 0);
+    let row = list
+        .lines()
+        .find(|l| l.starts_with(&prefix))
+        .expect("listed");
+    let cols: Vec<&str> = row.split('\t').collect();
+    assert_eq!(&cols[1..4], &["wind", "read", "ci"]);
+    assert_ne!(cols[5], "-", "expires");
+    assert_eq!(cols[6], "-", "not revoked");
+    assert!(!list.contains(&key[17..]), "a secret in the list");
+    let (code, out, _) = stochtower(&["keys", "revoke", "--database", &db, &prefix], None);
+    assert_eq!(code, 0);
+    assert!(out.contains("revoked"));
+    let (_, list, _) = stochtower(&["keys", "list", "--database", &db], None);
+    let row = list.lines().find(|l| l.starts_with(&prefix)).unwrap();
+    assert_ne!(row.split('\t').nth(6), Some("-"), "revoked");
+    let (code, _, err) = stochtower(&["keys", "revoke", "--database", &db, &key], None);
+    assert_eq!(code, 2, "{err}");
+    for bad in [
+        vec!["--tenant", "a b", "--role", "read"],
+        vec!["--tenant", "t", "--role", "owner"],
+        vec!["--tenant", "t", "--role", "read", "--expires", "-1"],
+    ] {
+        let mut args = vec!["keys", "create", "--database", &db];
+        args.extend(bad.iter());
+        let (code, out, err) = stochtower(&args, None);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+        assert!(out.is_empty());
+    }
+    let (code, _, err) = stochtower(&["serve", "--bind", "0.0.0.0:0", "--database", &db], None);
+    assert_eq!(code, 2);
+    assert!(err.contains("--allow-unauthenticated"), "{err}");
+}
