@@ -169,7 +169,7 @@ pub async fn authenticate(
         let Some(record) = record.filter(|r| {
             keys::matches(&given, &r.hash)
                 && r.revoked_ms.is_none()
-                && r.expires_ms.is_none_or(|e| e > now)
+                && r.expires_ms.map_or(true, |e| e > now)
         }) else {
             return failed(
                 &state,

@@ -14,6 +14,9 @@ pub const KEY_CACHE: Duration = Duration::from_secs(2);
 /// Most cached lookups (found or not) before the cache is cleared.
 const MAX_CACHED: usize = 100_000;
 
+/// What a node read of a key (or that there is none) and when.
+type Cached = (Option<Arc<KeyRecord>>, Instant);
+
 struct Bucket {
     tokens: f64,
     at: Instant,
@@ -22,7 +25,7 @@ struct Bucket {
 /// A node's authentication state.
 #[derive(Default)]
 pub struct Auth {
-    cache: Mutex<HashMap<String, (Option<Arc<KeyRecord>>, Instant)>>,
+    cache: Mutex<HashMap<String, Cached>>,
     buckets: Mutex<HashMap<String, Bucket>>,
     used: Mutex<HashMap<String, i64>>,
     /// Failed authentications since start.

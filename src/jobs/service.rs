@@ -113,7 +113,7 @@ impl JobService {
             .insert_within(&id, process_id, inputs, &admission)
             .await?
         {
-            Inserted::Stored(job) => job,
+            Inserted::Stored(job) => *job,
             Inserted::QueueFull => {
                 return Err(SubmitError::QueueFull {
                     queued: self.store.queued_count().await?,

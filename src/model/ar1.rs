@@ -321,7 +321,7 @@ pub fn fit_to_response_and_resonance(
         }
     }
     let wn = oscillator.natural_frequency_rad_per_s();
-    if !(wn * time_step_s < PI) {
+    if wn * time_step_s >= PI || wn.is_nan() {
         return Err(ModelError::InvalidParameter(format!(
             "the natural frequency {wn} rad/s is above the Nyquist frequency of the step {time_step_s} s"
         )));

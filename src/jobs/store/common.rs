@@ -52,7 +52,7 @@ impl<'a> Admission<'a> {
 /// What an insert under an [`Admission`] did.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Inserted {
-    Stored(JobRecord),
+    Stored(Box<JobRecord>),
     /// The global queue is full.
     QueueFull,
     /// The tenant has `active` queued and running jobs, at its quota.

@@ -146,7 +146,7 @@ impl Store {
             )
             .await?
         {
-            Inserted::Stored(job) => Ok(job),
+            Inserted::Stored(job) => Ok(*job),
             other => Err(StoreError::Corrupt(format!(
                 "an uncapped insert refused: {other:?}"
             ))),

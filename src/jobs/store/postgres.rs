@@ -178,7 +178,7 @@ impl PgStore {
         let refusal = match row {
             Some(row) => {
                 tx.commit().await?;
-                return Ok(Inserted::Stored(job_from_row(&row)?));
+                return Ok(Inserted::Stored(Box::new(job_from_row(&row)?)));
             }
             None => {
                 sqlx::query(

@@ -131,7 +131,7 @@ impl SqliteStore {
         if done.rows_affected() == 0 {
             return self.refusal(admission).await;
         }
-        Ok(Inserted::Stored(JobRecord {
+        Ok(Inserted::Stored(Box::new(JobRecord {
             id: id.into(),
             process_id: process_id.into(),
             inputs: inputs.into(),
@@ -147,7 +147,7 @@ impl SqliteStore {
             node: None,
             result_bytes: None,
             tenant: admission.tenant.into(),
-        }))
+        })))
     }
 
     /// Which limit refused a submission (read after the refusal: for its message).
