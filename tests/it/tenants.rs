@@ -421,17 +421,19 @@ on_both_backends!(
     quotas_hold_at_their_value,
     a_revoked_key_is_refused_on_a_second_node_within_the_bound,
     the_plaintext_key_is_not_stored,
+    the_rate_limit_is_a_token_bucket_per_key,
+    a_flood_of_wrong_keys_is_refused_while_a_good_key_is_served,
 );
 
 /// A key's token bucket on one node: `rate_limit_burst` requests at once, then 429 with
 /// `Retry-After`, then served again after the refill; another key is not affected.
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn the_rate_limit_is_a_token_bucket_per_key() {
+async fn the_rate_limit_is_a_token_bucket_per_key(kind: Kind) {
     let dir = TempDir::new("rate");
+    let db = common::database(kind, &dir).await;
     let node = server(Config {
         rate_limit_per_s: 2.0,
         rate_limit_burst: 3,
-        ..keyed(&dir.database())
+        ..keyed(&db)
     })
     .await;
     let k = key(&node.service.store, "t", Role::Read).await;
@@ -462,10 +464,10 @@ async fn the_rate_limit_is_a_token_bucket_per_key() {
 
 /// 1 000 wrong keys in a burst (well-formed unknown ones, half of them malformed) are all 401
 /// and counted, while a good key is served throughout.
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_flood_of_wrong_keys_is_refused_while_a_good_key_is_served() {
+async fn a_flood_of_wrong_keys_is_refused_while_a_good_key_is_served(kind: Kind) {
     let dir = TempDir::new("flood");
-    let node = server(keyed(&dir.database())).await;
+    let db = common::database(kind, &dir).await;
+    let node = server(keyed(&db)).await;
     let good = key(&node.service.store, "t", Role::Read).await;
     let addr = node.addr;
     let mut tasks = Vec::new();
