@@ -490,6 +490,43 @@ async fn main() {
         conn.request("DELETE", &format!("/jobs/{id}"), "", &[])
             .await;
     }
+    // 3b. What a client sees while both workers drain the queue (issue 25): submissions, then
+    // status GETs, with the queue holding thousands of `modal` jobs (phase 1's and these).
+    let (_, b) = conn.request("GET", "/healthz", "", &[]).await;
+    let before: serde_json::Value = serde_json::from_slice(&b).unwrap();
+    let (drain_subs, drain_sub_lat, drain_sub_bad) = {
+        let body = submit_body.clone();
+        let headers = json.clone();
+        hammer(addr, 16, 250, move |_| {
+            ("POST".into(), "/processes/modal/execution".into(), headers.clone(), body.clone())
+        })
+        .await
+    };
+    let (drain_gets, drain_get_lat, drain_get_bad) = {
+        let path = path.clone();
+        hammer(addr, 16, 1000, move |_| ("GET".into(), path.clone(), String::new(), Vec::new())).await
+    };
+    let (drain_list, drain_list_lat, drain_list_bad) =
+        hammer(addr, 16, 100, move |_| ("GET".into(), "/jobs?limit=50".into(), String::new(), Vec::new())).await;
+    println!(
+        "| while both workers drain the queue (they run each job as it arrives; {} queued at the start): async submissions | {drain_subs:.0} /s (p50 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, {drain_sub_bad} errors) |",
+        before["queued_jobs"],
+        percentile(&drain_sub_lat, 0.5),
+        percentile(&drain_sub_lat, 0.99),
+        percentile(&drain_sub_lat, 0.999)
+    );
+    println!(
+        "| while both workers drain the queue: status GETs | {drain_gets:.0} /s (p50 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, {drain_get_bad} errors) |",
+        percentile(&drain_get_lat, 0.5),
+        percentile(&drain_get_lat, 0.99),
+        percentile(&drain_get_lat, 0.999)
+    );
+    println!(
+        "| while both workers drain the queue: job listing (`/jobs?limit=50`) | {drain_list:.0} /s (p50 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, {drain_list_bad} errors) |",
+        percentile(&drain_list_lat, 0.5),
+        percentile(&drain_list_lat, 0.99),
+        percentile(&drain_list_lat, 0.999)
+    );
     // 4. Dismissal latency, one running job at a time.
     let t_idle = Instant::now();
     while running(&mut conn).await > 0 && t_idle.elapsed() < Duration::from_secs(30) {
