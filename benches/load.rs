@@ -498,16 +498,31 @@ async fn main() {
         let body = submit_body.clone();
         let headers = json.clone();
         hammer(addr, 16, 250, move |_| {
-            ("POST".into(), "/processes/modal/execution".into(), headers.clone(), body.clone())
+            (
+                "POST".into(),
+                "/processes/modal/execution".into(),
+                headers.clone(),
+                body.clone(),
+            )
         })
         .await
     };
     let (drain_gets, drain_get_lat, drain_get_bad) = {
         let path = path.clone();
-        hammer(addr, 16, 1000, move |_| ("GET".into(), path.clone(), String::new(), Vec::new())).await
+        hammer(addr, 16, 1000, move |_| {
+            ("GET".into(), path.clone(), String::new(), Vec::new())
+        })
+        .await
     };
-    let (drain_list, drain_list_lat, drain_list_bad) =
-        hammer(addr, 16, 100, move |_| ("GET".into(), "/jobs?limit=50".into(), String::new(), Vec::new())).await;
+    let (drain_list, drain_list_lat, drain_list_bad) = hammer(addr, 16, 100, move |_| {
+        (
+            "GET".into(),
+            "/jobs?limit=50".into(),
+            String::new(),
+            Vec::new(),
+        )
+    })
+    .await;
     println!(
         "| while both workers drain the queue (they run each job as it arrives; {} queued at the start): async submissions | {drain_subs:.0} /s (p50 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, {drain_sub_bad} errors) |",
         before["queued_jobs"],
