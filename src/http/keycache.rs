@@ -103,3 +103,49 @@ impl Auth {
         Ok(rec)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bucket's arithmetic: `burst` at once, then one token per 1/rate s; the wait it names
+    /// is the whole seconds until the next token; buckets are per key.
+    #[test]
+    fn the_token_bucket_refills_at_its_rate() {
+        let auth = Auth::default();
+        for _ in 0..4 {
+            assert_eq!(auth.take_token("a", 0.5, 4), Ok(()));
+        }
+        // Empty: the next token in 2 s at 0.5/s.
+        assert_eq!(auth.take_token("a", 0.5, 4), Err(2));
+        assert_eq!(auth.take_token("b", 0.5, 4), Ok(()));
+        assert_eq!(auth.take_token("c", f64::INFINITY, 1), Ok(()));
+        assert_eq!(auth.take_token("c", f64::INFINITY, 1), Ok(()));
+        // At 20/s a token every 50 ms: after 120 ms two, not three.
+        for _ in 0..2 {
+            assert_eq!(auth.take_token("d", 20.0, 2), Ok(()));
+        }
+        assert_eq!(auth.take_token("d", 20.0, 2), Err(1));
+        std::thread::sleep(Duration::from_millis(120));
+        assert_eq!(auth.take_token("d", 20.0, 2), Ok(()));
+        assert_eq!(auth.take_token("d", 20.0, 2), Ok(()));
+        assert_eq!(auth.take_token("d", 20.0, 2), Err(1));
+    }
+
+    /// "Last used" keeps one time per key, moved at most once a second, and is emptied when
+    /// taken.
+    #[test]
+    fn last_use_is_kept_per_key_to_the_second() {
+        let auth = Auth::default();
+        auth.note_use("a", 10_000);
+        auth.note_use("a", 10_500);
+        auth.note_use("b", 10_200);
+        let mut used = auth.take_used();
+        used.sort();
+        assert_eq!(used, vec![("a".to_string(), 10_000), ("b".to_string(), 10_200)]);
+        assert!(auth.take_used().is_empty());
+        auth.note_use("a", 10_000);
+        auth.note_use("a", 11_000);
+        assert_eq!(auth.take_used(), vec![("a".to_string(), 11_000)]);
+    }
+}
