@@ -142,7 +142,10 @@ mod tests {
         auth.note_use("b", 10_200);
         let mut used = auth.take_used();
         used.sort();
-        assert_eq!(used, vec![("a".to_string(), 10_000), ("b".to_string(), 10_200)]);
+        assert_eq!(
+            used,
+            vec![("a".to_string(), 10_000), ("b".to_string(), 10_200)]
+        );
         assert!(auth.take_used().is_empty());
         auth.note_use("a", 10_000);
         auth.note_use("a", 11_000);

@@ -21,6 +21,12 @@ use crate::jobs::record::{now_ms, ClaimedJob, JobRecord, JobStatus};
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
     pool: SqlitePool,
+    /// Every write of this process takes its turn here, first come first served, before it
+    /// asks SQLite for the file's one write lock. Without it, writers on several pooled
+    /// connections meet in SQLite's busy handler, which sleeps 1, 2, 5, … up to 100 ms between
+    /// tries: a submission arriving while workers claim and complete jobs waited there (p99
+    /// 445 ms under wrk). Other processes on the same file still meet in the busy handler.
+    writer: std::sync::Arc<tokio::sync::Mutex<()>>,
 }
 
 macro_rules! job_columns {
@@ -89,7 +95,10 @@ impl SqliteStore {
             .connect_with(options)
             .await?;
         sqlx::migrate!("./migrations/sqlite").run(&pool).await?;
-        Ok(Self { pool })
+        Ok(Self {
+            pool,
+            writer: Default::default(),
+        })
     }
 
     /// Stores a new `accepted` job if it fits `admission`, in one statement (SQLite has one
@@ -101,6 +110,8 @@ impl SqliteStore {
         inputs: &str,
         admission: &Admission<'_>,
     ) -> Result<Inserted, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let cap = |v: u64| v.min(i64::MAX as u64) as i64;
         let done = sqlx::query(
@@ -172,6 +183,8 @@ impl SqliteStore {
     }
 
     pub async fn create_key(&self, key: &KeyRecord) -> Result<(), StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         sqlx::query(
             "INSERT INTO api_keys (prefix, hash, tenant, role, name, created_ms, expires_ms)
              VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -212,6 +225,8 @@ impl SqliteStore {
     }
 
     pub async fn revoke_key(&self, prefix: &str) -> Result<bool, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let done = sqlx::query(
             "UPDATE api_keys SET revoked_ms = ? WHERE prefix = ? AND revoked_ms IS NULL",
         )
@@ -223,6 +238,8 @@ impl SqliteStore {
     }
 
     pub async fn touch_keys(&self, used: &[(String, i64)]) -> Result<(), StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         for (prefix, ms) in used {
             sqlx::query(
@@ -300,6 +317,8 @@ impl SqliteStore {
         node: &str,
         lease: Duration,
     ) -> Result<Option<ClaimedJob>, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         let row = sqlx::query(
@@ -337,6 +356,8 @@ impl SqliteStore {
         progress: u8,
         message: &str,
     ) -> Result<bool, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let done = sqlx::query(
             "UPDATE jobs SET status = 'running', lease_expires_ms = ?, progress = ?, message = ?,
@@ -360,6 +381,8 @@ impl SqliteStore {
         worker: &str,
         document: &str,
     ) -> Result<bool, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         let updated = sqlx::query(
@@ -397,6 +420,8 @@ impl SqliteStore {
         message: &str,
         problem: &str,
     ) -> Result<bool, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let done = sqlx::query(
             "UPDATE jobs SET status = 'failed', message = ?, error = ?, finished_ms = ?,
@@ -415,6 +440,8 @@ impl SqliteStore {
     }
 
     pub async fn release(&self, id: &str, worker: &str, message: &str) -> Result<bool, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let done = sqlx::query(
             "UPDATE jobs SET status = 'accepted', progress = 0, message = ?, updated_ms = ?,
                  lease_owner = NULL, lease_expires_ms = NULL
@@ -430,6 +457,8 @@ impl SqliteStore {
     }
 
     pub async fn dismiss(&self, id: &str) -> Result<Option<JobRecord>, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         sqlx::query(
@@ -465,6 +494,8 @@ impl SqliteStore {
     }
 
     pub async fn requeue_on_start(&self, node: &str) -> Result<u64, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let done = sqlx::query(
             "UPDATE jobs SET status = 'accepted', progress = 0,
@@ -481,6 +512,8 @@ impl SqliteStore {
     }
 
     pub async fn requeue_expired(&self) -> Result<u64, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let now = now_ms();
         let done = sqlx::query(
             "UPDATE jobs SET status = 'accepted', progress = 0,
@@ -495,6 +528,8 @@ impl SqliteStore {
     }
 
     pub async fn purge_finished(&self, age: Duration, batch: u32) -> Result<u64, StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         let cutoff = now_ms() - age.as_millis() as i64;
         let done = sqlx::query(
             "DELETE FROM jobs WHERE id IN (
@@ -522,6 +557,8 @@ impl SqliteStore {
     /// Hands the file's free pages back to the file system (a no-op on files created before
     /// incremental auto-vacuum was set: their free pages are reused instead).
     pub async fn reclaim_space(&self) -> Result<(), StoreError> {
+        // One writer per process: see [`SqliteStore::writer`].
+        let _writer = self.writer.lock().await;
         sqlx::query("PRAGMA incremental_vacuum")
             .execute(&self.pool)
             .await?;
