@@ -213,24 +213,38 @@ pub fn fit_to_response(
             "response variance per force variance {target_m2_per_n2}"
         )));
     }
+    let (u, exact) = scan_root(1e-6, 0.999, |u| Ok(ratio(u)? - target_m2_per_n2))?;
+    Ok(ResponseFit {
+        phi: 1.0 - u,
+        target_m2_per_n2,
+        achieved_m2_per_n2: ratio(u)?,
+        exact,
+    })
+}
+
+/// The root of `f` in 1 − φ on 400 points of log(1 − φ) from `lo` to `hi`: the first bracket
+/// (nearest φ = 1) bisected to 1e-13, `(u, true)`; without a sign change, the point of the
+/// smallest |f|, `(u, false)`.
+fn scan_root(
+    lo: f64,
+    hi: f64,
+    f: impl Fn(f64) -> Result<f64, ModelError>,
+) -> Result<(f64, bool), ModelError> {
     let n = 400;
     let points: Vec<f64> = (0..n)
-        .map(|i| (1e-6f64.ln() + (0.999f64.ln() - 1e-6f64.ln()) * i as f64 / (n - 1) as f64).exp())
+        .map(|i| (lo.ln() + (hi.ln() - lo.ln()) * i as f64 / (n - 1) as f64).exp())
         .collect();
     let values = points
         .iter()
-        .map(|u| ratio(*u))
+        .map(|u| f(*u))
         .collect::<Result<Vec<_>, _>>()?;
     for k in 1..n {
-        let (r0, r1) = (
-            values[k - 1] - target_m2_per_n2,
-            values[k] - target_m2_per_n2,
-        );
+        let (r0, r1) = (values[k - 1], values[k]);
         if r0 == 0.0 || r0.signum() != r1.signum() {
             let (mut lo, mut hi, mut rlo) = (points[k - 1], points[k], r0);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                let rm = ratio(mid)? - target_m2_per_n2;
+                let rm = f(mid)?;
                 if rm.signum() == rlo.signum() {
                     lo = mid;
                     rlo = rm;
@@ -241,30 +255,15 @@ pub fn fit_to_response(
                     break;
                 }
             }
-            let u = 0.5 * (lo + hi);
-            return Ok(ResponseFit {
-                phi: 1.0 - u,
-                target_m2_per_n2,
-                achieved_m2_per_n2: ratio(u)?,
-                exact: true,
-            });
+            return Ok((0.5 * (lo + hi), true));
         }
     }
     let (k, _) = values
         .iter()
         .enumerate()
-        .min_by(|x, y| {
-            (x.1 - target_m2_per_n2)
-                .abs()
-                .total_cmp(&(y.1 - target_m2_per_n2).abs())
-        })
+        .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
         .expect("points");
-    Ok(ResponseFit {
-        phi: 1.0 - points[k],
-        target_m2_per_n2,
-        achieved_m2_per_n2: values[k],
-        exact: false,
-    })
+    Ok((points[k], false))
 }
 
 /// An AR(1) force fitted to a structure's response and to the force's spectrum at the
@@ -340,20 +339,11 @@ pub fn fit_to_response_and_resonance(
     let miss = |u: f64| -> Result<f64, ModelError> {
         Ok((at(u)?.psd_per_rad_per_s(wn) / psd_at_mode_per_rad_per_s).ln())
     };
-    let n = 400;
     if max_phi >= 1.0 {
         return Err(ModelError::InvalidParameter(format!(
             "largest phi {max_phi}"
         )));
     }
-    let (lo_u, hi_u) = ((1.0 - max_phi).max(1e-8).ln(), 0.0f64);
-    let points: Vec<f64> = (0..n)
-        .map(|i| (lo_u + (hi_u - lo_u) * i as f64 / (n - 1) as f64).exp())
-        .collect();
-    let values = points
-        .iter()
-        .map(|u| miss(*u))
-        .collect::<Result<Vec<_>, _>>()?;
     let done = |u: f64, exact: bool| -> Result<ResonantFit, ModelError> {
         let process = at(u)?;
         Ok(ResonantFit {
@@ -365,30 +355,6 @@ pub fn fit_to_response_and_resonance(
             exact,
         })
     };
-    for k in 1..n {
-        let (r0, r1) = (values[k - 1], values[k]);
-        if r0 == 0.0 || r0.signum() != r1.signum() {
-            let (mut lo, mut hi, mut rlo) = (points[k - 1], points[k], r0);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                let rm = miss(mid)?;
-                if rm.signum() == rlo.signum() {
-                    lo = mid;
-                    rlo = rm;
-                } else {
-                    hi = mid;
-                }
-                if hi - lo < 1e-13 {
-                    break;
-                }
-            }
-            return done(0.5 * (lo + hi), true);
-        }
-    }
-    let (k, _) = values
-        .iter()
-        .enumerate()
-        .min_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
-        .expect("points");
-    done(points[k], false)
+    let (u, exact) = scan_root((1.0 - max_phi).max(1e-8), 1.0, miss)?;
+    done(u, exact)
 }

@@ -315,6 +315,46 @@ async fn quotas_hold_at_their_value(kind: Kind) {
     )
     .await;
     assert_eq!(results.status, 200);
+    // At the quota and one past it: a second node on the same database whose quota is the
+    // stored bytes refuses, one whose quota is a byte more accepts.
+    let stored = wait(addr, &small, &id).await["resultBytes"]
+        .as_u64()
+        .unwrap();
+    for (quota, status) in [(stored, 429), (stored + 1, 201)] {
+        let mut t = std::collections::BTreeMap::new();
+        t.insert(
+            "small".to_string(),
+            TenantLimits {
+                quota_result_bytes: Some(quota),
+                ..Default::default()
+            },
+        );
+        let other = server(Config {
+            workers: Some(0),
+            node_name: Some(format!("node-{quota}")),
+            tenants: t,
+            ..keyed(&db2)
+        })
+        .await;
+        let r = submit(other.addr, &small).await;
+        assert_eq!(
+            r.status, status,
+            "quota {quota} with {stored} stored: {}",
+            r.body
+        );
+        if status == 201 {
+            let extra = r.json()["jobID"].as_str().unwrap().to_string();
+            call(
+                other.addr,
+                "DELETE",
+                &format!("/jobs/{extra}"),
+                Some(&small),
+                None,
+            )
+            .await;
+        }
+        other.stop().await;
+    }
     // Dismissing it frees the space: the next submission is accepted.
     call(addr, "DELETE", &format!("/jobs/{id}"), Some(&small), None).await;
     assert_eq!(submit(addr, &small).await.status, 201);
@@ -322,7 +362,7 @@ async fn quotas_hold_at_their_value(kind: Kind) {
 }
 
 /// A key revoked through one node is refused by another on the same database within the
-/// bound the README states (5 s; the cache holds a lookup 2 s).
+/// bound the README states (3 s: the cache holds a lookup 2 s).
 async fn a_revoked_key_is_refused_on_a_second_node_within_the_bound(kind: Kind) {
     let dir = TempDir::new("revoke");
     let db = common::database(kind, &dir).await;
@@ -352,8 +392,8 @@ async fn a_revoked_key_is_refused_on_a_second_node_within_the_bound(kind: Kind) 
         }
         assert_eq!(s, 200);
         assert!(
-            t0.elapsed() < Duration::from_secs(5),
-            "still served after 5 s"
+            t0.elapsed() < Duration::from_secs(3),
+            "still served after 3 s"
         );
         tokio::time::sleep(Duration::from_millis(50)).await;
     }

@@ -954,7 +954,7 @@ fn lifetime_runs_the_rotor_by_default() {
 /// coordinate with the rotor's damping, under an AR(1) fitted to the thrust on a still tower at
 /// the mode's frequency and to the mode's analytic σ. Its mean is analytic's (the same steady
 /// thrust, weight and mode), its σ analytic's one-mode σ (the fit holds it: the density's within
-/// 1e-3 of it, the density's own exact discrete-time reference to 1e-9), its sections analytic's
+/// 1e-4 of it, the density's own exact discrete-time reference to 1e-9), its sections analytic's
 /// stress per metre of top displacement.
 #[test]
 fn pde_runs_the_rotor_by_default() {
@@ -1002,7 +1002,7 @@ fn pde_runs_the_rotor_by_default() {
         (exact / a - 1.0).abs() < 1e-9,
         "{exact} against analytic's {a}"
     );
-    assert!((std / a - 1.0).abs() < 1e-3, "{std} against analytic's {a}");
+    assert!((std / a - 1.0).abs() < 1e-4, "{std} against analytic's {a}");
     let fit = &pde["settings"]["rotor"]["thrust_fit"];
     assert_eq!(fit["exact"], true);
     assert!((g(fit, "/psd_at_mode_ratio") - 1.0).abs() < 1e-9);

@@ -65,6 +65,19 @@ pub enum Inserted {
     },
 }
 
+impl Admission<'_> {
+    /// Which limit refused a submission, from the tenant's counts read after the refusal.
+    pub(crate) fn refusal(&self, active: u64, bytes: u64) -> Inserted {
+        if active >= self.active_quota {
+            Inserted::ActiveQuota { active }
+        } else if bytes >= self.result_bytes_quota {
+            Inserted::ResultBytesQuota { bytes }
+        } else {
+            Inserted::QueueFull
+        }
+    }
+}
+
 /// An API key as stored: its public prefix, the SHA-256 of the whole key (hex), never the key.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KeyRecord {

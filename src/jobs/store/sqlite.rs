@@ -173,13 +173,7 @@ impl SqliteStore {
         .await?;
         let active = row.try_get::<i64, _>("active")?.max(0) as u64;
         let bytes = row.try_get::<i64, _>("bytes")?.max(0) as u64;
-        Ok(if active >= admission.active_quota {
-            Inserted::ActiveQuota { active }
-        } else if bytes >= admission.result_bytes_quota {
-            Inserted::ResultBytesQuota { bytes }
-        } else {
-            Inserted::QueueFull
-        })
+        Ok(admission.refusal(active, bytes))
     }
 
     pub async fn create_key(&self, key: &KeyRecord) -> Result<(), StoreError> {
