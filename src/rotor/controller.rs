@@ -71,6 +71,10 @@ pub struct Controller {
     pub slip_pct: f64,
     /// Maximum generator torque, N·m (VS_MaxTq).
     pub max_torque_n_m: f64,
+    /// Maximum rate of the generator torque, N·m/s (VS_MaxRat): DISCON limits the commanded
+    /// torque's change per call to it (time domain only; the linearised loops' small signals
+    /// never reach it).
+    pub torque_max_rate_n_m_per_s: f64,
     /// Pitch above which the torque law is region 3's whatever the speed, rad (VS_Rgn3MP).
     pub region3_min_pitch_rad: f64,
 }
@@ -119,6 +123,7 @@ impl Controller {
             self.rated_power_w,
             self.slip_pct,
             self.max_torque_n_m,
+            self.torque_max_rate_n_m_per_s,
             self.region3_min_pitch_rad,
         ];
         if all.iter().any(|v| !v.is_finite()) {
@@ -132,6 +137,9 @@ impl Controller {
         }
         if self.pitch_max_rate_rad_per_s <= 0.0 {
             return bad("PC_MaxRat must be positive");
+        }
+        if self.torque_max_rate_n_m_per_s <= 0.0 {
+            return bad("VS_MaxRat must be positive");
         }
         if !(self.pitch_min_rad < self.pitch_max_rad && self.pitch_max_rad <= PI / 2.0 + 1e-9) {
             return bad("the pitch limits must satisfy PC_MinPit < PC_MaxPit ≤ 90°");

@@ -140,7 +140,7 @@ pub fn rotor() -> &'static Rotor {
 }
 
 /// The DISCON constants a [`Controller`] is built from (SI: rad, rad/s, N·m, W, s).
-pub const CONTROLLER_CONSTANTS: [&str; 16] = [
+pub const CONTROLLER_CONSTANTS: [&str; 17] = [
     "CornerFreq",
     "PC_KP",
     "PC_KI",
@@ -156,6 +156,7 @@ pub const CONTROLLER_CONSTANTS: [&str; 16] = [
     "VS_RtPwr",
     "VS_SlPc",
     "VS_MaxTq",
+    "VS_MaxRat",
     "VS_Rgn3MP",
 ];
 
@@ -188,6 +189,7 @@ pub fn controller_from(k: &std::collections::BTreeMap<String, f64>) -> Controlle
         rated_power_w: k("VS_RtPwr"),
         slip_pct: k("VS_SlPc"),
         max_torque_n_m: k("VS_MaxTq"),
+        torque_max_rate_n_m_per_s: k("VS_MaxRat"),
         region3_min_pitch_rad: k("VS_Rgn3MP"),
     }
 }

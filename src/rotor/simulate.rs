@@ -2,7 +2,8 @@
 //! and torque at the wind it sees relative to the moving hub, the rotor's speed integrated with
 //! the drivetrain's inertia, and the baseline controller (DISCON's logic) stepping with the
 //! record — the generator-speed low-pass filter, the torque law on the filtered speed, the
-//! gain-scheduled PI pitch loop with its anti-windup and the pitch-rate limit.
+//! gain-scheduled PI pitch loop with its anti-windup and the pitch-rate limit, the torque's
+//! rate limit (VS_MaxRat).
 //!
 //! The rotor is the BEM's own, tabulated once over tip-speed ratio and pitch
 //! ([`quasi_steady_table`]: C_t and C_q of the uniform inflow, the tilt's azimuth average
@@ -125,12 +126,15 @@ pub struct TurbineRecord {
     pub pitch_rad: Vec<f64>,
     /// Electrical power, W.
     pub power_w: Vec<f64>,
+    /// The generator torque commanded, N·m (high-speed shaft).
+    pub generator_torque_n_m: Vec<f64>,
     /// Steps (all, the transient's included) whose (λ, θ) left the table (its edge values
-    /// held), whose relative wind fell under [`MIN_RELATIVE_WIND_M_PER_S`], and whose pitch
-    /// command the rate limit cut.
+    /// held), whose relative wind fell under [`MIN_RELATIVE_WIND_M_PER_S`], whose pitch
+    /// command the rate limit cut, and whose torque command VS_MaxRat cut.
     pub off_table_steps: usize,
     pub calm_steps: usize,
     pub rate_limited_steps: usize,
+    pub torque_rate_limited_steps: usize,
 }
 
 /// The relative wind below which the rotor is taken as unloaded, m/s.
@@ -143,6 +147,8 @@ struct ControllerState {
     integral_rad_s_per_rad: f64,
     pitch_rad: f64,
     torque_n_m: f64,
+    /// Whether the last call's torque change was cut by VS_MaxRat.
+    torque_rate_limited: bool,
 }
 
 /// The state's rates at one stage and what the rotor did there.
@@ -202,8 +208,12 @@ impl TimeDomainTurbine<'_> {
         let alpha = (-dt * k.corner_frequency_rad_per_s).exp();
         c.filtered_speed_rad_per_s = (1.0 - alpha) * gen_speed + alpha * c.filtered_speed_rad_per_s;
         let w = c.filtered_speed_rad_per_s;
-        // The torque law at the pitch last commanded (its region 3 by pitch), as DISCON.
-        c.torque_n_m = k.generator_torque(w, c.pitch_rad).0;
+        // The torque law at the pitch last commanded (its region 3 by pitch), its change per
+        // call held to VS_MaxRat, as DISCON.
+        let torque = k.generator_torque(w, c.pitch_rad).0;
+        let torque_step = k.torque_max_rate_n_m_per_s * dt;
+        c.torque_rate_limited = (torque - c.torque_n_m).abs() > torque_step;
+        c.torque_n_m += (torque - c.torque_n_m).clamp(-torque_step, torque_step);
         let gk = k.gain_schedule(c.pitch_rad);
         let error = w - k.pitch_reference_speed_rad_per_s;
         c.integral_rad_s_per_rad = (c.integral_rad_s_per_rad + error * dt).clamp(
@@ -253,6 +263,7 @@ impl TimeDomainTurbine<'_> {
             integral_rad_s_per_rad: steady.pitch_rad.max(k.pitch_min_rad) / (gk * k.pitch_ki),
             pitch_rad: steady.pitch_rad,
             torque_n_m: steady.generator_torque_n_m,
+            torque_rate_limited: false,
         };
         let eta0 = (m.participation * steady.loads.thrust_n + m.steady_modal_force_n)
             / m.modal_stiffness_n_per_m;
@@ -266,6 +277,7 @@ impl TimeDomainTurbine<'_> {
             rotor_speed_rad_per_s: Vec::with_capacity(kept),
             pitch_rad: Vec::with_capacity(kept),
             power_w: Vec::with_capacity(kept),
+            generator_torque_n_m: Vec::with_capacity(kept),
             ..TurbineRecord::default()
         };
         let eff = self.turbine.drivetrain.generator_efficiency;
@@ -276,6 +288,7 @@ impl TimeDomainTurbine<'_> {
             if self.control(&mut c, y[2] * n_gb) {
                 out.rate_limited_steps += 1;
             }
+            out.torque_rate_limited_steps += usize::from(c.torque_rate_limited);
             let v1 = wind.get(i + 1).copied().unwrap_or(*v0);
             let f0 = force.get(i).copied().unwrap_or(0.0);
             let f1 = force.get(i + 1).copied().unwrap_or(f0);
@@ -295,6 +308,7 @@ impl TimeDomainTurbine<'_> {
                 out.rotor_speed_rad_per_s.push(y[2]);
                 out.pitch_rad.push(c.pitch_rad);
                 out.power_w.push(c.torque_n_m * y[2] * n_gb * eff);
+                out.generator_torque_n_m.push(c.torque_n_m);
             }
             let k2 = self.rates(add(y, k1, 0.5 * dt), vm, mean, &c).d;
             let k3 = self.rates(add(y, k2, 0.5 * dt), vm, mean, &c).d;

@@ -71,10 +71,12 @@ pub struct TurbineRecordSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub top_std_standard_error_m: Option<f64>,
     /// Steps (all records, transients included) where (λ, θ) left the table, the relative wind
-    /// fell under 0.1 m/s, or the pitch rate limit cut the command.
+    /// fell under 0.1 m/s, the pitch rate limit cut the command, or the generator torque's
+    /// rate limit (VS_MaxRat) cut its command.
     pub off_table_steps: usize,
     pub calm_steps: usize,
     pub rate_limited_steps: usize,
+    pub torque_rate_limited_steps: usize,
 }
 
 /// The records of `realisations` runs of `steps` steps (the first `skip` dropped) of `case`'s
@@ -234,6 +236,7 @@ pub fn summarise(records: &[TurbineRecord], top: f64, pitch_min_rad: f64) -> Tur
         off_table_steps: records.iter().map(|r| r.off_table_steps).sum(),
         calm_steps: records.iter().map(|r| r.calm_steps).sum(),
         rate_limited_steps: records.iter().map(|r| r.rate_limited_steps).sum(),
+        torque_rate_limited_steps: records.iter().map(|r| r.torque_rate_limited_steps).sum(),
     }
 }
 

@@ -793,7 +793,7 @@ fn a_user_rotor_from_aerodyn_files_is_the_built_in_rotor() {
             .as_array()
             .unwrap()
             .len(),
-        16
+        17
     );
     // VS_RtPwr (the generator's shaft power) about halved: 2.5 MW on the shaft, 2.36 MW with
     // the 94.4 % generator efficiency, at 16 m/s.
@@ -805,7 +805,7 @@ fn a_user_rotor_from_aerodyn_files_is_the_built_in_rotor() {
             .as_array()
             .unwrap()
             .len(),
-        15
+        16
     );
     let p = num(&h["operating_curve"]["generator_power_w"][3]);
     assert!((p / (2.5e6 * 0.944) - 1.0).abs() < 1e-9, "{p}");

@@ -235,3 +235,50 @@ fn the_cubic_lookup_is_exact_for_cubics_and_holds_the_edges() {
         );
     }
 }
+
+/// DISCON's generator-torque rate limit (VS_MaxRat, 15 000 N·m/s on the NREL 5-MW): a lull from
+/// 14 m/s to 10 m/s in 2 s brings the pitch under VS_Rgn3MP, where the torque law leaves region 3
+/// (rated power) for the region 2½ line at a speed still near rated: without the limit the
+/// command jumps (measured 357 kN·m/s). With it no call moves the torque by more than
+/// VS_MaxRat·Δt and some calls are cut (counted); with it lifted (1e9 N·m/s) the same lull moves
+/// the torque faster than 1.5 VS_MaxRat, so the limit is what held it. (A gust from 10.5 to
+/// 14.5 m/s moves it at 13.4 kN·m/s: the rotor's inertia slows the speed the law follows.)
+#[test]
+fn the_generator_torques_rate_is_held_to_vs_maxrat() {
+    let v = 14.0;
+    let dt = 0.05;
+    let base = nrel5mw::turbine();
+    assert_eq!(base.controller.torque_max_rate_n_m_per_s, 15_000.0);
+    let lin = LinearTurbine::at(base, v, 0.0).unwrap();
+    let table = table(v);
+    let steps = (200.0 / dt) as usize;
+    let wind: Vec<f64> = (0..steps)
+        .map(|k| {
+            let t = k as f64 * dt;
+            -4.0 * ((t - 100.0) / 2.0).clamp(0.0, 1.0)
+        })
+        .collect();
+    let fastest = |turbine: &stochtower::rotor::controller::Turbine| {
+        let sim = TimeDomainTurbine {
+            turbine,
+            table: &table,
+            mode: mode(),
+            time_step_s: dt,
+        };
+        let rec = sim.simulate(&lin.steady, &wind, 0, &|| false).unwrap();
+        let rate = rec
+            .generator_torque_n_m
+            .windows(2)
+            .map(|w| (w[1] - w[0]).abs() / dt)
+            .fold(0.0, f64::max);
+        (rate, rec.torque_rate_limited_steps)
+    };
+    let (held, cut) = fastest(base);
+    assert!(held <= 15_000.0 * (1.0 + 1e-12), "{held} N·m/s");
+    assert!(cut > 0, "no call was cut");
+    let mut free = base.clone();
+    free.controller.torque_max_rate_n_m_per_s = 1e9;
+    let (unheld, none) = fastest(&free);
+    assert!(unheld > 1.5 * 15_000.0, "{unheld} N·m/s without the limit");
+    assert_eq!(none, 0);
+}

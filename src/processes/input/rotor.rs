@@ -85,7 +85,8 @@ pub struct UserRotorInput {
     pub drivetrain: Option<DrivetrainInput>,
     /// DISCON constants by name (CornerFreq, PC_KP, PC_KI, PC_KK, PC_MinPit, PC_MaxPit,
     /// PC_MaxRat, PC_RefSpd, VS_CtInSp, VS_Rgn2Sp, VS_Rgn2K, VS_RtGnSp, VS_RtPwr, VS_SlPc,
-    /// VS_MaxTq, VS_Rgn3MP; SI: rad, rad/s on the generator, N·m, W, per cent for VS_SlPc);
+    /// VS_MaxTq, VS_MaxRat, VS_Rgn3MP; SI: rad, rad/s on the generator, N·m, N·m/s, W, per
+    /// cent for VS_SlPc);
     /// each omitted takes the NREL 5-MW's, and the results' settings name them.
     #[serde(default)]
     pub controller: Option<std::collections::BTreeMap<String, f64>>,
