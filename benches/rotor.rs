@@ -9,7 +9,9 @@
 //! - Rotor II's turbine in the loop (`monte-carlo` with `aerodynamics: rotor`): the quasi-steady
 //!   table (89 × 85 BEM solves, once per mean wind and process), one realisation of 600 s at Δt = 0.05 s
 //!   (12 000 steps: effective-wind synthesis, RK4 with the controller) on one core, target
-//!   < 50 ms; the `monte-carlo` process at 18 m/s with 8 realisations on the pool's threads.
+//!   < 50 ms, on mode 1 and on modes 1–3 coupled through the hub; the `monte-carlo` process at
+//!   18 m/s with 8 realisations on the pool's threads, without and with the default sections.
+//!   `cargo bench --bench rotor -- loop` runs these alone.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -92,7 +94,15 @@ fn main() {
                 .unwrap(),
         );
     });
-    let (realisation, mc_process) = turbine_in_the_loop();
+    let l = turbine_in_the_loop();
+    // `cargo bench --bench rotor -- loop`: the turbine in the loop's rows alone.
+    if std::env::args().any(|a| a == "loop") {
+        println!(
+            "one realisation 600 s: mode 1 {:.2} ms, modes 1–3 {:.2} ms; monte-carlo 8 × 600 s: {:.1} ms, with sections {:.1} ms",
+            l.realisation, l.superposed, l.process, l.sections
+        );
+        return;
+    }
     // The turbine on the OC3 monopile, offshore's defaults: one case at 12 m/s with H_s 6 m,
     // T_p 10 s (the turbulence kernel's table warm after the first run), beside the thesis'.
     let oc3 = json!({"load": {"waves": {"significant_wave_height_m": 6, "peak_period_s": 10},
@@ -122,11 +132,21 @@ fn main() {
         "| quasi-steady table 89 × 85 (once per mean wind and process), one core | {table:.1} | |"
     );
     println!(
-        "| turbine in the loop: one realisation, 600 s at Δt 0.05 s (synthesis + RK4 + controller), one core | {realisation:.2} | < 50 |"
+        "| turbine in the loop: one realisation, 600 s at Δt 0.05 s (synthesis + RK4 + controller), mode 1, one core | {:.2} | < 50 |",
+        l.realisation
     );
     println!(
-        "| `monte-carlo` default at 18 m/s, 8 realisations of 600 s, {} threads (table cached) | {mc_process:.1} | |",
-        rayon::current_num_threads()
+        "| the same on modes 1–3 coupled through the hub (4 RK4 steps a sample for the 5.2 Hz mode), one core | {:.2} | < 50 |",
+        l.superposed
+    );
+    println!(
+        "| `monte-carlo` default at 18 m/s, 8 realisations of 600 s, {} threads (table cached) | {:.1} | |",
+        rayon::current_num_threads(),
+        l.process
+    );
+    println!(
+        "| the same with the default sections (modes 1–3 superposed in the loop, 21 heights) | {:.1} | |",
+        l.sections
     );
     println!(
         "| `offshore` analytic default (the turbine), OC3 at 12 m/s, H_s 6 m | {offshore_rotor:.1} | |"
@@ -138,9 +158,9 @@ fn main() {
     );
 }
 
-/// One realisation of the turbine on the RNA tower's mode 1 at 18 m/s on one core, and the
+/// One realisation of the turbine on the RNA tower's mode 1 (and modes 1–3) at 18 m/s on one core, and the
 /// `monte-carlo` process with 8, median ms.
-fn turbine_in_the_loop() -> (f64, f64) {
+fn turbine_in_the_loop() -> Loop {
     use stochtower::model::spectra::{kaimal_length_scale_m, Kaimal, TurbulenceClass};
     use stochtower::montecarlo::{stream, synthesis::SpectralSeries};
     use stochtower::rotor::response::TowerMode;
@@ -169,43 +189,59 @@ fn turbine_in_the_loop() -> (f64, f64) {
         coherence_length_m: lc,
         harmonics: 4,
     };
-    let mass = 4.4e5;
-    let wn = 2.0 * std::f64::consts::PI * 0.316;
-    let sim = TimeDomainTurbine {
-        turbine,
-        table: &table,
-        mode: TowerMode {
+    // The RNA tower's modes 1–3 in frequency (0.32, 2.2 and 5.2 Hz).
+    let mode_at = |f_hz: f64, participation: f64| {
+        let mass = 4.4e5;
+        let wn = 2.0 * std::f64::consts::PI * f_hz;
+        TowerMode {
             modal_mass_kg: mass,
             modal_stiffness_n_per_m: mass * wn * wn,
             modal_damping_kg_per_s: 2.0 * 0.01 * mass * wn,
-            participation: 1.0,
+            participation,
             output: 1.0,
             steady_modal_force_n: 0.0,
-        },
-        time_step_s: 0.05,
+        }
     };
+    let modes = [
+        mode_at(0.316, 1.0),
+        mode_at(2.23, -0.4),
+        mode_at(5.19, 0.15),
+    ];
     let n = 12_000;
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
         .unwrap();
     let mut seed = 0;
-    let realisation = one.install(|| {
-        median_ms(21, || {
-            // The amplitudes once per job, the phases per realisation: both timed here.
-            let series = SpectralSeries::new(
-                |w| {
-                    wind.spectrum_per_hz(|f| kaimal.psd_per_hz(f), w / (2.0 * std::f64::consts::PI))
-                        / (2.0 * std::f64::consts::PI)
-                },
-                0.05,
-                n,
-            );
-            seed += 1;
-            let v = series.sample(&mut stream(seed, 0));
-            black_box(sim.simulate(&lin.steady, &v, 0, &|| false).unwrap());
+    let mut realisation_ms = |coupled: &[TowerMode]| {
+        let sim = TimeDomainTurbine {
+            turbine,
+            table: &table,
+            mode: modes[0],
+            coupled,
+            time_step_s: 0.05,
+        };
+        one.install(|| {
+            median_ms(21, || {
+                // The amplitudes once per job, the phases per realisation: both timed here.
+                let series = SpectralSeries::new(
+                    |w| {
+                        wind.spectrum_per_hz(
+                            |f| kaimal.psd_per_hz(f),
+                            w / (2.0 * std::f64::consts::PI),
+                        ) / (2.0 * std::f64::consts::PI)
+                    },
+                    0.05,
+                    n,
+                );
+                seed += 1;
+                let v = series.sample(&mut stream(seed, 0));
+                black_box(sim.simulate(&lin.steady, &v, 0, &|| false).unwrap());
+            })
         })
-    });
+    };
+    let realisation = realisation_ms(&[]);
+    let superposed = realisation_ms(&modes[1..]);
     let inputs = json!({"structure": {"tower": "nrel5mw-thesis", "mode": 1},
         "load": {"wind": {"v_ref_m_per_s": 18, "turbulence_class": "B"}},
         "discretisation": {"time_step_s": 0.05, "duration_s": 600, "transient_s": 60, "realisations": 8}});
@@ -213,5 +249,27 @@ fn turbine_in_the_loop() -> (f64, f64) {
     let process = median_ms(5, || {
         black_box(run_to_completion("monte-carlo", &inputs, &Silent).unwrap());
     });
-    (realisation, process)
+    let mut with_sections = inputs.clone();
+    with_sections["sections"] = json!({});
+    let sections = median_ms(5, || {
+        black_box(run_to_completion("monte-carlo", &with_sections, &Silent).unwrap());
+    });
+    Loop {
+        realisation,
+        superposed,
+        process,
+        sections,
+    }
+}
+
+/// The turbine in the loop's timings, median ms.
+struct Loop {
+    /// One realisation on mode 1, one core.
+    realisation: f64,
+    /// One realisation on modes 1–3 coupled through the hub, one core.
+    superposed: f64,
+    /// `monte-carlo`'s default without sections, 8 realisations.
+    process: f64,
+    /// The same with the default sections (modes 1–3 superposed, 21 heights).
+    sections: f64,
 }

@@ -220,7 +220,7 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
     let mut checks = Checks::new();
     let d = &raw.discretisation;
     let basis = raw.basis(&SIMULATED_LOADS, &mut checks);
-    let mut choice = raw.rotor(RotorSupport::SolvedModeSections, &mut checks);
+    let mut choice = raw.rotor(RotorSupport::Yes, &mut checks);
     let (dt, load) = (basis.time_step_s, basis.load.clone());
     let duration = d.duration_s.unwrap_or(1800.0);
     let transient = d.transient_s.unwrap_or(60.0);
@@ -233,24 +233,18 @@ pub fn problem(raw: &MonteCarloInputs) -> Result<MonteCarloProblem, ProcessError
         true => raw.plan().single_mode_superposed(),
         false => raw.plan(),
     };
-    let mut plan = resolve_plan(&plan, basis.structure.as_ref(), &mut checks);
+    let plan = resolve_plan(&plan, basis.structure.as_ref(), &mut checks);
     if choice.rotor && integration == Integration::MdofNewmark {
         if raw.aerodynamics == Some(AerodynamicsInput::Rotor) {
             checks.error(
                 "/inputs/discretisation/integration",
-                "the turbine runs in the loop on its solved RNA mode: `modal-zoh`",
+                "the turbine runs in the loop on the RNA tower's modes: `modal-zoh`",
             );
         } else {
             choice = AerodynamicsChoice {
                 rotor: false,
-                default_declined: Some("the default aerodynamics is the rotor, which runs on the solved RNA mode (`modal-zoh`), not the full tower's Newmark integration: this is the thesis' model, as `aerodynamics: thesis` gives it".into()),
+                default_declined: Some("the default aerodynamics is the rotor, which runs on the RNA tower's modes (`modal-zoh`), not the full tower's Newmark integration: this is the thesis' model, as `aerodynamics: thesis` gives it".into()),
             };
-        }
-    }
-    if choice.rotor {
-        // The turbine in the loop runs on the solved mode: its sections are that mode's.
-        if let Some(plan) = plan.as_mut() {
-            plan.modes = vec![raw.structure.mode.unwrap_or(1) as usize];
         }
     }
     let structure = basis.structure.as_ref();

@@ -1,4 +1,4 @@
-//! The turbine on one tower mode in the time domain, nonlinear: the rotor's quasi-steady thrust
+//! The turbine on the tower's modes in the time domain, nonlinear: the rotor's quasi-steady thrust
 //! and torque at the wind it sees relative to the moving hub, the rotor's speed integrated with
 //! the drivetrain's inertia, and the baseline controller (DISCON's logic) stepping with the
 //! record — the generator-speed low-pass filter, the torque law on the filtered speed, the
@@ -8,16 +8,22 @@
 //! The rotor is the BEM's own, tabulated once over tip-speed ratio and pitch
 //! ([`quasi_steady_table`]: C_t and C_q of the uniform inflow, the tilt's azimuth average
 //! included; cubic in λ and θ, [`PerformanceTable::coefficients_cubic`]), so a step costs table
-//! lookups instead of BEM solves. With the mode's modal mass
-//! M̃, stiffness K̃, damping C̃, the hub's participation φ and the relative wind u = V + v − φη̇:
+//! lookups instead of BEM solves. With each mode's modal mass M̃ⱼ, stiffness K̃ⱼ, damping C̃ⱼ,
+//! the hub's participation φⱼ and the relative wind u = V + v − Σⱼ φⱼη̇ⱼ (the modes coupled
+//! through the hub's velocity):
 //!
-//! M̃ η̈ + C̃ η̇ + K̃ η = φ T(u, Ω, θ) + F_g + F(t),   J Ω̇ = Q(u, Ω, θ) − N T_g / η_gb,
+//! M̃ⱼ η̈ⱼ + C̃ⱼ η̇ⱼ + K̃ⱼ ηⱼ = φⱼ T(u, Ω, θ) + F_g,ⱼ (+ F(t) on the solved mode),
+//! J Ω̇ = Q(u, Ω, θ) − N T_g / η_gb,
 //!
-//! integrated by classical Runge–Kutta over each step with the controller's torque and pitch
-//! held (the controller runs once a step, as DISCON does once a call), v (and F(t), another
+//! integrated by classical Runge–Kutta with the controller's torque and pitch held over each
+//! step (the controller runs once a step, as DISCON does once a call), v (and F(t), another
 //! modal force such as the waves', [`TimeDomainTurbine::simulate_forced`]) linear between its
-//! samples. Linearised, this is exactly [`super::linear`]'s model with the filter and the PI
-//! loop in continuous time; the tests check the two against each other at small amplitude.
+//! samples. A step is cut into [`TimeDomainTurbine::substeps`] equal Runge–Kutta steps so
+//! that ωh ≤ [`MAX_OMEGA_H`] for the stiffest mode (the RNA tower's third, 5.2 Hz, at Δt
+//! 0.05 s: 4; the first mode alone: 1), where classical RK4's numerical damping is 2·10⁻⁴ of critical
+//! and its period error 5·10⁻⁴. Linearised, this is exactly [`super::linear`]'s model with the
+//! filter and the PI loop in continuous time; the tests check the two against each other at
+//! small amplitude.
 
 use super::bem::{OperatingPoint, AIR_DENSITY_KG_PER_M3};
 use super::controller::{SteadyState, Turbine};
@@ -103,14 +109,29 @@ pub fn quasi_steady_table(
     })
 }
 
-/// The turbine's nonlinear time-domain model on one tower mode.
+/// The turbine's nonlinear time-domain model on the tower's modes.
 #[derive(Debug, Clone)]
 pub struct TimeDomainTurbine<'a> {
     pub turbine: &'a Turbine,
     /// The rotor's quasi-steady C_t and C_q ([`quasi_steady_table`], at the record's mean wind).
     pub table: &'a PerformanceTable,
+    /// The solved mode (the record's η; an external force acts on it).
     pub mode: TowerMode,
+    /// Further modes, coupled to it and to the rotor through the hub's velocity (empty: the
+    /// solved mode alone).
+    pub coupled: &'a [TowerMode],
     pub time_step_s: f64,
+}
+
+/// The largest ωh of a Runge–Kutta step for the stiffest mode (see the module's note).
+pub const MAX_OMEGA_H: f64 = 0.5;
+
+/// One further mode's record: its coordinate, rate and acceleration.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ModalSeries {
+    pub eta: Vec<f64>,
+    pub eta_dot: Vec<f64>,
+    pub eta_ddot: Vec<f64>,
 }
 
 /// One simulated record, the samples after the transient.
@@ -128,6 +149,8 @@ pub struct TurbineRecord {
     pub power_w: Vec<f64>,
     /// The generator torque commanded, N·m (high-speed shaft).
     pub generator_torque_n_m: Vec<f64>,
+    /// The coupled modes' records, in [`TimeDomainTurbine::coupled`]'s order.
+    pub coupled: Vec<ModalSeries>,
     /// Steps (all, the transient's included) whose (λ, θ) left the table (its edge values
     /// held), whose relative wind fell under [`MIN_RELATIVE_WIND_M_PER_S`], whose pitch
     /// command the rate limit cut, and whose torque command VS_MaxRat cut.
@@ -151,9 +174,8 @@ struct ControllerState {
     torque_rate_limited: bool,
 }
 
-/// The state's rates at one stage and what the rotor did there.
-struct Rates {
-    d: [f64; 3],
+/// What the rotor did at one stage.
+struct Stage {
     thrust: f64,
     on_table: bool,
     calm: bool,
@@ -177,26 +199,60 @@ impl TimeDomainTurbine<'_> {
         (q * t, q * arm * c, self.table.covers(lambda, pitch))
     }
 
-    /// The derivatives of (η, η̇, Ω) at wind fluctuation `v` and external modal force `f`, the
-    /// controls held.
-    fn rates(&self, state: [f64; 3], (v, f): (f64, f64), mean: f64, c: &ControllerState) -> Rates {
+    /// The derivatives `d` of the state (η, η̇, Ω of the solved mode and the rotor, then η, η̇
+    /// of each coupled mode) at wind fluctuation `v` and external modal force `f`, the controls
+    /// held.
+    fn rates(
+        &self,
+        y: &[f64],
+        (v, f): (f64, f64),
+        mean: f64,
+        c: &ControllerState,
+        d: &mut [f64],
+    ) -> Stage {
         let m = &self.mode;
-        let d = &self.turbine.drivetrain;
-        let [eta, eta_dot, omega] = state;
-        let u = mean + v - m.participation * eta_dot;
-        let (thrust, torque, on_table) = self.aero(u, omega, c.pitch_rad);
-        let eta_ddot = (m.participation * thrust + m.steady_modal_force_n + f
-            - m.modal_damping_kg_per_s * eta_dot
-            - m.modal_stiffness_n_per_m * eta)
+        let drive = &self.turbine.drivetrain;
+        let hub = self
+            .coupled
+            .iter()
+            .enumerate()
+            .fold(m.participation * y[1], |h, (j, mj)| {
+                h + mj.participation * y[4 + 2 * j]
+            });
+        let u = mean + v - hub;
+        let (thrust, torque, on_table) = self.aero(u, y[2], c.pitch_rad);
+        d[0] = y[1];
+        d[1] = (m.participation * thrust + m.steady_modal_force_n + f
+            - m.modal_damping_kg_per_s * y[1]
+            - m.modal_stiffness_n_per_m * y[0])
             / m.modal_mass_kg;
-        let inertia = d.rotor_inertia_kg_m2 + d.gearbox_ratio.powi(2) * d.generator_inertia_kg_m2;
-        let shaft = c.torque_n_m * d.gearbox_ratio / d.gearbox_efficiency;
-        Rates {
-            d: [eta_dot, eta_ddot, (torque - shaft) / inertia],
+        let inertia =
+            drive.rotor_inertia_kg_m2 + drive.gearbox_ratio.powi(2) * drive.generator_inertia_kg_m2;
+        let shaft = c.torque_n_m * drive.gearbox_ratio / drive.gearbox_efficiency;
+        d[2] = (torque - shaft) / inertia;
+        for (j, mj) in self.coupled.iter().enumerate() {
+            let (eta, eta_dot) = (y[3 + 2 * j], y[4 + 2 * j]);
+            d[3 + 2 * j] = eta_dot;
+            d[4 + 2 * j] = (mj.participation * thrust + mj.steady_modal_force_n
+                - mj.modal_damping_kg_per_s * eta_dot
+                - mj.modal_stiffness_n_per_m * eta)
+                / mj.modal_mass_kg;
+        }
+        Stage {
             thrust,
             on_table,
             calm: u < MIN_RELATIVE_WIND_M_PER_S,
         }
+    }
+
+    /// How many Runge–Kutta steps a record's step is cut into: ωh ≤ [`MAX_OMEGA_H`] for the
+    /// stiffest mode.
+    pub fn substeps(&self) -> usize {
+        let stiffest = std::iter::once(&self.mode)
+            .chain(self.coupled)
+            .map(TowerMode::natural_frequency_rad_per_s)
+            .fold(0.0, f64::max);
+        ((stiffest * self.time_step_s / MAX_OMEGA_H).ceil() as usize).max(1)
     }
 
     /// One controller call at generator speed `gen_speed`: the filter, the torque law on the
@@ -265,22 +321,46 @@ impl TimeDomainTurbine<'_> {
             torque_n_m: steady.generator_torque_n_m,
             torque_rate_limited: false,
         };
-        let eta0 = (m.participation * steady.loads.thrust_n + m.steady_modal_force_n)
-            / m.modal_stiffness_n_per_m;
-        let mut y = [eta0, 0.0, steady.rotor_speed_rad_per_s];
+        let at_rest = |m: &TowerMode| {
+            (m.participation * steady.loads.thrust_n + m.steady_modal_force_n)
+                / m.modal_stiffness_n_per_m
+        };
+        let mut y = vec![at_rest(m), 0.0, steady.rotor_speed_rad_per_s];
+        for mj in self.coupled {
+            y.extend([at_rest(mj), 0.0]);
+        }
+        let n = y.len();
         let kept = wind.len().saturating_sub(skip);
+        let series = || Vec::with_capacity(kept);
         let mut out = TurbineRecord {
-            eta: Vec::with_capacity(kept),
-            eta_dot: Vec::with_capacity(kept),
-            eta_ddot: Vec::with_capacity(kept),
-            thrust_n: Vec::with_capacity(kept),
-            rotor_speed_rad_per_s: Vec::with_capacity(kept),
-            pitch_rad: Vec::with_capacity(kept),
-            power_w: Vec::with_capacity(kept),
-            generator_torque_n_m: Vec::with_capacity(kept),
+            eta: series(),
+            eta_dot: series(),
+            eta_ddot: series(),
+            thrust_n: series(),
+            rotor_speed_rad_per_s: series(),
+            pitch_rad: series(),
+            power_w: series(),
+            generator_torque_n_m: series(),
+            coupled: (0..self.coupled.len())
+                .map(|_| ModalSeries {
+                    eta: series(),
+                    eta_dot: series(),
+                    eta_ddot: series(),
+                })
+                .collect(),
             ..TurbineRecord::default()
         };
         let eff = self.turbine.drivetrain.generator_efficiency;
+        let substeps = self.substeps();
+        let h = dt / substeps as f64;
+        let (mut k1, mut k2, mut k3, mut k4) =
+            (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut stage = vec![0.0; n];
+        let add = |stage: &mut [f64], y: &[f64], d: &[f64], h: f64| {
+            for ((s, y), d) in stage.iter_mut().zip(y).zip(d) {
+                *s = y + h * d;
+            }
+        };
         for (i, v0) in wind.iter().enumerate() {
             if i % CHECK_EVERY == 0 && cancelled() {
                 return Err(Cancelled);
@@ -292,29 +372,41 @@ impl TimeDomainTurbine<'_> {
             let v1 = wind.get(i + 1).copied().unwrap_or(*v0);
             let f0 = force.get(i).copied().unwrap_or(0.0);
             let f1 = force.get(i + 1).copied().unwrap_or(f0);
-            let (v0, vm, v1) = ((*v0, f0), (0.5 * (v0 + v1), 0.5 * (f0 + f1)), (v1, f1));
-            let add = |y: [f64; 3], d: [f64; 3], h: f64| {
-                [y[0] + h * d[0], y[1] + h * d[1], y[2] + h * d[2]]
-            };
-            let first = self.rates(y, v0, mean, &c);
-            let (k1, thrust) = (first.d, first.thrust);
-            out.off_table_steps += usize::from(!first.on_table);
-            out.calm_steps += usize::from(first.calm);
-            if i >= skip {
-                out.eta.push(y[0]);
-                out.eta_dot.push(y[1]);
-                out.eta_ddot.push(k1[1]);
-                out.thrust_n.push(thrust);
-                out.rotor_speed_rad_per_s.push(y[2]);
-                out.pitch_rad.push(c.pitch_rad);
-                out.power_w.push(c.torque_n_m * y[2] * n_gb * eff);
-                out.generator_torque_n_m.push(c.torque_n_m);
-            }
-            let k2 = self.rates(add(y, k1, 0.5 * dt), vm, mean, &c).d;
-            let k3 = self.rates(add(y, k2, 0.5 * dt), vm, mean, &c).d;
-            let k4 = self.rates(add(y, k3, dt), v1, mean, &c).d;
-            for j in 0..3 {
-                y[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            // The wind and the force at a fraction `a` of the step, linear between samples.
+            let at = |a: f64| ((1.0 - a) * v0 + a * v1, (1.0 - a) * f0 + a * f1);
+            for sub in 0..substeps {
+                let a0 = sub as f64 / substeps as f64;
+                let am = (sub as f64 + 0.5) / substeps as f64;
+                let a1 = (sub + 1) as f64 / substeps as f64;
+                let first = self.rates(&y, at(a0), mean, &c, &mut k1);
+                if sub == 0 {
+                    out.off_table_steps += usize::from(!first.on_table);
+                    out.calm_steps += usize::from(first.calm);
+                    if i >= skip {
+                        out.eta.push(y[0]);
+                        out.eta_dot.push(y[1]);
+                        out.eta_ddot.push(k1[1]);
+                        out.thrust_n.push(first.thrust);
+                        out.rotor_speed_rad_per_s.push(y[2]);
+                        out.pitch_rad.push(c.pitch_rad);
+                        out.power_w.push(c.torque_n_m * y[2] * n_gb * eff);
+                        out.generator_torque_n_m.push(c.torque_n_m);
+                        for (j, r) in out.coupled.iter_mut().enumerate() {
+                            r.eta.push(y[3 + 2 * j]);
+                            r.eta_dot.push(y[4 + 2 * j]);
+                            r.eta_ddot.push(k1[4 + 2 * j]);
+                        }
+                    }
+                }
+                add(&mut stage, &y, &k1, 0.5 * h);
+                self.rates(&stage, at(am), mean, &c, &mut k2);
+                add(&mut stage, &y, &k2, 0.5 * h);
+                self.rates(&stage, at(am), mean, &c, &mut k3);
+                add(&mut stage, &y, &k3, h);
+                self.rates(&stage, at(a1), mean, &c, &mut k4);
+                for (j, y) in y.iter_mut().enumerate() {
+                    *y += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+                }
             }
         }
         Ok(out)

@@ -528,7 +528,7 @@ impl LifetimeProblem {
                 body: t.body,
                 blade_harmonics: t.blade_harmonics,
                 cases: match self.method {
-                    LifetimeMethod::MonteCarlo => "each case as monte-carlo's: the turbine nonlinear in the loop on the solved RNA mode (quasi-steady BEM table at the relative wind, DISCON's logic once a step), the disk-averaged and rotationally sampled Kaimal wind synthesised per realisation; the records' rainflow fatigue",
+                    LifetimeMethod::MonteCarlo => "each case as monte-carlo's: the turbine nonlinear in the loop on the RNA tower's modes coupled through the hub (quasi-steady BEM table at the relative wind, DISCON's logic once a step), the disk-averaged and rotationally sampled Kaimal wind synthesised per realisation; the records' rainflow fatigue",
                     _ => "each case as analytic's: the RNA mode under the rotor linearised with its baseline controller at the case's steady state, the disk-averaged and rotationally sampled Kaimal wind; the mean moment by statics of the static response, the fluctuation the solved mode's",
                 },
             }),

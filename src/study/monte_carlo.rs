@@ -71,8 +71,9 @@ pub struct MonteCarloProblem {
     /// Sections of the superposed modes (a tower, `modal-zoh`).
     pub sections: Option<SectionPlan>,
     /// The turbine in the loop instead of the thesis' thrust model (`aerodynamics: rotor`): the
-    /// solved RNA mode, the rotor's quasi-steady loads at the relative wind, its speed and pitch
-    /// integrated with the controller.
+    /// solved RNA mode and the sections' other modes coupled through the hub, the rotor's
+    /// quasi-steady loads at the relative wind, its speed and pitch integrated with the
+    /// controller.
     pub rotor: Option<super::turbine::TurbineOnTower>,
     /// Why the thesis' model ran where the rotor was the default (a warning of the outcome).
     pub aerodynamics_note: Option<String>,
@@ -242,8 +243,13 @@ impl MonteCarloProblem {
     /// and the steps.
     pub fn needs(&self) -> Needs {
         let kept = ((self.steps - self.skip) * self.realisations) as u128;
-        // The rotor's records add η, η̇, η̈, thrust, speed, pitch and power.
-        let rotor = if self.rotor.is_some() { 7 } else { 0 };
+        // The rotor's records add η, η̇, η̈, thrust, speed, pitch, power and torque, and η, η̇,
+        // η̈ of each mode simulated beside the solved one (at most the plan's modes).
+        let rotor = match (&self.rotor, &self.sections) {
+            (None, _) => 0,
+            (Some(_), None) => 8,
+            (Some(_), Some(p)) => 8 + 3 * p.modes.len() as u128,
+        };
         let per_step =
             3 + rotor + self.sections.as_ref().map_or(0, |p| 3 * p.modes.len() + 4) as u128;
         Needs {
@@ -460,15 +466,18 @@ impl MonteCarloProblem {
         Ok((outcome, sections))
     }
 
-    /// The turbine in the loop on the solved RNA mode: the linearised case for its steady state
-    /// and the analytic reference, the records, their estimators and sections.
+    /// The turbine in the loop on the solved RNA mode (and the sections' others, coupled): the
+    /// linearised case for its steady state and the analytic reference, the records, their
+    /// estimators and sections.
     fn solve_rotor(
         &self,
         r: &super::turbine::TurbineOnTower,
         system: &ModalSystem,
         observer: &dyn Observer,
     ) -> Result<(MonteCarloOutcome, Option<SectionsOutcome>), StudyError> {
-        use super::turbine_records::{record_sections, rotor_table, simulate_case, summarise};
+        use super::turbine_records::{
+            coupled_modes, record_sections, rotor_table, simulate_case, summarise,
+        };
         let wind = self
             .load
             .wind()
@@ -482,7 +491,7 @@ impl MonteCarloProblem {
         if self.integration != Integration::ModalZoh {
             return Err(StudyError::invalid(
                 Part::Structure,
-                "the turbine runs on its solved mode: modal-zoh",
+                "the turbine runs on the RNA tower's modes: modal-zoh",
             ));
         }
         observer.report(0.01, "the turbine's steady state and quasi-steady table");
@@ -491,17 +500,23 @@ impl MonteCarloProblem {
         let table = rotor_table(&r.turbine, wind.v_ref_m_per_s)?;
         let dt = self.time_step_s;
         let mut warnings = system.warnings.clone();
-        let f = tower.solved().frequency_hz;
-        if f * dt > 0.25 {
-            warnings.push(format!(
-                "the mode ({f:.2} Hz) is sampled {:.1} times per period at Δt = {dt} s: rainflow and block maxima miss part of its peaks; use time_step_s ≤ {:.3} s",
-                1.0 / (f * dt),
-                0.25 / f
-            ));
+        let coupled = coupled_modes(&tower, self.sections.as_ref());
+        for i in std::iter::once(tower.mode).chain(coupled.iter().copied()) {
+            let f = tower.modes.modes[i].frequency_hz;
+            if f * dt > 0.25 {
+                warnings.push(format!(
+                    "mode {} ({f:.2} Hz) is sampled {:.1} times per period at Δt = {dt} s: rainflow and block maxima miss part of its peaks; use time_step_s ≤ {:.3} s",
+                    i + 1,
+                    1.0 / (f * dt),
+                    0.25 / f
+                ));
+            }
         }
-        let records = simulate_case(
+        let (records, substeps) = simulate_case(
             &case,
             r,
+            &tower,
+            &coupled,
             &table,
             dt,
             self.steps,
@@ -512,7 +527,12 @@ impl MonteCarloProblem {
         )?;
         observer.report(0.92, "estimating");
         let top = tower.solved().top();
-        let summary = summarise(&records, top, r.turbine.controller.pitch_min_rad);
+        let mut summary = summarise(&records, top, r.turbine.controller.pitch_min_rad);
+        summary.simulated_modes = std::iter::once(tower.mode)
+            .chain(coupled.iter().copied())
+            .map(|i| i + 1)
+            .collect();
+        summary.integration_substeps = substeps;
         let total_steps = (self.steps * self.realisations) as f64;
         if summary.off_table_steps > 0 {
             warnings.push(format!(
@@ -528,7 +548,15 @@ impl MonteCarloProblem {
         }
         let sections = self.sections.as_ref().map(|plan| {
             observer.report(0.95, "sections");
-            record_sections(&tower, &case, plan, &records, dt, self.estimators.segment)
+            record_sections(
+                &tower,
+                &case,
+                plan,
+                &coupled,
+                &records,
+                dt,
+                self.estimators.segment,
+            )
         });
         if let Some(o) = &sections {
             warnings.extend(o.warnings.iter().cloned());
@@ -570,7 +598,7 @@ impl MonteCarloProblem {
         let point_mass_hz =
             system.oscillator.natural_frequency_rad_per_s() / (2.0 * std::f64::consts::PI);
         let mut rotor = super::analytic::rotor_settings(r, &case, &tower, point_mass_hz);
-        rotor.controller = "baseline (DISCON) in the loop, nonlinear: the generator-speed filter, the torque law's five regions on the filtered speed, gain-scheduled PI pitch with anti-windup, pitch limits and rate limit, once a step; the rotor's quasi-steady C_t and C_q (its BEM tabulated over tip-speed ratio and pitch) at the relative wind V + v − φẋ; RK4 over each step";
+        rotor.controller = "baseline (DISCON) in the loop, nonlinear: the generator-speed filter, the torque law's five regions on the filtered speed, gain-scheduled PI pitch with anti-windup, pitch limits and rate limit, the torque's rate limit, once a step; the rotor's quasi-steady C_t and C_q (its BEM tabulated over tip-speed ratio and pitch) at the relative wind V + v − Σ φⱼη̇ⱼ of the simulated modes (turbine.simulated_modes, coupled through the hub); RK4, each step cut into turbine.integration_substeps so that ωh ≤ 0.5 for the stiffest mode";
         let mut outcome = self.estimate(
             &runs,
             analytic,

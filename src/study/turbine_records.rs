@@ -1,7 +1,8 @@
 //! The turbine on the tower in the time domain (`monte-carlo` with `aerodynamics: rotor`, issue
 //! 23): the rotor-effective wind synthesised from its spectrum (disk-averaged, rotationally
-//! sampled), the nonlinear turbine of [`crate::rotor::simulate`] on the solved RNA mode, the
-//! realisations in parallel on their own random streams; the sections of the records.
+//! sampled), the nonlinear turbine of [`crate::rotor::simulate`] on the solved RNA mode and
+//! the sections' other modes, coupled through the hub, the realisations in parallel on their
+//! own random streams; the sections of the records.
 
 use std::sync::Arc;
 
@@ -14,15 +15,16 @@ use utoipa::ToSchema;
 use super::error::{Part, StudyError};
 use super::sections::monte_carlo::{sections_of_records, ModalRecord, RecordSection};
 use super::sections::{SectionPlan, SectionsOutcome};
-use super::turbine::{TowerWithRna, TurbineCase, TurbineOnTower};
+use super::turbine::{tower_mode, TowerWithRna, TurbineCase, TurbineOnTower};
 use crate::model::sections::Section;
 use crate::montecarlo::estimators;
 use crate::montecarlo::stream;
 use crate::montecarlo::synthesis::SpectralSeries;
 use crate::observe::{Observer, Shares};
-use crate::rotor::response::hub_transfer_squared;
+use crate::rotor::response::{hub_transfer_squared, TowerMode};
 use crate::rotor::simulate::{
-    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, TimeDomainTurbine, TurbineRecord,
+    quasi_steady_table, table_pitches_rad, table_tip_speed_ratios, ModalSeries, TimeDomainTurbine,
+    TurbineRecord,
 };
 use crate::rotor::table::PerformanceTable;
 use crate::rotor::Turbine;
@@ -77,14 +79,34 @@ pub struct TurbineRecordSummary {
     pub calm_steps: usize,
     pub rate_limited_steps: usize,
     pub torque_rate_limited_steps: usize,
+    /// The modes simulated (1-based): the solved one, then the sections' others, coupled
+    /// through the hub's velocity in the relative wind.
+    pub simulated_modes: Vec<usize>,
+    /// Runge–Kutta steps per record step (ωh ≤ 0.5 for the stiffest simulated mode).
+    pub integration_substeps: usize,
+}
+
+/// The indices (in `tower.modes.modes`) of the modes simulated beside the solved one: the
+/// plan's other modes, in its order (none without a plan).
+pub fn coupled_modes(tower: &TowerWithRna, plan: Option<&SectionPlan>) -> Vec<usize> {
+    plan.map_or_else(Vec::new, |p| {
+        p.modes
+            .iter()
+            .map(|m| m - 1)
+            .filter(|&i| i != tower.mode && i < tower.modes.modes.len())
+            .collect()
+    })
 }
 
 /// The records of `realisations` runs of `steps` steps (the first `skip` dropped) of `case`'s
-/// turbine on its solved mode, realisation r on random stream (seed, r).
+/// turbine on its solved mode and the tower's modes `coupled` ([`coupled_modes`]), realisation
+/// r on random stream (seed, r).
 #[allow(clippy::too_many_arguments)]
 pub fn simulate_case(
     case: &TurbineCase,
     turbine: &TurbineOnTower,
+    tower: &TowerWithRna,
+    coupled: &[usize],
     table: &PerformanceTable,
     time_step_s: f64,
     steps: usize,
@@ -92,7 +114,7 @@ pub fn simulate_case(
     seed: u64,
     realisations: usize,
     observer: &dyn Observer,
-) -> Result<Vec<TurbineRecord>, StudyError> {
+) -> Result<(Vec<TurbineRecord>, usize), StudyError> {
     let kaimal = case.kaimal;
     let wind = case.wind;
     let series = SpectralSeries::new(
@@ -103,10 +125,15 @@ pub fn simulate_case(
         time_step_s,
         steps,
     );
+    let coupled: Vec<TowerMode> = coupled
+        .iter()
+        .map(|&i| tower_mode(&tower.modes.modes[i]))
+        .collect();
     let sim = TimeDomainTurbine {
         turbine: &turbine.turbine,
         table,
         mode: case.mode,
+        coupled: &coupled,
         time_step_s,
     };
     let shares = Shares::new(observer, 0.9, realisations);
@@ -125,7 +152,7 @@ pub fn simulate_case(
     if observer.is_cancelled() || runs.iter().any(Option::is_none) {
         return Err(StudyError::Cancelled);
     }
-    Ok(runs.into_iter().flatten().collect())
+    Ok((runs.into_iter().flatten().collect(), sim.substeps()))
 }
 
 /// The linearised turbine's top σ of displacement and velocity on the frequencies the records
@@ -237,54 +264,84 @@ pub fn summarise(records: &[TurbineRecord], top: f64, pitch_min_rad: f64) -> Tur
         calm_steps: records.iter().map(|r| r.calm_steps).sum(),
         rate_limited_steps: records.iter().map(|r| r.rate_limited_steps).sum(),
         torque_rate_limited_steps: records.iter().map(|r| r.torque_rate_limited_steps).sum(),
+        simulated_modes: Vec::new(),
+        integration_substeps: 1,
     }
 }
 
-/// The sections of the records on the RNA tower: σ(z, t) = σ_static(z) + c(z)(η(t) − η̄), the
-/// static stress of the full static response (thrust at the hub, overhung weight, P-Δ), the
-/// fluctuation the solved mode's moment times its coordinate about its static value η̄;
+/// The sections of the records on the RNA tower: σ(z, t) = σ_static(z) + Σⱼ cⱼ(z)(ηⱼ(t) − η̄ⱼ),
+/// the static stress of the full static response (thrust at the hub, overhung weight, P-Δ),
+/// the fluctuation each of the plan's modes' moment times its coordinate about its static value
+/// η̄ⱼ = (φⱼ T̄ + F_g,ⱼ)/K̃ⱼ (the records' modes are the solved one, then `coupled`, as
+/// [`simulate_case`] ran them; the solved mode weighs nothing where the plan leaves it out);
 /// rainflow, block maxima and the rest as the thesis' Monte Carlo sections.
+#[allow(clippy::too_many_arguments)]
 pub fn record_sections(
     tower: &TowerWithRna,
     case: &TurbineCase,
     plan: &SectionPlan,
+    coupled: &[usize],
     records: &[TurbineRecord],
     time_step_s: f64,
     psd_segment: usize,
 ) -> SectionsOutcome {
-    let m = tower.solved();
-    let eta_static = (m.thrust_participation * case.steady().loads.thrust_n
-        + m.weight_modal_force_n)
-        / m.modal_stiffness_n_per_m;
+    let order: Vec<usize> = std::iter::once(tower.mode)
+        .chain(coupled.iter().copied())
+        .collect();
+    let in_plan = |i: usize| plan.modes.contains(&(i + 1));
+    let thrust = case.steady().loads.thrust_n;
+    let at_rest: Vec<f64> = order
+        .iter()
+        .map(|&i| {
+            let m = &tower.modes.modes[i];
+            (m.thrust_participation * thrust + m.weight_modal_force_n) / m.modal_stiffness_n_per_m
+        })
+        .collect();
+    let weighed = |i: usize, c: f64| if in_plan(i) { c } else { 0.0 };
     let sections = plan
         .heights_m
         .iter()
         .map(|z| {
             let section = Section::of(&tower.params, *z);
-            let c = section.stress_mpa(tower.modes.modal_moment_n_m(tower.mode, *z));
+            let c: Vec<f64> = order
+                .iter()
+                .map(|&i| weighed(i, section.stress_mpa(tower.modes.modal_moment_n_m(i, *z))))
+                .collect();
             let mean = section.stress_mpa(tower.modes.moment_n_m(&case.static_response, *z));
+            let offset = mean - c.iter().zip(&at_rest).map(|(c, e)| c * e).sum::<f64>();
             RecordSection {
                 section,
-                coefficients: vec![c],
-                offset: mean - c * eta_static,
+                coefficients: c,
+                offset,
             }
         })
         .collect();
     let n = tower.modes.heights_m.len();
-    let top = m.top();
-    let top_offset = case.static_response[n - 1] - top * eta_static;
+    let tops: Vec<f64> = order
+        .iter()
+        .map(|&i| weighed(i, tower.modes.modes[i].top()))
+        .collect();
+    let top_offset =
+        case.static_response[n - 1] - tops.iter().zip(&at_rest).map(|(t, e)| t * e).sum::<f64>();
     let modal: Vec<ModalRecord> = records
         .iter()
-        .map(|r| ModalRecord {
-            eta: vec![r.eta.clone()],
-            eta_dot: vec![r.eta_dot.clone()],
-            eta_ddot: vec![r.eta_ddot.clone()],
+        .map(|r| {
+            let series = |own: &Vec<f64>, f: fn(&ModalSeries) -> &Vec<f64>| {
+                std::iter::once(own.clone())
+                    .chain(r.coupled.iter().map(|c| f(c).clone()))
+                    .collect()
+            };
+            ModalRecord {
+                eta: series(&r.eta, |c| &c.eta),
+                eta_dot: series(&r.eta_dot, |c| &c.eta_dot),
+                eta_ddot: series(&r.eta_ddot, |c| &c.eta_ddot),
+            }
         })
         .collect();
     sections_of_records(
         plan,
         sections,
-        (&[top], top_offset),
+        (&tops, top_offset),
         &modal,
         time_step_s,
         psd_segment,

@@ -116,6 +116,7 @@ fn the_simulation_at_small_amplitude_is_the_linearised_turbine() {
             turbine,
             table: &table,
             mode: m,
+            coupled: &[],
             time_step_s: dt,
         };
         for omega in [0.05, 0.5, 2.0, 3.8] {
@@ -263,6 +264,7 @@ fn the_generator_torques_rate_is_held_to_vs_maxrat() {
             turbine,
             table: &table,
             mode: mode(),
+            coupled: &[],
             time_step_s: dt,
         };
         let rec = sim.simulate(&lin.steady, &wind, 0, &|| false).unwrap();
@@ -281,4 +283,82 @@ fn the_generator_torques_rate_is_held_to_vs_maxrat() {
     let (unheld, none) = fastest(&free);
     assert!(unheld > 1.5 * 15_000.0, "{unheld} N·m/s without the limit");
     assert_eq!(none, 0);
+}
+
+/// Three tower modes under the turbine in the loop, coupled through the hub (`monte-carlo`'s
+/// superposed sections): the onshore tower's sizes — 0.32 Hz, 2.9 Hz with the hub moving
+/// against the top (φ = −0.4), 9.2 Hz (φ = 0.15), 1 % damping each. A wind of 0.02 m/s
+/// amplitude at ω moves each η_n by the linear η_n/v = (φ_n/d_n) T_u / (1 + iω T_u Σ φ_m²/d_m)
+/// (`coupled_receptances`), d_n = K̃_n − M̃_nω² + iωC̃_n, at the default Δt = 0.05 s: the third
+/// mode's ωΔt is 2.9, past classical RK4's stability limit (2.83), so the step is cut into
+/// `substeps()` = 6 and every mode's amplitude and phase is the linear one (3 %, 0.05 rad), at
+/// the first mode's resonance and at 2.5 Hz, near the second's. The wind is linear between its
+/// samples, which passes a sampled cosine's fundamental times sinc²(ωΔt/2) (0.95 at 2.5 Hz).
+/// Measured: the ratios 0.998–0.999 at 2 rad/s, 0.991–0.995 at 2.5 Hz (the table's partials
+/// against the BEM's derivatives, as on one mode), the third mode's 0.981–0.985 there (its
+/// quasi-static response to the interpolant's images at 2π/Δt ∓ ω, sampled back onto ω:
+/// −0.9 % by their sinc² weights); the phases ≤ 0.002 rad. With one Runge–Kutta step per
+/// sample the records diverge.
+#[test]
+fn superposed_modes_in_the_loop_are_the_coupled_linear_modes() {
+    let turbine = nrel5mw::turbine();
+    let dt = 0.05;
+    let mode_at = |f_hz: f64, participation: f64| {
+        let mass = 4.4e5;
+        let wn = 2.0 * std::f64::consts::PI * f_hz;
+        TowerMode {
+            modal_mass_kg: mass,
+            modal_stiffness_n_per_m: mass * wn * wn,
+            modal_damping_kg_per_s: 2.0 * 0.01 * mass * wn,
+            participation,
+            output: 1.0,
+            steady_modal_force_n: 0.0,
+        }
+    };
+    let modes = [mode_at(0.32, 1.0), mode_at(2.9, -0.4), mode_at(9.2, 0.15)];
+    let mut worst = (0.0_f64, 0.0_f64);
+    for v in [10.0, 18.0] {
+        let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
+        let table = table(v);
+        let sim = TimeDomainTurbine {
+            turbine,
+            table: &table,
+            mode: modes[0],
+            coupled: &modes[1..],
+            time_step_s: dt,
+        };
+        assert_eq!(sim.substeps(), 6);
+        // Whole periods of samples: 63 and 8 steps.
+        for period_steps in [63usize, 8] {
+            let omega = 2.0 * std::f64::consts::PI / (period_steps as f64 * dt);
+            let a = 0.02;
+            let (steps, skip) = ((300.0 / dt) as usize, (200.0 / dt) as usize);
+            let wind: Vec<f64> = (0..steps)
+                .map(|k| a * (omega * k as f64 * dt).cos())
+                .collect();
+            let rec = sim.simulate(&lin.steady, &wind, skip, &|| false).unwrap();
+            let held = ((omega * dt / 2.0).sin() / (omega * dt / 2.0)).powi(2);
+            let want = lin.thrust_per_wind(omega) * held;
+            let receptances = stochtower::rotor::response::coupled_receptances(&lin, &modes, omega);
+            let series = [&rec.eta, &rec.coupled[0].eta, &rec.coupled[1].eta];
+            for (n, (x, h)) in series.iter().zip(&receptances).enumerate() {
+                let got = fundamental(x, dt, omega)
+                    * Complex64::from_polar(1.0, -omega * skip as f64 * dt)
+                    / a;
+                let want = h * want;
+                let (ratio, phase) = (got.norm() / want.norm(), (got / want).arg());
+                worst = (worst.0.max((ratio - 1.0).abs()), worst.1.max(phase.abs()));
+                assert!(
+                    (ratio - 1.0).abs() < 0.03 && phase.abs() < 0.05,
+                    "{v} m/s, ω {omega:.3}, mode {}: η/v {got} against the linear {want} (ratio {ratio}, phase {phase})",
+                    n + 1
+                );
+            }
+            assert_eq!(rec.off_table_steps, 0, "{v} m/s, ω {omega}");
+        }
+    }
+    println!(
+        "worst |ratio − 1| {:.4}, |phase| {:.4} rad",
+        worst.0, worst.1
+    );
 }

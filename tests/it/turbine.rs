@@ -513,7 +513,7 @@ fn the_rotor_is_refused_by_pointer_where_it_cannot_run() {
             "/inputs/load/wind/forcing",
         ),
         (
-            "monte-carlo",
+            "pde",
             json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": wind, "sections": {"heights_m": [0]}, "aerodynamics": "rotor"}),
             "/inputs/structure/modes",
         ),
@@ -799,8 +799,8 @@ fn the_default_mean_top_displacement_is_openfasts_steady_one() {
     }
 }
 
-/// Where the rotor is the default but cannot run (superposed modes for the turbine in the loop,
-/// the thesis' flexibility matrix), the thesis' model runs and the warnings say why, naming the
+/// Where the rotor is the default but cannot run (the full tower's Newmark integration, the
+/// thesis' flexibility matrix), the thesis' model runs and the warnings say why, naming the
 /// field; where the
 /// inputs are not the thesis' wind on a structure with a rotor (white noise, the thesis
 /// model's own `thrust` coefficients or sampled forcing, an SDOF) the thesis' model runs as
@@ -814,11 +814,10 @@ fn the_default_falls_back_to_the_thesis_by_name() {
     let run = |inputs: serde_json::Value| run_to_completion("analytic", &inputs, &Silent).unwrap();
     let mc =
         |inputs: serde_json::Value| run_to_completion("monte-carlo", &inputs, &Silent).unwrap();
-    let short = json!({"duration_s": 120, "transient_s": 10});
     for (inputs, why, route) in [
         (
-            json!({"structure": {"tower": "nrel5mw-thesis", "modes": [1, 2]}, "load": {"wind": {"v_ref_m_per_s": 12}}, "sections": {"heights_m": [0]}, "discretisation": short}),
-            "/inputs/structure/modes",
+            json!({"structure": tower, "load": {"wind": {"v_ref_m_per_s": 12}}, "discretisation": {"duration_s": 120, "transient_s": 10, "integration": "mdof-newmark"}}),
+            "Newmark",
             "monte-carlo",
         ),
         (

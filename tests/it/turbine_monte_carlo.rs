@@ -276,3 +276,53 @@ fn the_lifetimes_monte_carlo_runs_the_turbine_case_by_case() {
         );
     }
 }
+
+/// Modes 1–3 under the turbine in the loop (the sections' default), coupled through the hub,
+/// against `analytic`'s coupled receptances at 18 m/s (class B, 16 × 600 s at Δt 0.02 s, the
+/// base): the second and third modes (2.2 and 5.2 Hz with the RNA) add cycles — the
+/// records' rainflow count rises from 1 595 to 2 738 an hour, Dirlik's expected count from
+/// 1 590 to 2 747 — and lower the irregularity factor α₂ from 0.40 to 0.25 (analytic 0.39 to
+/// 0.25): the counts within 3 %, α₂ within 5 %, each mode set's rise in cycles within 3 % of
+/// analytic's. The base's σ falls 2 % in both (the higher modes' quasi-static share of the
+/// base moment), within 4 % of analytic's (the wind slower than a record, which no record
+/// holds). Rainflow's DEL moves by −0.4 %, Dirlik's by +2.6 %: Dirlik's own bias on a
+/// bimodal spectrum, not the records'.
+#[test]
+fn superposed_modes_in_the_loop_count_the_cycles_analytic_predicts() {
+    let case = |modes: Value| {
+        let mut mc = inputs(18.0, 16);
+        mc["structure"]["modes"] = modes;
+        mc["discretisation"]["time_step_s"] = json!(0.02);
+        let mut an = mc.clone();
+        an.as_object_mut().unwrap().remove("discretisation");
+        let mc = run_to_completion("monte-carlo", &mc, &Silent).unwrap();
+        let an = run_to_completion("analytic", &an, &Silent).unwrap();
+        let (m, a) = (&mc["sections"][0], &an["sections"][0]);
+        (
+            mc["turbine"]["simulated_modes"].clone(),
+            [
+                g(&m["fatigue"]["cycles_per_hour"]["rainflow"]),
+                g(&m["fatigue"]["irregularity_factor"]),
+                g(&m["stress"]["std_mpa"]),
+            ],
+            [
+                g(&a["fatigue"]["cycles_per_hour"]["dirlik"]),
+                g(&a["fatigue"]["irregularity_factor"]),
+                g(&a["stress"]["std_mpa"]),
+            ],
+        )
+    };
+    let (one, [c1, a1, s1], [d1, b1, t1]) = case(json!([1]));
+    let (three, [c3, a3, s3], [d3, b3, t3]) = case(json!([1, 2, 3]));
+    println!("mode 1: cycles {c1:.0}/{d1:.0}, α₂ {a1:.3}/{b1:.3}, σ {s1:.3}/{t1:.3}; modes 1–3: cycles {c3:.0}/{d3:.0}, α₂ {a3:.3}/{b3:.3}, σ {s3:.3}/{t3:.3}");
+    assert_eq!(one, json!([1]));
+    assert_eq!(three, json!([1, 2, 3]));
+    for (c, d, a, b, s, t) in [(c1, d1, a1, b1, s1, t1), (c3, d3, a3, b3, s3, t3)] {
+        assert!((c / d - 1.0).abs() < 0.03, "cycles {c} against {d}");
+        assert!((a / b - 1.0).abs() < 0.05, "α₂ {a} against {b}");
+        assert!((s / t - 1.0).abs() < 0.04, "σ {s} against {t}");
+    }
+    assert!(c3 > 1.5 * c1 && a3 < 0.75 * a1, "{c1} → {c3}, {a1} → {a3}");
+    assert!(((c3 / c1) / (d3 / d1) - 1.0).abs() < 0.03);
+    assert!(s3 < s1 && t3 < t1);
+}

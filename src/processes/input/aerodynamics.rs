@@ -42,10 +42,11 @@ pub enum AerodynamicsInput {
 pub enum RotorSupport {
     /// Not yet: `rotor` refused, the thesis' model the default.
     No,
-    /// The rotor and its sections, superposed modes included (`analytic`).
+    /// The rotor and its sections, superposed modes included (`analytic`; `monte-carlo`, the
+    /// modes coupled in the loop).
     Yes,
-    /// The rotor and its sections of the solved mode alone (`monte-carlo`: the turbine in the
-    /// loop on one mode; `pde`: its density is the solved mode's).
+    /// The rotor and its sections of the solved mode alone (`pde`: its density is the solved
+    /// mode's).
     SolvedModeSections,
 }
 
@@ -106,7 +107,7 @@ fn rotor_obstacles(
     out
 }
 
-/// Superposed `structure.modes` where the turbine runs in the loop on the solved mode alone.
+/// Superposed `structure.modes` where the rotor's route solves one mode (the PDE).
 fn superposed_obstacle(structure: &StructureInput) -> Option<(String, String)> {
     let mode = structure.mode.unwrap_or(1);
     structure
@@ -116,7 +117,7 @@ fn superposed_obstacle(structure: &StructureInput) -> Option<(String, String)> {
         .then(|| {
             (
                 "/inputs/structure/modes".into(),
-                format!("the turbine in the loop runs on the solved mode, so its sections are that mode's, [{mode}] (`structure.mode`): superposed modes under the rotor run on `analytic` (and the analytic lifetime); use `thesis` for them here"),
+                format!("the density is the solved mode's, so its sections are that mode's, [{mode}] (`structure.mode`): superposed modes under the rotor run on `analytic` and `monte-carlo` (and their lifetimes); use `thesis` for them here"),
             )
         })
 }

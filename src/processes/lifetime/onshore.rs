@@ -302,7 +302,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         raw.aerodynamics,
         &raw.structure,
         disc.stiffness,
-        method == LifetimeMethod::Analytic,
+        !pde,
         raw.load_cases.as_deref(),
         range,
         &mut checks,
@@ -338,11 +338,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         check_histogram(q, &weights, range, &mut checks);
     }
     checks.finish()?;
-    let mut plan = plan.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid"))?;
-    if choice.rotor && method == LifetimeMethod::MonteCarlo {
-        // The turbine in the loop runs on the solved mode: its sections are that mode's.
-        plan.modes = vec![mode];
-    }
+    let plan = plan.ok_or_else(|| ProcessError::field("/inputs/structure", "invalid"))?;
     let structure = resolved(structure)?;
     let cases: Vec<LifetimeCase> = winds
         .into_iter()

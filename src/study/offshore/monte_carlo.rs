@@ -241,6 +241,7 @@ pub fn simulate_turbine(
         turbine: &turbine.turbine,
         table: &table,
         mode: case.mode,
+        coupled: &[],
         time_step_s: dt,
     };
     let eta0 = (case.mode.participation * steady.loads.thrust_n + case.mode.steady_modal_force_n)
@@ -289,11 +290,12 @@ pub fn simulate_turbine(
         .flat_map(|r| r.combined_velocity_m_per_s.iter().copied())
         .collect();
     let mut warnings = Vec::new();
-    let summary = summarise(
+    let mut summary = summarise(
         &turbine_records,
         top,
         turbine.turbine.controller.pitch_min_rad,
     );
+    summary.integration_substeps = td.substeps();
     if summary.off_table_steps + summary.calm_steps > 0 {
         warnings.push(format!(
             "the rotor left its table on {} steps and met a calm on {} (edge values held, no load)",

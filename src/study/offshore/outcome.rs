@@ -91,7 +91,13 @@ impl OffshoreProblem {
                 };
                 let stage = Stage::new(observer, 0.7, 0.25, "");
                 let block = match (&case.turbine, &self.turbine) {
-                    (Some(tc), Some(t)) => simulate_turbine(m, tc, t, waves, osc, top, &stage)?,
+                    (Some(tc), Some(t)) => {
+                        let mut block = simulate_turbine(m, tc, t, waves, osc, top, &stage)?;
+                        if let Some(summary) = block.turbine.as_mut() {
+                            summary.simulated_modes = vec![self.support.mode];
+                        }
+                        block
+                    }
                     _ => simulate(m, osc, top, waves, self.wind.as_ref(), &stage)?,
                 };
                 (Some(block), None)
