@@ -37,6 +37,10 @@ pub struct Config {
     pub shutdown_grace_s: u64,
     pub max_attempts: i64,
     pub memory_budget_bytes: u64,
+    /// The nice value of the solver threads (0–19; Linux, where it is per thread): above the
+    /// request path's 0, so that the HTTP runtime and the store's writes are scheduled first
+    /// while the workers use every core. 0 leaves them at the process's.
+    pub solver_nice: i32,
     /// Legacy: with `auth = "none"`, POST and DELETE need `Authorization: Bearer <token>`;
     /// with `auth = "keys"`, one more admin key (tenant `default`).
     #[serde(default, skip_serializing)]
@@ -207,6 +211,9 @@ impl Config {
         }
         if self.max_attempts < 1 {
             return bad("max_attempts must be at least 1");
+        }
+        if !(0..=19).contains(&self.solver_nice) {
+            return bad("solver_nice must be from 0 (the process's priority) to 19");
         }
         if self.workers.is_some_and(|w| w > 1024) {
             return bad("workers must be at most 1024");

@@ -67,11 +67,43 @@ pub struct JobService {
     pub node: String,
 }
 
+/// Sets the calling thread's nice value to `nice` (never lower than it is): on Linux the nice
+/// value is per thread, so only this solver thread yields to the request path. Elsewhere, where
+/// it would move the whole process, nothing is done.
+pub fn lower_this_threads_priority(nice: i32) -> std::io::Result<()> {
+    #[cfg(target_os = "linux")]
+    {
+        if nice <= 0 {
+            return Ok(());
+        }
+        // SAFETY: getpriority and setpriority take no pointers; with PRIO_PROCESS and who = 0
+        // Linux applies them to the calling thread alone (its nice value is per thread).
+        // getpriority's −1 is ambiguous with an error, which only lowers the bar here.
+        let current = unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) };
+        if current >= nice {
+            return Ok(());
+        }
+        // SAFETY: as above.
+        if unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) } != 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = nice;
+    Ok(())
+}
+
 impl JobService {
     pub fn new(store: Store, config: Config) -> Result<Arc<Self>, rayon::ThreadPoolBuildError> {
+        let nice = config.solver_nice;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(config.effective_workers().max(1))
             .thread_name(|i| format!("solver-{i}"))
+            .start_handler(move |_| {
+                if let Err(e) = lower_this_threads_priority(nice) {
+                    tracing::warn!("solver thread kept its priority (solver_nice = {nice}): {e}");
+                }
+            })
             .build()?;
         let (events, _) = broadcast::channel(1024);
         let (shutdown, _) = watch::channel(false);

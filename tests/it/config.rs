@@ -58,6 +58,8 @@ fn bad_configurations_are_refused_with_their_origin() {
         ("node_name = \"\"", "node_name"),
         ("follow_poll_ms = 0", "follow_poll_ms"),
         ("poll_interval_ms = 0", "poll_interval_ms"),
+        ("solver_nice = 20", "solver_nice"),
+        ("solver_nice = -1", "solver_nice"),
     ] {
         match Config::from_overlay(text, "my.toml") {
             Err(ConfigError::Invalid { origin, message }) => {
@@ -352,4 +354,48 @@ fn an_api_only_node_and_a_worker_node_share_one_queue() {
     stop(worker);
     stop(api);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The solver pool's threads run at `solver_nice` (10 by default) and the request path's threads
+/// keep the process's priority: the nice value is per thread on Linux, so a solver thread's
+/// setting leaves the thread that made the pool, and a thread started after, as they were.
+/// A value at or under the thread's own is left alone (an unprivileged thread cannot raise its
+/// priority back).
+#[cfg(target_os = "linux")]
+#[test]
+fn solver_threads_yield_to_the_request_path() {
+    use stochtower::jobs::service::{lower_this_threads_priority, JobService};
+    let nice = || unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) };
+    let before = nice();
+    assert_eq!(Config::default().solver_nice, 10);
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let dir = crate::common::TempDir::new("nice");
+    let url = dir.0.join("nice.db").display().to_string();
+    let store = rt
+        .block_on(stochtower::jobs::store::Store::open(&url, 2))
+        .unwrap();
+    let config = Config {
+        workers: Some(2),
+        ..Config::default()
+    };
+    let service = JobService::new(store, config).unwrap();
+    let solver = service.pool.install(nice);
+    assert_eq!(solver, before.max(10), "a solver thread");
+    assert_eq!(nice(), before, "the thread that built the pool");
+    assert_eq!(
+        std::thread::spawn(nice).join().unwrap(),
+        before,
+        "another thread"
+    );
+    // Already at 15: 10 leaves it there; 0 does nothing.
+    let kept = std::thread::spawn(move || {
+        lower_this_threads_priority(15).unwrap();
+        lower_this_threads_priority(10).unwrap();
+        lower_this_threads_priority(0).unwrap();
+        nice()
+    });
+    assert_eq!(kept.join().unwrap(), before.max(15));
 }
