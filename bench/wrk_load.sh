@@ -4,7 +4,8 @@
 # raised so that it is not what answers, auth = "none". Three runs of 10 s, 2 threads, 16
 # keep-alive connections: async submissions, status GETs of one job, the job listing.
 # Usage: bench/wrk_load.sh [path/to/stochtower]   (default target/release/stochtower)
-# Compare with another server by pointing URL= at it (then nothing is started here).
+# Compare with another server by pointing URL= at it (then nothing is started here);
+# EXTRA_CONFIG='solver_nice = 0' adds lines to the started server's configuration.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${1:-target/release/stochtower}
@@ -13,7 +14,7 @@ work=$(mktemp -d)
 server=""
 trap '[ -n "$server" ] && kill $server 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
 if [ -z "${URL:-}" ]; then
-  printf 'max_queued_jobs = 10000000\n' >"$work/config.toml"
+  printf 'max_queued_jobs = 10000000\n%s\n' "${EXTRA_CONFIG:-}" >"$work/config.toml"
   "$bin" serve --bind 127.0.0.1:0 --database "$work/wrk.db" --workers 2 --config "$work/config.toml" >"$work/out" 2>"$work/log" &
   server=$!
   for _ in $(seq 100); do grep -q listening "$work/out" && break; sleep 0.1; done
