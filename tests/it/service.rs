@@ -790,6 +790,83 @@ async fn jobs_created_in_the_same_millisecond_keep_their_order(kind: Kind) {
     store.close().await;
 }
 
+/// A listed job is its stored record (every field but the inputs, which a listing does not
+/// show): a queued, a running (claimed, with progress and a message), a failed (its problem
+/// document) and a successful job (its result's size), under every filter and a page that
+/// starts past the first; the number matched is counted under the same filter.
+async fn a_listed_job_is_its_stored_record(kind: Kind) {
+    use stochtower::jobs::record::JobStatus;
+    use stochtower::jobs::store::ListFilter;
+    let dir = TempDir::new("listed");
+    let db = database(kind, &dir).await;
+    let store = Store::open(&db, 2).await.unwrap();
+    let lease = Duration::from_secs(30);
+    for (id, process) in [("a", "modal"), ("b", "pde"), ("c", "pde"), ("d", "modal")] {
+        store.insert(id, process, "{\"x\": 1}").await.unwrap();
+    }
+    let run = store.claim("w1", "node-1", lease).await.unwrap().unwrap();
+    assert!(store
+        .heartbeat(&run.id, "w1", lease, 42, "half way")
+        .await
+        .unwrap());
+    let failed = store.claim("w2", "node-2", lease).await.unwrap().unwrap();
+    assert!(store
+        .fail(&failed.id, "w2", "it broke", "{\"title\": \"broken\"}")
+        .await
+        .unwrap());
+    let done = store.claim("w3", "node-3", lease).await.unwrap().unwrap();
+    assert!(store
+        .complete(&done.id, "w3", "{\"result\": [1, 2, 3]}")
+        .await
+        .unwrap());
+    let filter =
+        |statuses: Vec<JobStatus>, processes: &[&str], limit: u32, offset: u64| ListFilter {
+            statuses,
+            process_ids: processes.iter().map(|p| p.to_string()).collect(),
+            tenant: Some("default".into()),
+            limit,
+            offset,
+        };
+    for (f, want_matched, want_ids) in [
+        (filter(vec![], &[], 10, 0), 4, vec!["d", "c", "b", "a"]),
+        (
+            filter(vec![JobStatus::Running, JobStatus::Failed], &[], 10, 0),
+            2,
+            vec!["b", "a"],
+        ),
+        (filter(vec![], &["pde"], 10, 0), 2, vec!["c", "b"]),
+        (filter(vec![], &[], 2, 1), 4, vec!["c", "b"]),
+        (
+            filter(vec![JobStatus::Successful], &["modal"], 10, 0),
+            0,
+            vec![],
+        ),
+    ] {
+        let (jobs, matched) = store.list(&f).await.unwrap();
+        assert_eq!(matched, want_matched, "{f:?}");
+        let ids: Vec<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+        assert_eq!(ids, want_ids, "{f:?}");
+        for listed in jobs {
+            let mut stored = store.get(&listed.id).await.unwrap().unwrap();
+            stored.inputs = listed.inputs.clone();
+            assert_eq!(listed, stored, "{f:?}");
+        }
+    }
+    let (all, _) = store.list(&filter(vec![], &[], 10, 0)).await.unwrap();
+    let by_id = |id: &str| all.iter().find(|j| j.id == id).unwrap().clone();
+    assert_eq!(by_id(&run.id).progress, 42);
+    assert_eq!(by_id(&run.id).message.as_deref(), Some("half way"));
+    assert_eq!(by_id(&run.id).node.as_deref(), Some("node-1"));
+    assert!(by_id(&failed.id)
+        .error
+        .as_deref()
+        .unwrap()
+        .contains("broken"));
+    assert!(by_id(&done.id).result_bytes.unwrap() > 0);
+    assert_eq!(by_id("d").status, JobStatus::Accepted);
+    store.close().await;
+}
+
 async fn a_graceful_stop_mid_job_requeues_it_and_the_next_server_finishes_it_identically(
     kind: Kind,
 ) {
@@ -1219,6 +1296,7 @@ on_both_backends!(
     a_job_interrupted_too_often_is_abandoned,
     dismissing_a_running_job_stops_its_solver,
     jobs_created_in_the_same_millisecond_keep_their_order,
+    a_listed_job_is_its_stored_record,
     a_graceful_stop_mid_job_requeues_it_and_the_next_server_finishes_it_identically,
     sigkill_of_a_spawned_server_mid_job_loses_nothing,
     server_sent_events_follow_a_job_to_its_end,

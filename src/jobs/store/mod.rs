@@ -198,7 +198,8 @@ impl Store {
         on_backend!(self, s => s.get(id).await)
     }
 
-    /// Jobs newest first, filtered and paged, with the number matched before paging.
+    /// Jobs newest first, filtered and paged, with the number matched before paging (on SQLite
+    /// without their inputs, which a listing does not show).
     pub async fn list(&self, filter: &ListFilter) -> Result<(Vec<JobRecord>, u64), StoreError> {
         on_backend!(self, s => s.list(filter).await)
     }

@@ -78,6 +78,69 @@ fn job_from_row(row: &SqliteRow) -> Result<JobRecord, StoreError> {
     })
 }
 
+/// One listed job as [`SqliteStore::list`] packs it: the columns of [`job_from_row`] but the
+/// inputs, in that order.
+type ListedJob = (
+    String,
+    String,
+    String,
+    i64,
+    Option<String>,
+    i64,
+    Option<i64>,
+    Option<i64>,
+    i64,
+    i64,
+    Option<String>,
+    Option<String>,
+    Option<i64>,
+    String,
+);
+
+/// The jobs of a listing's JSON page, checked as [`job_from_row`] checks a row.
+fn listed_jobs(page: &str) -> Result<Vec<JobRecord>, StoreError> {
+    let rows: Vec<ListedJob> = serde_json::from_str(page)
+        .map_err(|e| StoreError::Corrupt(format!("a listing's page: {e}")))?;
+    rows.into_iter()
+        .map(
+            |(
+                id,
+                process_id,
+                status,
+                progress,
+                message,
+                created_ms,
+                started_ms,
+                finished_ms,
+                updated_ms,
+                attempts,
+                error,
+                node,
+                result_bytes,
+                tenant,
+            )| {
+                Ok(JobRecord {
+                    id,
+                    process_id,
+                    inputs: String::new(),
+                    status: parse_status(&status)?,
+                    progress: progress.clamp(0, 100) as u8,
+                    message,
+                    created_ms,
+                    started_ms,
+                    finished_ms,
+                    updated_ms,
+                    attempts,
+                    error,
+                    node,
+                    result_bytes,
+                    tenant,
+                })
+            },
+        )
+        .collect()
+}
+
 impl SqliteStore {
     /// Opens (creating if missing) the database at `path` and applies the embedded migrations.
     pub async fn open(path: &str, max_connections: u32) -> Result<Self, StoreError> {
@@ -257,41 +320,44 @@ impl SqliteStore {
         row.as_ref().map(job_from_row).transpose()
     }
 
-    /// Jobs newest first, filtered and paged, with the number matched before paging.
+    /// Jobs newest first, filtered and paged, with the number matched before paging; without
+    /// their inputs (`inputs` empty: a listing shows none). One statement and one row: SQLite
+    /// counts the matches and packs the page into a JSON array itself, so the page crosses
+    /// from the connection's thread in one piece instead of a row at a time (measured: the
+    /// per-row hand-offs and copies were most of a listing's cost).
     pub async fn list(&self, filter: &ListFilter) -> Result<(Vec<JobRecord>, u64), StoreError> {
         let where_clause = list_where(filter, |_| "?".into());
-        let list_sql = format!(
-            concat!(
-                "SELECT ",
-                job_columns!(),
-                " FROM jobs {} ORDER BY created_ms DESC, seq DESC LIMIT ? OFFSET ?"
-            ),
-            where_clause
+        let sql = format!(
+            "SELECT (SELECT COUNT(*) FROM jobs {w}) AS n, \
+             (SELECT json_group_array(json_array(id, process_id, status, progress, message, \
+             created_ms, started_ms, finished_ms, updated_ms, attempts, error, node, \
+             result_bytes, tenant) ORDER BY created_ms DESC, seq DESC) \
+             FROM (SELECT * FROM jobs {w} ORDER BY created_ms DESC, seq DESC LIMIT ? OFFSET ?)) \
+             AS page",
+            w = where_clause
         );
-        let count_sql = format!("SELECT COUNT(*) AS n FROM jobs {where_clause}");
         // Safe: the SQL is built from constant fragments and `?` placeholders only; every
-        // user-supplied value is bound.
-        let mut list = sqlx::query(sqlx::AssertSqlSafe(list_sql));
-        let mut count = sqlx::query(sqlx::AssertSqlSafe(count_sql));
-        for s in &filter.statuses {
-            list = list.bind(s.as_str());
-            count = count.bind(s.as_str());
+        // user-supplied value is bound (the filter's values twice: the count's, the page's).
+        let mut query = sqlx::query(sqlx::AssertSqlSafe(sql));
+        for _ in 0..2 {
+            for s in &filter.statuses {
+                query = query.bind(s.as_str());
+            }
+            for p in &filter.process_ids {
+                query = query.bind(p.as_str());
+            }
+            if let Some(t) = &filter.tenant {
+                query = query.bind(t.as_str());
+            }
         }
-        for p in &filter.process_ids {
-            list = list.bind(p.as_str());
-            count = count.bind(p.as_str());
-        }
-        if let Some(t) = &filter.tenant {
-            list = list.bind(t.as_str());
-            count = count.bind(t.as_str());
-        }
-        let rows = list
+        let row = query
             .bind(i64::from(filter.limit))
             .bind(filter.offset as i64)
-            .fetch_all(&self.pool)
+            .fetch_one(&self.pool)
             .await?;
-        let matched: i64 = count.fetch_one(&self.pool).await?.try_get("n")?;
-        let jobs = rows.iter().map(job_from_row).collect::<Result<_, _>>()?;
+        let matched: i64 = row.try_get("n")?;
+        let page: String = row.try_get("page")?;
+        let jobs = listed_jobs(&page)?;
         Ok((jobs, matched.max(0) as u64))
     }
 
