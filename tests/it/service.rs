@@ -864,6 +864,31 @@ async fn a_listed_job_is_its_stored_record(kind: Kind) {
         .contains("broken"));
     assert!(by_id(&done.id).result_bytes.unwrap() > 0);
     assert_eq!(by_id("d").status, JobStatus::Accepted);
+    // The number matched without a process filter (SQLite: the trigger-kept counts) is the
+    // count with one (the rows themselves), status by status, through claims, ends, a
+    // dismissal and a purge; the queue's count is the accepted one.
+    let agree = |expected: [u64; 5]| {
+        let store = &store;
+        async move {
+            for (status, want) in JobStatus::ALL.into_iter().zip(expected) {
+                let (_, counted) = store.list(&filter(vec![status], &[], 1, 0)).await.unwrap();
+                let (_, rows) = store
+                    .list(&filter(vec![status], &["modal", "pde"], 1, 0))
+                    .await
+                    .unwrap();
+                assert_eq!((counted, rows), (want, want), "{status:?}");
+            }
+            assert_eq!(store.queued_count().await.unwrap(), expected[0]);
+        }
+    };
+    // accepted, running, successful, failed, dismissed
+    agree([1, 1, 1, 1, 0]).await;
+    store.dismiss("d").await.unwrap();
+    agree([0, 1, 1, 1, 1]).await;
+    tokio::time::sleep(Duration::from_millis(5)).await;
+    let purged = store.purge_finished(Duration::ZERO, 100).await.unwrap();
+    assert_eq!(purged, 3);
+    agree([0, 1, 0, 0, 0]).await;
     store.close().await;
 }
 

@@ -181,9 +181,10 @@ impl SqliteStore {
             "INSERT INTO jobs (id, process_id, inputs, status, progress, message, created_ms, updated_ms, seq, tenant)
              SELECT ?, ?, ?, 'accepted', 0, 'queued', ?, ?,
                     (SELECT COALESCE(MAX(seq), 0) + 1 FROM jobs), ?
-             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?
+             WHERE (SELECT COALESCE(SUM(n), 0) FROM job_counts WHERE status = 'accepted') < ?
                AND (? >= 9223372036854775807
-                    OR (SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('accepted', 'running')) < ?)
+                    OR (SELECT COALESCE(SUM(n), 0) FROM job_counts
+                        WHERE tenant = ? AND status IN ('accepted', 'running')) < ?)
                AND (? >= 9223372036854775807
                     OR (SELECT COALESCE(SUM(result_bytes), 0) FROM jobs WHERE tenant = ?) < ?)",
         )
@@ -227,7 +228,7 @@ impl SqliteStore {
     /// Which limit refused a submission (read after the refusal: for its message).
     async fn refusal(&self, admission: &Admission<'_>) -> Result<Inserted, StoreError> {
         let row = sqlx::query(
-            "SELECT (SELECT COUNT(*) FROM jobs WHERE tenant = ? AND status IN ('accepted', 'running')) AS active,
+            "SELECT (SELECT COALESCE(SUM(n), 0) FROM job_counts WHERE tenant = ? AND status IN ('accepted', 'running')) AS active,
                     (SELECT COALESCE(SUM(result_bytes), 0) FROM jobs WHERE tenant = ?) AS bytes",
         )
         .bind(admission.tenant)
@@ -324,11 +325,17 @@ impl SqliteStore {
     /// their inputs (`inputs` empty: a listing shows none). One statement and one row: SQLite
     /// counts the matches and packs the page into a JSON array itself, so the page crosses
     /// from the connection's thread in one piece instead of a row at a time (measured: the
-    /// per-row hand-offs and copies were most of a listing's cost).
+    /// per-row hand-offs and copies were most of a listing's cost). Without a process filter
+    /// the number matched is read from the per-tenant and status counts (`job_counts`).
     pub async fn list(&self, filter: &ListFilter) -> Result<(Vec<JobRecord>, u64), StoreError> {
         let where_clause = list_where(filter, |_| "?".into());
+        let counted = if filter.process_ids.is_empty() {
+            format!("SELECT COALESCE(SUM(n), 0) FROM job_counts {where_clause}")
+        } else {
+            format!("SELECT COUNT(*) FROM jobs {where_clause}")
+        };
         let sql = format!(
-            "SELECT (SELECT COUNT(*) FROM jobs {w}) AS n, \
+            "SELECT ({counted}) AS n, \
              (SELECT json_group_array(json_array(id, process_id, status, progress, message, \
              created_ms, started_ms, finished_ms, updated_ms, attempts, error, node, \
              result_bytes, tenant) ORDER BY created_ms DESC, seq DESC) \
@@ -363,10 +370,12 @@ impl SqliteStore {
 
     /// Jobs waiting to run.
     pub async fn queued_count(&self) -> Result<u64, StoreError> {
-        let n: i64 = sqlx::query("SELECT COUNT(*) AS n FROM jobs WHERE status = 'accepted'")
-            .fetch_one(&self.pool)
-            .await?
-            .try_get("n")?;
+        let n: i64 = sqlx::query(
+            "SELECT COALESCE(SUM(n), 0) AS n FROM job_counts WHERE status = 'accepted'",
+        )
+        .fetch_one(&self.pool)
+        .await?
+        .try_get("n")?;
         Ok(n.max(0) as u64)
     }
 
