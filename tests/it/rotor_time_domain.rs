@@ -286,19 +286,23 @@ fn the_generator_torques_rate_is_held_to_vs_maxrat() {
 }
 
 /// Three tower modes under the turbine in the loop, coupled through the hub (`monte-carlo`'s
-/// superposed sections): the onshore tower's sizes — 0.32 Hz, 2.9 Hz with the hub moving
-/// against the top (φ = −0.4), 9.2 Hz (φ = 0.15), 1 % damping each. A wind of 0.02 m/s
+/// superposed sections): the onshore tower's sizes — 0.32 Hz, 2.86 Hz with the hub moving
+/// against the top (φ = −0.4), 9.2 Hz (φ = 0.15), 1 % damping each. Each oscillates about its
+/// static deflection φ T̄/K̃ (to 1e-3). A wind of 0.02 m/s
 /// amplitude at ω moves each η_n by the linear η_n/v = (φ_n/d_n) T_u / (1 + iω T_u Σ φ_m²/d_m)
 /// (`coupled_receptances`), d_n = K̃_n − M̃_nω² + iωC̃_n, at the default Δt = 0.05 s: the third
 /// mode's ωΔt is 2.9, past classical RK4's stability limit (2.83), so the step is cut into
 /// `substeps()` = 6 and every mode's amplitude and phase is the linear one (3 %, 0.05 rad), at
-/// the first mode's resonance and at 2.5 Hz, near the second's. The wind is linear between its
+/// the first mode's resonance, at 2.5 Hz and at the second's resonance (2.86 Hz), where the
+/// rotor's damping through the hub's velocity is a tenth of the mode's: a wrong sign there
+/// moves the amplitude by a fifth. The wind is linear between its
 /// samples, which passes a sampled cosine's fundamental times sinc²(ωΔt/2) (0.95 at 2.5 Hz).
-/// Measured: the ratios 0.998–0.999 at 2 rad/s, 0.991–0.995 at 2.5 Hz (the table's partials
-/// against the BEM's derivatives, as on one mode), the third mode's 0.981–0.985 there (its
-/// quasi-static response to the interpolant's images at 2π/Δt ∓ ω, sampled back onto ω:
-/// −0.9 % by their sinc² weights); the phases ≤ 0.002 rad. With one Runge–Kutta step per
-/// sample the records diverge.
+/// Measured: the ratios 0.998–0.999 at 2 rad/s, 0.991–0.996 at 2.5 and 2.86 Hz (the table's
+/// partials against the BEM's derivatives, as on one mode; at the second mode's resonance
+/// 0.992–0.995 for it, 1.17 with the hub's velocity of the coupled modes taken with the wrong
+/// sign), the third mode's 0.977–0.985 there (its quasi-static response to the interpolant's
+/// images at 2π/Δt ∓ ω, sampled back onto ω: −0.9 to −1.3 % by their sinc² weights); the
+/// phases ≤ 0.002 rad. With one Runge–Kutta step per sample the records diverge.
 #[test]
 fn superposed_modes_in_the_loop_are_the_coupled_linear_modes() {
     let turbine = nrel5mw::turbine();
@@ -315,7 +319,13 @@ fn superposed_modes_in_the_loop_are_the_coupled_linear_modes() {
             steady_modal_force_n: 0.0,
         }
     };
-    let modes = [mode_at(0.32, 1.0), mode_at(2.9, -0.4), mode_at(9.2, 0.15)];
+    // The second mode's period is 7 samples, so that one wind drives it at resonance, where
+    // the rotor's damping through the hub's velocity is a tenth of its damping.
+    let modes = [
+        mode_at(0.32, 1.0),
+        mode_at(1.0 / (7.0 * dt), -0.4),
+        mode_at(9.2, 0.15),
+    ];
     let mut worst = (0.0_f64, 0.0_f64);
     for v in [10.0, 18.0] {
         let lin = LinearTurbine::at(turbine, v, 0.0).unwrap();
@@ -328,8 +338,8 @@ fn superposed_modes_in_the_loop_are_the_coupled_linear_modes() {
             time_step_s: dt,
         };
         assert_eq!(sim.substeps(), 6);
-        // Whole periods of samples: 63 and 8 steps.
-        for period_steps in [63usize, 8] {
+        // Whole periods of samples: 63, 8 and 7 steps (the second mode's resonance).
+        for period_steps in [63usize, 8, 7] {
             let omega = 2.0 * std::f64::consts::PI / (period_steps as f64 * dt);
             let a = 0.02;
             let (steps, skip) = ((300.0 / dt) as usize, (200.0 / dt) as usize);
@@ -341,6 +351,17 @@ fn superposed_modes_in_the_loop_are_the_coupled_linear_modes() {
             let want = lin.thrust_per_wind(omega) * held;
             let receptances = stochtower::rotor::response::coupled_receptances(&lin, &modes, omega);
             let series = [&rec.eta, &rec.coupled[0].eta, &rec.coupled[1].eta];
+            // Each mode oscillates about its static deflection under the mean thrust (at
+            // 0.02 m/s the second-order shift is 1e-6 of it).
+            for (x, m) in series.iter().zip(&modes) {
+                let mean = x.iter().sum::<f64>() / x.len() as f64;
+                let at_rest =
+                    m.participation * lin.steady.loads.thrust_n / m.modal_stiffness_n_per_m;
+                assert!(
+                    (mean / at_rest - 1.0).abs() < 1e-3,
+                    "{v} m/s, ω {omega:.3}: mean {mean} against the static {at_rest}"
+                );
+            }
             for (n, (x, h)) in series.iter().zip(&receptances).enumerate() {
                 let got = fundamental(x, dt, omega)
                     * Complex64::from_polar(1.0, -omega * skip as f64 * dt)
