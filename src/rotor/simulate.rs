@@ -20,8 +20,8 @@
 //! modal force such as the waves', [`TimeDomainTurbine::simulate_forced`]) linear between its
 //! samples. A step is cut into [`TimeDomainTurbine::substeps`] equal Runge–Kutta steps so
 //! that ωh ≤ [`MAX_OMEGA_H`] for the stiffest mode (the RNA tower's third, 5.2 Hz, at Δt
-//! 0.05 s: 4; the first mode alone: 1), where classical RK4's numerical damping is 2·10⁻⁴ of critical
-//! and its period error 5·10⁻⁴. Linearised, this is exactly [`super::linear`]'s model with the
+//! 0.05 s: 4; the first mode alone: 1), where classical RK4's numerical damping is 2·10⁻⁴ of
+//! critical and its period error 5·10⁻⁴. Linearised, this is exactly [`super::linear`]'s model with the
 //! filter and the PI loop in continuous time; the tests check the two against each other at
 //! small amplitude.
 
@@ -125,6 +125,12 @@ pub struct TimeDomainTurbine<'a> {
 
 /// The largest ωh of a Runge–Kutta step for the stiffest mode (see the module's note).
 pub const MAX_OMEGA_H: f64 = 0.5;
+
+/// Runge–Kutta steps per record step of `time_step_s` for a stiffest mode at
+/// `stiffest_rad_per_s`: ωh ≤ [`MAX_OMEGA_H`], at least 1.
+pub fn substeps_for(stiffest_rad_per_s: f64, time_step_s: f64) -> usize {
+    ((stiffest_rad_per_s * time_step_s / MAX_OMEGA_H).ceil() as usize).max(1)
+}
 
 /// One further mode's record: its coordinate, rate and acceleration.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -252,7 +258,7 @@ impl TimeDomainTurbine<'_> {
             .chain(self.coupled)
             .map(TowerMode::natural_frequency_rad_per_s)
             .fold(0.0, f64::max);
-        ((stiffest * self.time_step_s / MAX_OMEGA_H).ceil() as usize).max(1)
+        substeps_for(stiffest, self.time_step_s)
     }
 
     /// One controller call at generator speed `gen_speed`: the filter, the torque law on the

@@ -28,6 +28,11 @@ use crate::pde::grid::Axis;
 /// Most time steps of all realisations together (the samples are kept for the estimators).
 pub const MAX_TOTAL_STEPS: f64 = 2e7;
 
+/// Most Runge–Kutta steps of the turbine in the loop, all realisations together: the records'
+/// steps times [`crate::rotor::simulate::substeps_for`] the stiffest simulated mode (about
+/// 0.5 µs each on one core with three modes: 100 s).
+pub const MAX_TURBINE_RK_STEPS: f64 = 2e8;
+
 /// How the structure is integrated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "kebab-case")]
@@ -258,8 +263,41 @@ impl MonteCarloProblem {
         }
     }
 
-    /// Refuses records over the step limit or `memory_budget_bytes`, with the limit named.
+    /// The turbine in the loop's Runge–Kutta steps, all realisations, and the stiffest mode it
+    /// simulates (1-based, Hz); `None` without the rotor or off a tower. Solves the RNA tower's
+    /// modes (milliseconds).
+    pub fn turbine_rk_steps(&self) -> Result<Option<(f64, usize, f64)>, StudyError> {
+        let (Some(r), Structure::Tower { model, mode }) = (&self.rotor, &self.structure) else {
+            return Ok(None);
+        };
+        let tower = r.tower(model, *mode)?;
+        let coupled = super::turbine_records::coupled_modes(&tower, self.sections.as_ref());
+        let (index, f) = std::iter::once(tower.mode)
+            .chain(coupled)
+            .map(|i| (i, tower.modes.modes[i].frequency_hz))
+            .fold((tower.mode, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let substeps =
+            crate::rotor::simulate::substeps_for(2.0 * std::f64::consts::PI * f, self.time_step_s);
+        let total = (self.steps * self.realisations) as f64 * substeps as f64;
+        Ok(Some((total, index + 1, f)))
+    }
+
+    /// Refuses records over the step limit or `memory_budget_bytes`, and the turbine in the
+    /// loop over [`MAX_TURBINE_RK_STEPS`], with the limit named.
     pub fn check_size(&self, memory_budget_bytes: u64) -> Result<(), StudyError> {
+        if let Some((total, mode, f)) = self.turbine_rk_steps()? {
+            if total > MAX_TURBINE_RK_STEPS {
+                return Err(StudyError::Limit {
+                    size: Size::Steps,
+                    message: format!(
+                        "the turbine in the loop would take {total:e} Runge–Kutta steps ({} realisation(s) of {} steps, each cut for mode {mode} at {f:.1} Hz), over the limit of {MAX_TURBINE_RK_STEPS:e}: leave the stiff modes out of structure.modes, or shorten the records",
+                        self.realisations, self.steps
+                    ),
+                    limit: MAX_TURBINE_RK_STEPS,
+                    requested: total,
+                });
+            }
+        }
         let needs = self.needs();
         let budget = u128::from(memory_budget_bytes);
         if needs.memory_bytes > budget {

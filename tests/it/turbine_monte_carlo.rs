@@ -326,3 +326,53 @@ fn superposed_modes_in_the_loop_count_the_cycles_analytic_predicts() {
     assert!(((c3 / c1) / (d3 / d1) - 1.0).abs() < 0.03);
     assert!(s3 < s1 && t3 < t1);
 }
+
+/// The turbine in the loop cuts each step for its stiffest simulated mode, so a stiff mode in
+/// `structure.modes` multiplies the work: the NREL 5-MW tower's mode 20 (479 Hz with the RNA)
+/// needs ⌈2π f Δt / 0.5⌉ = 302 Runge–Kutta steps a sample at Δt 0.05 s. Records of 660 s are
+/// accepted up to the realisations whose steps times 302 reach the limit of 2e8 and refused,
+/// by pointer with the limit named, one realisation past it (a run that would take minutes
+/// instead of being refused up front).
+#[test]
+fn the_turbine_in_the_loops_work_is_refused_one_realisation_past_its_limit() {
+    use stochtower::processes::{find, ProcessError};
+    let modal = run_to_completion(
+        "modal",
+        &json!({"structure": {"tower": "nrel5mw-thesis"}, "options": {"modes": 20}}),
+        &Silent,
+    )
+    .unwrap();
+    let f20 = g(&modal["modes"][19]["frequency_hz"]);
+    let dt = 0.05;
+    let substeps = (2.0 * std::f64::consts::PI * f20 * dt / 0.5).ceil();
+    let steps = (660.0_f64 / dt).ceil();
+    let most = (2e8 / (steps * substeps)).floor() as u64;
+    assert!(
+        substeps > 300.0 && most > 10,
+        "{substeps} substeps, {most} realisations"
+    );
+    let inputs = |realisations: u64| {
+        json!({"structure": {"tower": "nrel5mw-thesis", "modes": (1..=20).collect::<Vec<u32>>()},
+               "load": {"wind": {"v_ref_m_per_s": 12}},
+               "sections": {"heights_m": [0]},
+               "discretisation": {"time_step_s": dt, "duration_s": 600, "transient_s": 60,
+                                  "realisations": realisations}})
+    };
+    let mc = find("monte-carlo").unwrap();
+    assert!(mc.prepare(&inputs(most), &Default::default()).is_ok());
+    match mc.prepare(&inputs(most + 1), &Default::default()) {
+        Err(ProcessError::LimitExceeded {
+            pointer,
+            message,
+            limit,
+            requested,
+        }) => {
+            assert_eq!(pointer, "/inputs/discretisation/duration_s");
+            assert!(message.contains("mode 20"), "{message}");
+            assert_eq!(limit, 2e8);
+            assert_eq!(requested, (most + 1) as f64 * steps * substeps);
+        }
+        Err(other) => panic!("{} realisations: {other:?}", most + 1),
+        Ok(_) => panic!("{} realisations accepted", most + 1),
+    }
+}
