@@ -42,6 +42,10 @@ pub struct AnalyticOptions {
     /// blade-passing harmonics 3P … 12P in the thrust (default true); false keeps the disk
     /// average alone.
     pub rotational_sampling: Option<bool>,
+    /// With `aerodynamics: rotor`: the induction lags the flow by Øye's model (OpenFAST's
+    /// DBEMT_Mod 2), linearised station by station (default false: quasi-steady inflow, as
+    /// OpenFAST's AeroDyn by default). Not with a rotor given by its performance table.
+    pub dynamic_inflow: Option<bool>,
 }
 
 process! {
@@ -94,12 +98,36 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
             "rotational sampling is the rotor's: it runs with `aerodynamics: rotor` (the default for the NREL 5-MW tower under wind)",
         );
     }
+    let dynamic_inflow = raw.options.dynamic_inflow.unwrap_or(false);
+    if raw.options.dynamic_inflow.is_some()
+        && !choice.rotor
+        && raw.aerodynamics != Some(AerodynamicsInput::Rotor)
+    {
+        checks.error(
+            "/inputs/options/dynamic_inflow",
+            "dynamic inflow is the rotor's: it runs with `aerodynamics: rotor` (the default for the NREL 5-MW tower under wind)",
+        );
+    }
     let harmonics = if raw.options.rotational_sampling.unwrap_or(true) {
         BLADE_HARMONICS
     } else {
         0
     };
     checks.finish()?;
+    // The user rotor built only once its checks have passed.
+    let turbine = choice
+        .rotor
+        .then(|| crate::processes::input::tower_turbine(&raw.structure));
+    if dynamic_inflow
+        && turbine
+            .as_ref()
+            .is_some_and(|t| t.turbine.rotor.performance.is_some())
+    {
+        return Err(ProcessError::field(
+            "/inputs/options/dynamic_inflow",
+            "dynamic inflow needs the blade's stations: a rotor given by its performance table has none",
+        ));
+    }
     let (structure, load, time_step_s) = basis.resolved()?;
     Ok(Box::new(AnalyticProblem {
         structure,
@@ -108,9 +136,10 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
         grid,
         sections,
         aerodynamics_note: choice.default_declined,
-        rotor: choice.rotor.then(|| RotorAerodynamics {
+        rotor: turbine.map(|t| RotorAerodynamics {
             blade_harmonics: harmonics,
-            ..crate::processes::input::tower_turbine(&raw.structure)
+            dynamic_inflow,
+            ..t
         }),
     }))
 }

@@ -231,6 +231,15 @@ pub struct Derivatives {
     pub torque_per_pitch_n_m_per_rad: f64,
 }
 
+/// sin and cos of −precone, sin of −tilt, cos of tilt.
+#[derive(Debug, Clone, Copy)]
+struct Axes {
+    sc: f64,
+    cc: f64,
+    st: f64,
+    ct: f64,
+}
+
 /// The flow at a station: axial (normal to the rotor plane) and tangential speeds.
 #[derive(Debug, Clone, Copy)]
 struct Inflow {
@@ -766,7 +775,189 @@ fn fixed_derivatives(
     out
 }
 
+/// A station's forces per unit length (normal, tangential) with its induced velocities held at
+/// `(w_x, w_y)` (axial, subtracted from the wind; tangential, added to the blade's speed): the
+/// frozen wake's blade element, φ the direction of the flow it leaves.
+fn frozen_forces(
+    rotor: &Rotor,
+    st: &Station,
+    pitch: f64,
+    flow: Inflow,
+    (wx, wy): (f64, f64),
+) -> [f64; 2] {
+    let (ux, uy) = (flow.vx - wx, flow.vy + wy);
+    let phi = ux.atan2(uy);
+    let alpha = phi - (st.twist_rad + pitch);
+    let polar = &rotor.polars[st.airfoil];
+    let (lo, hi) = polar.range_rad();
+    let table = polar.at_from(alpha.clamp(lo, hi), &mut 0);
+    let inductions = (wx / flow.vx, wy / flow.vy);
+    let (.., n, t) = loads_at(rotor, st, flow, (alpha, phi.sin_cos()), inductions, table);
+    [n, t]
+}
+
+/// The derivatives of a station's forces with its wake frozen at the solution φ (the induced
+/// velocities a·V_x and a′·V_y held while V, Ω or θ move), in [`station_derivatives`]' order.
+fn frozen_derivatives(
+    rotor: &Rotor,
+    st: &Station,
+    op: &OperatingPoint,
+    phi: f64,
+    flow_at: &dyn Fn(f64, f64) -> Inflow,
+) -> [f64; 6] {
+    let (v, w, th) = (op.wind_m_per_s, op.rotor_speed_rad_per_s, op.pitch_rad);
+    let flow = flow_at(v, w);
+    let k = StationSolve::new(rotor, st, th, flow);
+    let s = at_phi(&k, phi, phi.sin_cos(), &mut 0);
+    let induced = (s.a * flow.vx, s.ap * flow.vy);
+    let at = |v: f64, w: f64, th: f64| frozen_forces(rotor, st, th, flow_at(v, w), induced);
+    let (hv, hw, ht) = (1e-6 * v.abs().max(1.0), 1e-6 * w.abs().max(0.1), 1e-6);
+    let d = [
+        (at(v + hv, w, th), at(v - hv, w, th), hv),
+        (at(v, w + hw, th), at(v, w - hw, th), hw),
+        (at(v, w, th + ht), at(v, w, th - ht), ht),
+    ];
+    let mut out = [0.0; 6];
+    for (k, (plus, minus, h)) in d.iter().enumerate() {
+        out[k] = (plus[0] - minus[0]) / (2.0 * h);
+        out[3 + k] = (plus[1] - minus[1]) / (2.0 * h);
+    }
+    out
+}
+
+/// One station's part in the rotor's partial derivatives when its wake is frozen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WakeStation {
+    pub r_m: f64,
+    /// What the rotor's six partials (∂T/∂V, ∂T/∂Ω, ∂T/∂θ, ∂Q/∂V, ∂Q/∂Ω, ∂Q/∂θ, in their units)
+    /// gain from this station with its induced velocities held instead of in equilibrium: its
+    /// blades' share of the integral over the span, the sectors averaged.
+    pub frozen_minus_equilibrium: [f64; 6],
+}
+
+/// The rotor's partial derivatives with the wake frozen, station by station: the fast limit
+/// of dynamic inflow, where the induction has no time to follow the flow.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrozenWake {
+    /// The stations whose induction is solved (those AeroDyn fixes take no part).
+    pub stations: Vec<WakeStation>,
+    /// The axial induction averaged over the disk (over the annuli's areas, the sectors
+    /// averaged; the solved stations).
+    pub disk_axial_induction: f64,
+    /// The equilibrium partials ([`Rotor::loads_and_derivatives`]).
+    pub equilibrium: Derivatives,
+    /// The partials with every station's wake frozen.
+    pub frozen: Derivatives,
+}
+
+impl Derivatives {
+    /// The six partials in order: ∂T/∂V, ∂T/∂Ω, ∂T/∂θ, ∂Q/∂V, ∂Q/∂Ω, ∂Q/∂θ.
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.thrust_per_wind_n_s_per_m,
+            self.thrust_per_rotor_speed_n_s_per_rad,
+            self.thrust_per_pitch_n_per_rad,
+            self.torque_per_wind_n_s,
+            self.torque_per_rotor_speed_n_m_s_per_rad,
+            self.torque_per_pitch_n_m_per_rad,
+        ]
+    }
+
+    /// From [`Derivatives::to_array`]'s order.
+    pub fn from_array(d: [f64; 6]) -> Derivatives {
+        Derivatives {
+            thrust_per_wind_n_s_per_m: d[0],
+            thrust_per_rotor_speed_n_s_per_rad: d[1],
+            thrust_per_pitch_n_per_rad: d[2],
+            torque_per_wind_n_s: d[3],
+            torque_per_rotor_speed_n_m_s_per_rad: d[4],
+            torque_per_pitch_n_m_per_rad: d[5],
+        }
+    }
+}
+
 impl Rotor {
+    /// The frozen wake at `op`: each solved station's forces differentiated with its induced
+    /// velocities held at the equilibrium's, beside the equilibrium's derivatives. A rotor
+    /// given by its performance table has no stations to hold: refused.
+    pub fn frozen_wake(&self, op: &OperatingPoint) -> Result<FrozenWake, RotorError> {
+        if self.performance.is_some() {
+            return Err(RotorError::Invalid(
+                "a frozen wake needs the blade's stations: a performance table has none".into(),
+            ));
+        }
+        let mut warm = WarmStart::default();
+        let (loads, equilibrium) = self.solve(op, true, Fidelity::Full, &mut warm)?;
+        let equilibrium = equilibrium.unwrap_or_default();
+        let axes = self.axes();
+        let sectors = self.sectors(op.shear_exponent);
+        let st = &self.stations;
+        let n = st.len();
+        // The trapezoid rule's weights: along_blade(y) = Σ weight_j y_j.
+        let weight: Vec<f64> = (0..n)
+            .map(|j| {
+                let lo = st[j.saturating_sub(1)].r_m;
+                let hi = st[(j + 1).min(n - 1)].r_m;
+                0.5 * (hi - lo)
+            })
+            .collect();
+        let per_sector = self.blades as f64 * axes.cc / sectors as f64;
+        let mut stations: Vec<WakeStation> = st
+            .iter()
+            .map(|s| WakeStation {
+                r_m: s.r_m,
+                frozen_minus_equilibrium: [0.0; 6],
+            })
+            .collect();
+        let mut solved = vec![false; n];
+        for k in 0..sectors {
+            let psi = 2.0 * PI * k as f64 / sectors as f64;
+            let azimuth = if sectors == 1 {
+                (0.0, 0.0)
+            } else {
+                psi.sin_cos()
+            };
+            for (j, s) in st.iter().enumerate() {
+                let phi = warm.phi[k * n + j];
+                if self.fixed_induction(j) || !phi.is_finite() {
+                    continue;
+                }
+                solved[j] = true;
+                let flow_at = self.sector_flow(s, axes, azimuth, sectors, op.shear_exponent);
+                let eq = station_derivatives(self, s, op, phi, &flow_at);
+                let fr = frozen_derivatives(self, s, op, phi, &flow_at);
+                for (x, d) in stations[j].frozen_minus_equilibrium.iter_mut().enumerate() {
+                    let arm = if x < 3 { 1.0 } else { s.r_m };
+                    *d += per_sector * arm * weight[j] * (fr[x] - eq[x]);
+                }
+            }
+        }
+        let (mut area, mut induced) = (0.0, 0.0);
+        for (j, l) in loads.stations.iter().enumerate() {
+            if solved[j] {
+                area += weight[j] * l.r_m;
+                induced += weight[j] * l.r_m * l.axial_induction;
+            }
+        }
+        let stations: Vec<WakeStation> = stations
+            .into_iter()
+            .zip(&solved)
+            .filter_map(|(w, &s)| s.then_some(w))
+            .collect();
+        let mut frozen = equilibrium.to_array();
+        for w in &stations {
+            for (f, d) in frozen.iter_mut().zip(w.frozen_minus_equilibrium) {
+                *f += d;
+            }
+        }
+        Ok(FrozenWake {
+            stations,
+            disk_axial_induction: if area > 0.0 { induced / area } else { 0.0 },
+            equilibrium,
+            frozen: Derivatives::from_array(frozen),
+        })
+    }
+
     /// The loads of a performance-table rotor: thrust ½ρAV²C_t, torque ½ρAV²R C_q at
     /// λ = Ω R cos(precone) / V, the derivatives the interpolant's (shear and tilt play no
     /// part: the table holds what they did).
@@ -862,6 +1053,48 @@ impl Rotor {
         }
     }
 
+    /// The sines and cosines of precone and tilt in CCBlade's conventions (precone positive
+    /// downwind, tilt positive up).
+    fn axes(&self) -> Axes {
+        let (sc, cc) = (-self.precone_rad).sin_cos();
+        Axes {
+            sc,
+            cc,
+            st: (-self.shaft_tilt_rad).sin(),
+            ct: self.shaft_tilt_rad.cos(),
+        }
+    }
+
+    /// The inflow at station `s` in the sector at azimuth (sin ψ, cos ψ) of `sectors`, as a
+    /// function of the hub-height wind and the rotor speed (CCBlade's windComponents, no yaw;
+    /// precone positive downwind, tilt positive up).
+    fn sector_flow<'s>(
+        &self,
+        s: &'s Station,
+        Axes { sc, cc, st, ct }: Axes,
+        (sa, ca): (f64, f64),
+        sectors: usize,
+        shear_exponent: f64,
+    ) -> impl Fn(f64, f64) -> Inflow + 's {
+        // The station's height above the hub.
+        let (x_az, z_az) = (-s.r_m * sc, s.r_m * cc);
+        let above_hub = z_az * ca * ct - x_az * st;
+        let profile = if sectors == 1 || shear_exponent == 0.0 {
+            1.0
+        } else {
+            (1.0 + above_hub / self.hub_height_m)
+                .max(0.0)
+                .powf(shear_exponent)
+        };
+        move |wind: f64, omega: f64| {
+            let v = wind * profile;
+            Inflow {
+                vx: v * (st * ca * sc + ct * cc),
+                vy: v * st * sa + omega * s.r_m * cc,
+            }
+        }
+    }
+
     fn solve(
         &self,
         op: &OperatingPoint,
@@ -882,10 +1115,8 @@ impl Rotor {
         if let Some(table) = &self.performance {
             return Ok(self.table_loads(table, op, derivatives));
         }
-        // CCBlade's conventions: precone positive downwind, tilt positive up.
-        let (sc, cc) = (-self.precone_rad).sin_cos();
-        let st = (-self.shaft_tilt_rad).sin();
-        let ct = self.shaft_tilt_rad.cos();
+        let axes = self.axes();
+        let cc = axes.cc;
         let (sectors, tol) = match fidelity {
             Fidelity::Full => (self.sectors(op.shear_exponent), 1e-12),
             Fidelity::Table => (self.sectors(op.shear_exponent), 1e-9),
@@ -912,23 +1143,7 @@ impl Rotor {
                 Vec::new()
             };
             for (j, s) in self.stations.iter().enumerate() {
-                // The station's height above the hub (CCBlade's windComponents, no yaw).
-                let (x_az, z_az) = (-s.r_m * sc, s.r_m * cc);
-                let above_hub = z_az * ca * ct - x_az * st;
-                let profile = if sectors == 1 || op.shear_exponent == 0.0 {
-                    1.0
-                } else {
-                    (1.0 + above_hub / self.hub_height_m)
-                        .max(0.0)
-                        .powf(op.shear_exponent)
-                };
-                let flow_at = |wind: f64, omega: f64| {
-                    let v = wind * profile;
-                    Inflow {
-                        vx: v * (st * ca * sc + ct * cc),
-                        vy: v * st * sa + omega * s.r_m * cc,
-                    }
-                };
+                let flow_at = self.sector_flow(s, axes, (sa, ca), sectors, op.shear_exponent);
                 // Start from the last solve's angle here (carried on along a line), else this
                 // solve's in the sector before, else the station inboard's.
                 let cell = k * n + j;

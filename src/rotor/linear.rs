@@ -26,8 +26,76 @@
 
 use realfft::num_complex::Complex64;
 
+use super::bem::FrozenWake;
 use super::controller::{Region, SteadyState, Turbine};
 use super::error::RotorError;
+
+/// Øye's filter constant k (OpenFAST's DBEMT, Snel and Schepers 1995).
+pub const OYE_K: f64 = 0.6;
+
+/// Dynamic inflow by Øye's model, linearised (OpenFAST's DBEMT_Mod 2): each station's induced
+/// velocity W follows its quasi-steady value W_qs through
+///
+///   W_int + τ₁ dW_int/dt = W_qs + k τ₁ dW_qs/dt,   W + τ₂ dW/dt = W_int,
+///
+/// so W/W_qs = D(s) = (1 + k s τ₁) / ((1 + s τ₁)(1 + s τ₂)), with τ₁ = 1.1 / (1 − 1.3 ā) · R/V
+/// (ā the disk's axial induction, at most 0.5), τ₂ = (0.39 − 0.26 (r/R)²) τ₁, k = 0.6. A partial
+/// derivative P of thrust or torque is then P_eq + Σ_j (1 − D_j(iω)) (P_frozen − P_eq)_j: the
+/// equilibrium's at ω → 0, the frozen wake's far above 1/τ₂.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicInflow {
+    pub tau1_s: f64,
+    pub disk_axial_induction: f64,
+    /// Each solved station's τ₂ and its frozen-minus-equilibrium partials.
+    pub stations: Vec<(f64, [f64; 6])>,
+    /// The partials with the wake frozen (the limit ω → ∞).
+    pub frozen: super::bem::Derivatives,
+}
+
+impl DynamicInflow {
+    /// Øye's model on `wake` at hub-height wind `wind_m_per_s` (> 0) on a rotor of tip radius
+    /// `radius_m`.
+    pub fn oye(wake: &FrozenWake, radius_m: f64, wind_m_per_s: f64) -> Self {
+        let a = wake.disk_axial_induction.clamp(0.0, 0.5);
+        let tau1 = 1.1 / (1.0 - 1.3 * a) * radius_m / wind_m_per_s;
+        DynamicInflow {
+            tau1_s: tau1,
+            disk_axial_induction: wake.disk_axial_induction,
+            stations: wake
+                .stations
+                .iter()
+                .map(|w| {
+                    let x = w.r_m / radius_m;
+                    ((0.39 - 0.26 * x * x) * tau1, w.frozen_minus_equilibrium)
+                })
+                .collect(),
+            frozen: wake.frozen,
+        }
+    }
+
+    /// 1 − D(iω) for a station of time constant τ₂: s ((1 − k)τ₁ + τ₂ + s τ₁τ₂) / ((1 + sτ₁)(1 + sτ₂)),
+    /// 0 at ω = 0 exactly.
+    pub fn lag(&self, tau2_s: f64, omega_rad_per_s: f64) -> Complex64 {
+        let s = Complex64::new(0.0, omega_rad_per_s.abs());
+        let t1 = self.tau1_s;
+        s * ((1.0 - OYE_K) * t1 + tau2_s + s * t1 * tau2_s) / ((s * t1 + 1.0) * (s * tau2_s + 1.0))
+    }
+
+    /// What the wake's lag adds to the six partials at ω (in `Derivatives::to_array`'s order).
+    pub fn added(&self, omega_rad_per_s: f64) -> [Complex64; 6] {
+        let mut out = [Complex64::new(0.0, 0.0); 6];
+        if omega_rad_per_s == 0.0 {
+            return out;
+        }
+        for (tau2, d) in &self.stations {
+            let lag = self.lag(*tau2, omega_rad_per_s);
+            for (o, x) in out.iter_mut().zip(d) {
+                *o += lag * *x;
+            }
+        }
+        out
+    }
+}
 
 /// The linearised turbine at one steady state.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +120,8 @@ pub struct LinearTurbine {
     /// The mean thrust: the steady state's, or the steady curve's mean over the slow wind
     /// ([`super::equivalent`]: lower than the peak's near rated, higher on a convex stretch), N.
     pub mean_thrust_n: f64,
+    /// The induction's lag behind the flow (none: quasi-steady inflow, OpenFAST's default).
+    pub dynamic_inflow: Option<DynamicInflow>,
 }
 
 impl LinearTurbine {
@@ -96,6 +166,7 @@ impl LinearTurbine {
             loops_scale: 1.0,
             residual_per_slow_variance: 0.0,
             mean_thrust_n,
+            dynamic_inflow: None,
         }
     }
 
@@ -103,8 +174,23 @@ impl LinearTurbine {
     /// hub (wind minus the hub's fore-aft velocity): ∂T/∂V and the loops' part, scaled by
     /// [`Self::loops_scale`].
     pub fn thrust_per_wind(&self, omega_rad_per_s: f64) -> Complex64 {
-        self.loops(omega_rad_per_s) * self.loops_scale
-            + self.steady.derivatives.thrust_per_wind_n_s_per_m
+        self.loops(omega_rad_per_s) * self.loops_scale + self.partials(omega_rad_per_s)[0]
+    }
+
+    /// The six partial derivatives at ω (`Derivatives::to_array`'s order): the steady state's,
+    /// with the wake's lag where dynamic inflow is on.
+    pub fn partials(&self, omega_rad_per_s: f64) -> [Complex64; 6] {
+        let mut p = self
+            .steady
+            .derivatives
+            .to_array()
+            .map(|x| Complex64::new(x, 0.0));
+        if let Some(di) = &self.dynamic_inflow {
+            for (p, a) in p.iter_mut().zip(di.added(omega_rad_per_s)) {
+                *p += a;
+            }
+        }
+        p
     }
 
     /// The thrust's PSD per unit PSD of the effective wind at ω: |T_u|² and the equivalent
@@ -121,20 +207,11 @@ impl LinearTurbine {
     /// T_u − ∂T/∂V unscaled: what the rotor speed and the pitch add through the loops, N·s/m
     /// (0 for a singular loop, an idling rotor with no speed sensitivity).
     pub fn loops(&self, omega_rad_per_s: f64) -> Complex64 {
-        let d = &self.steady.derivatives;
+        let [_, t_w, t_th, q_v, q_w, q_th] = self.partials(omega_rad_per_s);
         let s = Complex64::new(0.0, omega_rad_per_s.abs());
         let wc = self.corner_frequency_rad_per_s;
         let filter = Complex64::new(wc, 0.0) / (s + wc);
         let n = self.gearbox_ratio;
-        let (t_w, t_th) = (
-            d.thrust_per_rotor_speed_n_s_per_rad,
-            d.thrust_per_pitch_n_per_rad,
-        );
-        let (q_v, q_w, q_th) = (
-            d.torque_per_wind_n_s,
-            d.torque_per_rotor_speed_n_m_s_per_rad,
-            d.torque_per_pitch_n_m_per_rad,
-        );
         let k_q = self.torque_law_slope_n_m_s_per_rad;
         let j = self.inertia_kg_m2;
         let transfer = match self.pitch_gains {
@@ -147,7 +224,7 @@ impl LinearTurbine {
             }
             None => {
                 let den = s * j - q_w + filter * k_q;
-                Complex64::new(t_w * q_v, 0.0) / den
+                t_w * q_v / den
             }
         };
         if transfer.re.is_finite() && transfer.im.is_finite() {

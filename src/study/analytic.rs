@@ -64,6 +64,56 @@ pub struct RotorSettings {
     /// The equivalent linearisation across the operating curve's corners (absent when off).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub equivalent_linearisation: Option<super::turbine::EquivalenceSettings>,
+    /// The induction's lag by Øye's model (absent when off: quasi-steady inflow).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamic_inflow: Option<DynamicInflowSettings>,
+}
+
+/// What dynamic inflow ran with and what it moved.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct DynamicInflowSettings {
+    /// "Øye (OpenFAST's DBEMT_Mod 2), linearised station by station".
+    pub model: &'static str,
+    /// τ₁ = 1.1 / (1 − 1.3 ā) R/V, s.
+    pub tau1_s: f64,
+    /// ā: the disk's axial induction (over the annuli's areas).
+    pub disk_axial_induction: f64,
+    /// Øye's k.
+    pub k: f64,
+    /// ∂T/∂V with the wake frozen (the limit far above 1/τ₂), N·s/m.
+    pub frozen_wake_thrust_per_wind_n_s_per_m: f64,
+    /// Re δT/δV at the mode's frequency, speed and pitch held, N·s/m.
+    pub thrust_per_wind_at_mode_n_s_per_m: f64,
+    /// The mode's aerodynamic damping ratio with quasi-steady inflow (the default's), with the
+    /// controller: `aerodynamic_damping_ratio` is the same with the lag.
+    pub quasi_steady_aerodynamic_damping_ratio: f64,
+}
+
+impl DynamicInflowSettings {
+    /// Of the linearised turbine `lin` on `mode` (none without dynamic inflow).
+    pub fn of(
+        lin: &crate::rotor::LinearTurbine,
+        mode: &crate::rotor::response::TowerMode,
+    ) -> Option<Self> {
+        let di = lin.dynamic_inflow.as_ref()?;
+        let wn = mode.natural_frequency_rad_per_s();
+        let p2 = mode.participation * mode.participation;
+        let critical = 2.0 * mode.modal_mass_kg * wn;
+        let quasi = crate::rotor::LinearTurbine {
+            dynamic_inflow: None,
+            ..lin.clone()
+        };
+        Some(DynamicInflowSettings {
+            model: "Øye (OpenFAST's DBEMT_Mod 2), linearised station by station",
+            tau1_s: di.tau1_s,
+            disk_axial_induction: di.disk_axial_induction,
+            k: crate::rotor::linear::OYE_K,
+            frozen_wake_thrust_per_wind_n_s_per_m: di.frozen.thrust_per_wind_n_s_per_m,
+            thrust_per_wind_at_mode_n_s_per_m: lin.partials(wn)[0].re,
+            quasi_steady_aerodynamic_damping_ratio: quasi.aerodynamic_damping_n_s_per_m(wn) * p2
+                / critical,
+        })
+    }
 }
 
 /// An analytic problem.
@@ -274,6 +324,7 @@ pub fn rotor_settings(
             .equivalence
             .as_ref()
             .map(super::turbine::EquivalenceSettings::of),
+        dynamic_inflow: DynamicInflowSettings::of(lin, &case.mode),
     }
 }
 

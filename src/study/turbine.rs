@@ -54,6 +54,9 @@ pub struct TurbineOnTower {
     /// The linearisation made equivalent over the slow wind across the operating curve's
     /// corners ([`crate::rotor::equivalent`]); `false`: the tangent at the operating point.
     pub equivalent_linearisation: bool,
+    /// The induction's lag behind the flow by Øye's model ([`crate::rotor::linear::DynamicInflow`]);
+    /// `false` (the default): quasi-steady inflow, as OpenFAST's AeroDyn runs by default.
+    pub dynamic_inflow: bool,
 }
 
 /// What a turbine costs to tabulate, kept per process and keyed by the turbine and a number
@@ -241,8 +244,25 @@ impl TurbineOnTower {
         wind: &WindLoad,
     ) -> Result<(LinearTurbine, RotorWind, Option<Equivalence>), StudyError> {
         let v = wind.v_ref_m_per_s;
-        let linear = LinearTurbine::at(&self.turbine, v, 0.0)
-            .map_err(|e| StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}")))?;
+        let at_v = |e: crate::rotor::RotorError| {
+            StudyError::invalid(Part::Load, format!("the rotor at {v} m/s: {e}"))
+        };
+        let mut linear = LinearTurbine::at(&self.turbine, v, 0.0).map_err(at_v)?;
+        if self.dynamic_inflow && v > 0.0 {
+            let s = &linear.steady;
+            let op = crate::rotor::OperatingPoint {
+                wind_m_per_s: v,
+                rotor_speed_rad_per_s: s.rotor_speed_rad_per_s,
+                pitch_rad: s.pitch_rad,
+                shear_exponent: 0.0,
+            };
+            let wake = self.turbine.rotor.frozen_wake(&op).map_err(at_v)?;
+            linear.dynamic_inflow = Some(crate::rotor::linear::DynamicInflow::oye(
+                &wake,
+                self.turbine.rotor.tip_radius_m,
+                v,
+            ));
+        }
         let effective = RotorWind {
             radius_m: self.turbine.rotor.tip_radius_m,
             blades: self.turbine.rotor.blades,

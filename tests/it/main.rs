@@ -8,6 +8,7 @@ mod common;
 mod architecture;
 mod cli;
 mod config;
+mod dynamic_inflow;
 mod fatigue;
 mod golden;
 mod lifetime;

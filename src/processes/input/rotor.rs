@@ -27,6 +27,7 @@ pub fn nrel5mw_on_tower() -> TurbineOnTower {
         blade_harmonics: BLADE_HARMONICS,
         body: nrel5mw::rna_body(),
         equivalent_linearisation: true,
+        dynamic_inflow: false,
     }
 }
 

@@ -176,6 +176,7 @@ impl OffshoreTurbineCase {
                 .equivalence
                 .as_ref()
                 .map(crate::study::turbine::EquivalenceSettings::of),
+            dynamic_inflow: None,
         }
     }
 }
