@@ -95,6 +95,16 @@ fn main() {
         black_box(run_to_completion("analytic", &rotor_case(20.0), &Silent).unwrap());
         one_ms.push(t0.elapsed().as_secs_f64() * 1e3);
     }
+    // The same case with `options.dynamic_inflow` (the frozen wake's extra BEM solve and each
+    // station's lag in every integrand evaluation).
+    let mut dynamic = rotor_case(20.0);
+    dynamic["options"] = json!({"dynamic_inflow": true});
+    let mut dynamic_ms = Vec::new();
+    for _ in 0..9 {
+        let t0 = Instant::now();
+        black_box(run_to_completion("analytic", &dynamic, &Silent).unwrap());
+        dynamic_ms.push(t0.elapsed().as_secs_f64() * 1e3);
+    }
     let mut all_ms = Vec::new();
     for _ in 0..3 {
         let t0 = Instant::now();
@@ -118,6 +128,10 @@ fn main() {
     println!(
         "| `analytic` by default (the rotor), one load case (20 m/s, mode 1; target < 5 ms) | {:.1} ms |",
         median(one_ms)
+    );
+    println!(
+        "| the same with `options.dynamic_inflow` | {:.1} ms |",
+        median(dynamic_ms)
     );
     println!(
         "| the same, 15 load cases of mode 1 | {:.1} ms |",
