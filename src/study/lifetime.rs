@@ -83,6 +83,8 @@ pub struct LifetimeRotorSettings {
     pub rotor: &'static str,
     pub body: crate::model::rna::RnaBody,
     pub blade_harmonics: usize,
+    /// Øye's dynamic inflow in every case (`options.dynamic_inflow`; false: quasi-steady).
+    pub dynamic_inflow: bool,
     pub cases: &'static str,
 }
 
@@ -527,6 +529,7 @@ impl LifetimeProblem {
                 rotor: "nrel5mw",
                 body: t.body,
                 blade_harmonics: t.blade_harmonics,
+                dynamic_inflow: t.dynamic_inflow,
                 cases: match self.method {
                     LifetimeMethod::MonteCarlo => "each case as monte-carlo's: the turbine nonlinear in the loop on the RNA tower's modes coupled through the hub (quasi-steady BEM table at the relative wind, DISCON's logic once a step), the disk-averaged and rotationally sampled Kaimal wind synthesised per realisation; the records' rainflow fatigue",
                     _ => "each case as analytic's: the RNA mode under the rotor linearised with its baseline controller at the case's steady state, the disk-averaged and rotationally sampled Kaimal wind; the mean moment by statics of the static response, the fluctuation the solved mode's",

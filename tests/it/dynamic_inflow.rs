@@ -272,3 +272,57 @@ fn dynamic_inflow_is_an_option_of_analytic_that_raises_the_damping_above_rated()
                                           "hub_height_m": 90.0, "rna": rna});
     refused(table);
 }
+
+/// `options.dynamic_inflow` on `lifetime` (the analytic method): every case's turbine with the
+/// lag, stated in `settings.rotor.dynamic_inflow`. The default's base (Rayleigh 10 m/s, Dirlik)
+/// lives 144 years quasi-steady, 157 with the lag (DEL 32.6 → 32.2 MPa): the damping above
+/// rated wins over the stiffer gust response below. The default is the option's `false`;
+/// refused on the Monte Carlo method and on a monopile's climate, by pointer.
+#[test]
+fn dynamic_inflow_is_an_option_of_the_lifetime() {
+    use serde_json::json;
+    use stochtower::observe::Silent;
+    use stochtower::processes::{self, run_to_completion, ProcessError};
+    let with = |di: Option<bool>| {
+        let mut j = json!({"structure": {"tower": "nrel5mw-thesis"}});
+        if let Some(di) = di {
+            j["options"] = json!({"dynamic_inflow": di});
+        }
+        run_to_completion("lifetime", &j, &Silent).unwrap()
+    };
+    let (default, off, on) = (with(None), with(Some(false)), with(Some(true)));
+    assert_eq!(default["sections"], off["sections"]);
+    assert_eq!(off["settings"]["rotor"]["dynamic_inflow"], false);
+    assert_eq!(on["settings"]["rotor"]["dynamic_inflow"], true);
+    let base = |d: &serde_json::Value, key: &str| d["sections"][0][key]["dirlik"].as_f64().unwrap();
+    let life = base(&on, "fatigue_life_years") / base(&off, "fatigue_life_years");
+    let del = base(&on, "lifetime_del_mpa") / base(&off, "lifetime_del_mpa");
+    assert!(life > 1.03 && life < 1.2, "life ×{life}");
+    assert!(del > 0.95 && del < 0.997, "DEL ×{del}");
+    let refused = |inputs: serde_json::Value| match processes::find("lifetime")
+        .unwrap()
+        .prepare(&inputs, &Default::default())
+    {
+        Err(ProcessError::InvalidInputs(errors)) => assert!(
+            errors
+                .iter()
+                .any(|e| e.pointer.starts_with("/inputs/options")),
+            "{errors:?}"
+        ),
+        Err(other) => panic!("expected invalid inputs, got {other:?}"),
+        Ok(_) => panic!("accepted"),
+    };
+    refused(
+        json!({"structure": {"tower": "nrel5mw-thesis"}, "method": "monte-carlo",
+                   "options": {"dynamic_inflow": true}}),
+    );
+    refused(
+        json!({"structure": {"tower": "nrel5mw-thesis"}, "aerodynamics": "thesis",
+                   "options": {"dynamic_inflow": true}}),
+    );
+    refused(
+        json!({"structure": {"monopile": {"preset": "oc3"}}, "options": {"dynamic_inflow": true},
+                   "sea_states": [{"v_ref_m_per_s": 10, "significant_wave_height_m": 2,
+                                   "peak_period_s": 8, "probability": 1}]}),
+    );
+}

@@ -54,6 +54,17 @@ pub struct LifetimeInputs {
     /// the tower in every case, the solved mode's sections) or `thesis` (the thesis' model;
     /// the default elsewhere so far).
     pub aerodynamics: Option<crate::processes::input::AerodynamicsInput>,
+    #[serde(default)]
+    pub options: LifetimeOptions,
+}
+
+/// `options` of `lifetime`.
+#[derive(Debug, Clone, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct LifetimeOptions {
+    /// With the rotor on the `analytic` method: the induction lags the flow by Øye's model in
+    /// every case, as `analytic`'s `options.dynamic_inflow` (default false: quasi-steady).
+    pub dynamic_inflow: Option<bool>,
 }
 
 discretisation! {

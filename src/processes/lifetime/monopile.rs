@@ -60,6 +60,7 @@ fn refuse_onshore_members(raw: &LifetimeInputs, checks: &mut Checks) {
             ("discretisation", route_members),
             ("sections", raw.sections.is_some()),
             ("extremes", raw.extremes.is_some()),
+            ("options", raw.options.dynamic_inflow.is_some()),
             (
                 "method",
                 raw.method.is_some_and(|m| m != LifetimeMethod::Analytic),

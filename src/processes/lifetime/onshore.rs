@@ -307,6 +307,18 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         range,
         &mut checks,
     );
+    let dynamic_inflow = raw.options.dynamic_inflow.unwrap_or(false);
+    if raw.options.dynamic_inflow.is_some() {
+        let p = "/inputs/options/dynamic_inflow";
+        if method != LifetimeMethod::Analytic {
+            checks.error(
+                p,
+                "applies to method analytic only (the turbine in the loop has no induction states)",
+            );
+        } else if !choice.rotor {
+            checks.error(p, "dynamic inflow is the rotor's: it runs with `aerodynamics: rotor` (the default for the NREL 5-MW tower)");
+        }
+    }
     let (design_life_years, availability) = resolve_life(
         raw.design_life_years,
         raw.availability,
@@ -350,9 +362,20 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
             operating: weights.operating[k],
         })
         .collect();
-    let turbine = choice
-        .rotor
-        .then(|| crate::processes::input::tower_turbine(&raw.structure));
+    let turbine = choice.rotor.then(|| crate::study::turbine::TurbineOnTower {
+        dynamic_inflow,
+        ..crate::processes::input::tower_turbine(&raw.structure)
+    });
+    if dynamic_inflow
+        && turbine
+            .as_ref()
+            .is_some_and(|t| t.turbine.rotor.performance.is_some())
+    {
+        return Err(ProcessError::field(
+            "/inputs/options/dynamic_inflow",
+            "dynamic inflow needs the blade's stations: a rotor given by its performance table has none",
+        ));
+    }
     let mut routes = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
         routes.push(if case.operating {
