@@ -231,6 +231,22 @@ pub struct Derivatives {
     pub torque_per_pitch_n_m_per_rad: f64,
 }
 
+/// (sin ψ, cos ψ) of sector k of `sectors` at ψ = 2πk/sectors. One sector stands for the
+/// mean over the azimuth: cos ψ and sin ψ average to 0 (exact without tilt and shear; with
+/// them, the estimate).
+fn sector_azimuth(k: usize, sectors: usize) -> (f64, f64) {
+    if sectors == 1 {
+        (0.0, 0.0)
+    } else {
+        (2.0 * PI * k as f64 / sectors as f64).sin_cos()
+    }
+}
+
+/// A solve's cell of sector k and station j of n: where its angle is kept in a [`WarmStart`].
+fn cell(k: usize, j: usize, n: usize) -> usize {
+    k * n + j
+}
+
 /// sin and cos of −precone, sin of −tilt, cos of tilt.
 #[derive(Debug, Clone, Copy)]
 struct Axes {
@@ -911,14 +927,9 @@ impl Rotor {
             .collect();
         let mut solved = vec![false; n];
         for k in 0..sectors {
-            let psi = 2.0 * PI * k as f64 / sectors as f64;
-            let azimuth = if sectors == 1 {
-                (0.0, 0.0)
-            } else {
-                psi.sin_cos()
-            };
+            let azimuth = sector_azimuth(k, sectors);
             for (j, s) in st.iter().enumerate() {
-                let phi = warm.phi[k * n + j];
+                let phi = warm.phi[cell(k, j, n)];
                 if self.fixed_induction(j) || !phi.is_finite() {
                     continue;
                 }
@@ -1128,14 +1139,7 @@ impl Rotor {
         let (mut thrust, mut torque) = (0.0, 0.0);
         let mut dsum = [0.0; 6];
         for k in 0..sectors {
-            let psi = 2.0 * PI * k as f64 / sectors as f64;
-            // One sector stands for the mean over the azimuth: cos ψ and sin ψ average to 0
-            // (exact without tilt and shear; with them, the estimate).
-            let (sa, ca) = if sectors == 1 {
-                (0.0, 0.0)
-            } else {
-                psi.sin_cos()
-            };
+            let (sa, ca) = sector_azimuth(k, sectors);
             let mut loads = Vec::with_capacity(n);
             let mut dloads = if derivatives {
                 vec![[0.0; 6]; n]
@@ -1146,7 +1150,7 @@ impl Rotor {
                 let flow_at = self.sector_flow(s, axes, (sa, ca), sectors, op.shear_exponent);
                 // Start from the last solve's angle here (carried on along a line), else this
                 // solve's in the sector before, else the station inboard's.
-                let cell = k * n + j;
+                let cell = cell(k, j, n);
                 let guess = [warm.guess(cell)]
                     .into_iter()
                     .chain((k > 0).then(|| (warm.phi[cell - n], warm.slope[cell - n])))
