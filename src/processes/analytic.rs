@@ -118,16 +118,7 @@ fn prepare(raw: &AnalyticInputs, _: &Value, _: &Limits) -> Preparation {
     let turbine = choice
         .rotor
         .then(|| crate::processes::input::tower_turbine(&raw.structure));
-    if dynamic_inflow
-        && turbine
-            .as_ref()
-            .is_some_and(|t| t.turbine.rotor.performance.is_some())
-    {
-        return Err(ProcessError::field(
-            "/inputs/options/dynamic_inflow",
-            "dynamic inflow needs the blade's stations: a rotor given by its performance table has none",
-        ));
-    }
+    crate::processes::input::rotor::check_dynamic_inflow(dynamic_inflow, turbine.as_ref())?;
     let (structure, load, time_step_s) = basis.resolved()?;
     Ok(Box::new(AnalyticProblem {
         structure,

@@ -764,19 +764,13 @@ fn along_blade(rotor: &Rotor, values: &[f64]) -> f64 {
         .sum()
 }
 
-/// The derivatives of a fixed-induction station's forces: central differences of
-/// [`fixed_station`] (no inflow angle to solve).
-fn fixed_derivatives(
-    rotor: &Rotor,
-    st: &Station,
+/// Central differences of a station's forces `at(V, Ω, θ)` = [N, T] about `op` in V, Ω and θ,
+/// in [`station_derivatives`]' order (no inflow angle re-solved).
+fn central_in_v_omega_theta(
+    at: impl Fn(f64, f64, f64) -> [f64; 2],
     op: &OperatingPoint,
-    flow_at: &dyn Fn(f64, f64) -> Inflow,
 ) -> [f64; 6] {
     let (v, w, th) = (op.wind_m_per_s, op.rotor_speed_rad_per_s, op.pitch_rad);
-    let at = |v: f64, w: f64, th: f64| {
-        let (.., n, t) = fixed_station(rotor, st, th, flow_at(v, w));
-        [n, t]
-    };
     let (hv, hw, ht) = (1e-6 * v.abs().max(1.0), 1e-6 * w.abs().max(0.1), 1e-6);
     let d = [
         (at(v + hv, w, th), at(v - hv, w, th), hv),
@@ -789,6 +783,21 @@ fn fixed_derivatives(
         out[3 + k] = (plus[1] - minus[1]) / (2.0 * h);
     }
     out
+}
+
+/// The derivatives of a fixed-induction station's forces: central differences of
+/// [`fixed_station`] (no inflow angle to solve).
+fn fixed_derivatives(
+    rotor: &Rotor,
+    st: &Station,
+    op: &OperatingPoint,
+    flow_at: &dyn Fn(f64, f64) -> Inflow,
+) -> [f64; 6] {
+    let at = |v: f64, w: f64, th: f64| {
+        let (.., n, t) = fixed_station(rotor, st, th, flow_at(v, w));
+        [n, t]
+    };
+    central_in_v_omega_theta(at, op)
 }
 
 /// A station's forces per unit length (normal, tangential) with its induced velocities held at
@@ -827,18 +836,7 @@ fn frozen_derivatives(
     let s = at_phi(&k, phi, phi.sin_cos(), &mut 0);
     let induced = (s.a * flow.vx, s.ap * flow.vy);
     let at = |v: f64, w: f64, th: f64| frozen_forces(rotor, st, th, flow_at(v, w), induced);
-    let (hv, hw, ht) = (1e-6 * v.abs().max(1.0), 1e-6 * w.abs().max(0.1), 1e-6);
-    let d = [
-        (at(v + hv, w, th), at(v - hv, w, th), hv),
-        (at(v, w + hw, th), at(v, w - hw, th), hw),
-        (at(v, w, th + ht), at(v, w, th - ht), ht),
-    ];
-    let mut out = [0.0; 6];
-    for (k, (plus, minus, h)) in d.iter().enumerate() {
-        out[k] = (plus[0] - minus[0]) / (2.0 * h);
-        out[3 + k] = (plus[1] - minus[1]) / (2.0 * h);
-    }
-    out
+    central_in_v_omega_theta(at, op)
 }
 
 /// One station's part in the rotor's partial derivatives when its wake is frozen.

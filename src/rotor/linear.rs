@@ -174,7 +174,8 @@ impl LinearTurbine {
     /// hub (wind minus the hub's fore-aft velocity): ∂T/∂V and the loops' part, scaled by
     /// [`Self::loops_scale`].
     pub fn thrust_per_wind(&self, omega_rad_per_s: f64) -> Complex64 {
-        self.loops(omega_rad_per_s) * self.loops_scale + self.partials(omega_rad_per_s)[0]
+        let p = self.partials(omega_rad_per_s);
+        self.loops_with(omega_rad_per_s, &p) * self.loops_scale + p[0]
     }
 
     /// The six partial derivatives at ω (`Derivatives::to_array`'s order): the steady state's,
@@ -207,7 +208,12 @@ impl LinearTurbine {
     /// T_u − ∂T/∂V unscaled: what the rotor speed and the pitch add through the loops, N·s/m
     /// (0 for a singular loop, an idling rotor with no speed sensitivity).
     pub fn loops(&self, omega_rad_per_s: f64) -> Complex64 {
-        let [_, t_w, t_th, q_v, q_w, q_th] = self.partials(omega_rad_per_s);
+        self.loops_with(omega_rad_per_s, &self.partials(omega_rad_per_s))
+    }
+
+    /// [`Self::loops`] on the partials at ω already evaluated.
+    fn loops_with(&self, omega_rad_per_s: f64, partials: &[Complex64; 6]) -> Complex64 {
+        let [_, t_w, t_th, q_v, q_w, q_th] = *partials;
         let s = Complex64::new(0.0, omega_rad_per_s.abs());
         let wc = self.corner_frequency_rad_per_s;
         let filter = Complex64::new(wc, 0.0) / (s + wc);

@@ -128,7 +128,7 @@ fn simulated_thrust_per_wind(
 
 /// Below rated (8 m/s) and pitched (18 m/s), at the induction's own time scale (0.3 rad/s,
 /// between 1/τ₁ and 1/τ₂) and at the tower's first frequency (2 rad/s): the linearised model's
-/// δT/δV at fixed speed and pitch is the simulated filter's within 1e-4 of |δT/δV| (measured
+/// δT/δV at fixed speed and pitch is the simulated filter's within 1e-5 of |δT/δV| (measured
 /// 3e-7 at 8 m/s, 0.3 rad/s: the simulation's steps and the thrust's curvature over ±0.01 m/s). At ω = 0 the
 /// model is the equilibrium's partial; far above 1/τ₂ the frozen wake's.
 #[test]
@@ -181,8 +181,8 @@ fn the_linearised_oye_model_is_the_simulated_filter_on_every_station() {
                 "{v} m/s, ω {w}: model {:.1} {:+.1}i, simulated {re:.1} {im:+.1}i, gap {gap:.2e}; equilibrium {eq:.1}, frozen {:.1}, τ₁ {:.2} s",
                 m.re, m.im, wake.frozen.thrust_per_wind_n_s_per_m, di.tau1_s
             );
-            assert!(gap < 1e-4, "{v} m/s, ω {w}: gap {gap}");
-            // What the wake's lag moves is ten times what the check resolves.
+            assert!(gap < 1e-5, "{v} m/s, ω {w}: gap {gap}");
+            // What the wake's lag moves is a hundred times what the check resolves.
             assert!((m - eq).norm() > 1e-3 * m.norm(), "{v} m/s, ω {w}");
         }
     }

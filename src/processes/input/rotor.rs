@@ -457,3 +457,18 @@ pub(crate) fn user_turbine(value: &Value, checks: &mut Checks) -> Option<(Turbin
     }
     Some((turbine, defaults))
 }
+
+/// Dynamic inflow needs the blade's stations: refused by pointer on a rotor given by its
+/// performance table (once the user rotor's own checks have passed and it is built).
+pub fn check_dynamic_inflow(
+    dynamic_inflow: bool,
+    turbine: Option<&TurbineOnTower>,
+) -> Result<(), crate::processes::process::ProcessError> {
+    if dynamic_inflow && turbine.is_some_and(|t| t.turbine.rotor.performance.is_some()) {
+        return Err(crate::processes::process::ProcessError::field(
+            "/inputs/options/dynamic_inflow",
+            "dynamic inflow needs the blade's stations: a rotor given by its performance table has none",
+        ));
+    }
+    Ok(())
+}

@@ -366,16 +366,7 @@ fn prepare_run(raw: &LifetimeInputs, limits: &Limits) -> Result<LifetimeRun, Pro
         dynamic_inflow,
         ..crate::processes::input::tower_turbine(&raw.structure)
     });
-    if dynamic_inflow
-        && turbine
-            .as_ref()
-            .is_some_and(|t| t.turbine.rotor.performance.is_some())
-    {
-        return Err(ProcessError::field(
-            "/inputs/options/dynamic_inflow",
-            "dynamic inflow needs the blade's stations: a rotor given by its performance table has none",
-        ));
-    }
+    crate::processes::input::rotor::check_dynamic_inflow(dynamic_inflow, turbine.as_ref())?;
     let mut routes = Vec::with_capacity(cases.len());
     for (k, case) in cases.iter().enumerate() {
         routes.push(if case.operating {
